@@ -71,8 +71,11 @@ def test_z_symmetric_vehicle_is_odd_in_alpha_and_delta_e(vehicle, a, d, m):
 def test_thrust_moment_not_in_cm_and_sign(model, vehicle):
     phis = np.array([0.0, 0.3, 0.6])
     r = model.evaluate(2 * DEG, 0.0, 8.0, phis, 27e3)
-    # aerodynamic coefficients do not depend on the fuel
-    assert np.all(r.CL == r.CL[0]) and np.all(r.Cm == r.Cm[0]) and np.all(r.CD == r.CD[0])
+    # aerodynamic coefficients do not depend on the fuel; the three conditions go through
+    # vectorized reductions whose summation order may differ by a few ulp between numpy
+    # releases (3.5e-18 seen on numpy 2.4), so compare to 1e-12 relative, far below any effect
+    for c in (r.CL, r.Cm, r.CD):
+        np.testing.assert_allclose(c, c[0], rtol=1e-12, atol=1e-15)
     assert np.all(np.diff(r.thrust) > 0)
     k = model.vehicle_constants
     # thrust line at z = -0.5 m, CG at z = 0: 0.5 m below the CG, nose-up moment
