@@ -24,7 +24,7 @@ from hypergap import __version__  # noqa: E402
 from hypergap.validation import InputError  # noqa: E402
 
 #: Subcommand modules, in the order they appear in ``--help``.
-COMMANDS: tuple[str, ...] = ("geometry", "surrogate", "run")
+COMMANDS: tuple[str, ...] = ("geometry", "aero", "surrogate", "export", "run")
 
 EXIT_OK = 0
 EXIT_FAILURE = 1

@@ -1,0 +1,134 @@
+"""An aerodynamic deck of a panel mesh over a Mach x alpha grid (``hypergap aero``).
+
+One call of :func:`hypergap.aero.panel_loads` on the broadcast grid (vectorized over the
+conditions and panels); the result keeps the coefficients as (n_mach, n_alpha) arrays and the
+face pressure coefficients for the VTU output.  Axes and signs are those of
+:mod:`hypergap.aero.loads` (body frame x aft, y starboard, z up; Cm positive nose up).
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+
+import numpy as np
+
+from hypergap.aero.loads import panel_loads
+from hypergap.aero.mesh import PanelMesh
+from hypergap.aero.pressure import PanelMethod
+from hypergap.aero.reference import Reference
+from hypergap.validation import InputError, check_range, readonly
+
+__all__ = ["DECK_COLUMNS", "AeroDeck", "compute_deck"]
+
+#: Columns of ``deck.csv``, in order.
+DECK_COLUMNS: tuple[str, ...] = ("mach", "alpha_deg", "CL", "CD", "Cm", "CX", "CZ", "L_over_D")
+
+
+@dataclass(frozen=True)
+class AeroDeck:
+    """Coefficients over a Mach x alpha grid.
+
+    Attributes
+    ----------
+    mach : numpy.ndarray, shape (n_mach,)
+        Mach numbers [-].
+    alpha : numpy.ndarray, shape (n_alpha,)
+        Angles of attack [rad].
+    CL, CD, Cm, CX, CZ : numpy.ndarray, shape (n_mach, n_alpha)
+        Lift, drag, pitching moment (nose up), body-frame x (aft) and z (up) force coefficients.
+    cp : numpy.ndarray, shape (n_mach, n_alpha, n_faces)
+        Pressure coefficient of every face.
+    reference : Reference
+        Reference quantities of the coefficients.
+    method : PanelMethod
+        Surface-pressure method.
+    valid : numpy.ndarray of bool, shape (n_mach, n_alpha)
+        False where a panel pressure failed (the coefficients there are NaN).
+    """
+
+    mach: np.ndarray
+    alpha: np.ndarray
+    CL: np.ndarray
+    CD: np.ndarray
+    Cm: np.ndarray
+    CX: np.ndarray
+    CZ: np.ndarray
+    cp: np.ndarray
+    reference: Reference
+    method: PanelMethod
+    valid: np.ndarray
+
+    @property
+    def lift_to_drag(self) -> np.ndarray:
+        """CL / CD, shape (n_mach, n_alpha)."""
+        return self.CL / self.CD
+
+    def rows(self) -> list[tuple[float, ...]]:
+        """Table rows in :data:`DECK_COLUMNS` order, Mach-major."""
+        out = []
+        ld = self.lift_to_drag
+        for i, m in enumerate(self.mach):
+            for j, a in enumerate(self.alpha):
+                out.append((float(m), float(np.degrees(a)), float(self.CL[i, j]),
+                            float(self.CD[i, j]), float(self.Cm[i, j]), float(self.CX[i, j]),
+                            float(self.CZ[i, j]), float(ld[i, j])))
+        return out
+
+    def csv_text(self) -> str:
+        """The deck as CSV (header :data:`DECK_COLUMNS`, ``repr``-exact floats)."""
+        buf = io.StringIO()
+        buf.write(",".join(DECK_COLUMNS) + "\n")
+        for row in self.rows():
+            buf.write(",".join(repr(v) for v in row) + "\n")
+        return buf.getvalue()
+
+
+def _grid(name: str, values, lo, hi, unit: str, lo_open: bool) -> np.ndarray:
+    arr = np.atleast_1d(np.asarray(values, dtype=float))
+    if arr.ndim != 1 or arr.size == 0:
+        raise InputError(name, f"{name} must be a non-empty list of numbers, got {values!r}")
+    arr = np.asarray(check_range(name, arr, lo, hi, lo_open=lo_open, hi_open=True, unit=unit))
+    if np.any(np.diff(arr) <= 0.0):
+        raise InputError(name, f"{name} = {arr.tolist()} must be strictly increasing")
+    return arr
+
+
+def compute_deck(
+    mesh: PanelMesh,
+    reference: Reference,
+    mach,
+    alpha,
+    *,
+    gamma: float = 1.4,
+    method: PanelMethod | str = PanelMethod.TANGENT_WEDGE_PM,
+) -> AeroDeck:
+    """Panel-method coefficients of ``mesh`` over the grid ``mach`` x ``alpha``.
+
+    Parameters
+    ----------
+    mesh : PanelMesh
+        Closed, outward-oriented surface in the body frame [m].
+    reference : Reference
+        Reference area, length and moment point.
+    mach : array_like, shape (n_mach,)
+        Strictly increasing Mach numbers (> 1).
+    alpha : array_like, shape (n_alpha,)
+        Strictly increasing angles of attack [rad] in (-pi/2, pi/2).
+    gamma : float
+        Ratio of specific heats.
+    method : PanelMethod or str
+        Surface-pressure method of :func:`hypergap.aero.panel_loads`.
+
+    Returns
+    -------
+    AeroDeck
+    """
+    m = _grid("mach", mach, 1.0, None, "", True)
+    a = _grid("alpha", alpha, -np.pi / 2, np.pi / 2, "rad", True)
+    res = panel_loads(mesh, m[:, None], a[None, :], gamma=gamma, reference=reference,
+                      method=method, return_cp=True)
+    return AeroDeck(
+        mach=readonly(m), alpha=readonly(a), CL=res.CL, CD=res.CD, Cm=res.Cm, CX=res.CX,
+        CZ=res.CZ, cp=res.cp, reference=reference, method=res.method, valid=res.valid,
+    )
