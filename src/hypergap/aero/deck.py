@@ -61,8 +61,10 @@ class AeroDeck:
 
     @property
     def lift_to_drag(self) -> np.ndarray:
-        """CL / CD, shape (n_mach, n_alpha)."""
-        return self.CL / self.CD
+        """CL / CD, shape (n_mach, n_alpha) (NaN where CD = 0)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(self.CD != 0.0, self.CL / np.where(self.CD != 0.0, self.CD, 1.0),
+                            np.nan)
 
     def rows(self) -> list[tuple[float, ...]]:
         """Table rows in :data:`DECK_COLUMNS` order, Mach-major."""

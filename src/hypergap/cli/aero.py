@@ -47,6 +47,12 @@ def parse_list(name: str, text: str, count: int | None = None) -> list[float]:
     return values
 
 
+def _positive(name: str, value: float) -> float:
+    if not (np.isfinite(value) and value > 0.0):
+        raise InputError(name, f"{name} = {value} must be a finite number > 0")
+    return float(value)
+
+
 def register(sub) -> None:
     """Add the ``aero`` subcommand."""
     p = sub.add_parser(
@@ -90,10 +96,8 @@ def _handle(args: argparse.Namespace) -> int:
     check_range("--gamma", args.gamma, 1.0, 3.0, lo_open=True)
     factors = body_frame_factors(frame, units)
     scale = float(abs(factors[0]))
-    area = None if args.area is None else \
-        check_range("--area", args.area, 0.0, None, lo_open=True) * scale**2
-    length = None if args.length is None else \
-        check_range("--length", args.length, 0.0, None, lo_open=True) * scale
+    area = None if args.area is None else _positive("--area", args.area) * scale**2
+    length = None if args.length is None else _positive("--length", args.length) * scale
     point = None
     if args.moment_point is not None:
         point = np.asarray(parse_list("--moment-point", args.moment_point, 3)) \
