@@ -46,7 +46,6 @@ import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, trim
 from hypergap.fileio import atomic_write_text
