@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, TrimStatus, derivatives, trim
-from hypergap.dynamics.trim import LATTICE_POINTS, _lattice_starts, solve_trim
+from hypergap.dynamics.trim import solve_trim
+from hypergap.dynamics.trim_solver import LATTICE_POINTS, TrimProblem, lattice_starts
 from hypergap.model.constants import VehicleConstants
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
@@ -156,7 +157,10 @@ def test_lattice_starts_are_distinct_spread_lattice_points(k, mach, h, c1):
     v = np.array([_speed(mach, h)])
     scale = np.array([[1 / model.g, v[0] / model.g,
                        VEH.pitch_inertia / (VEH.mass * model.g * VEH.reference_length)]])
-    z = _lattice_starts(model, v, np.array([h]), np.zeros(1), lo, hi, scale, k=k)
+    zero = np.zeros(1)
+    prob = TrimProblem(velocity=v, altitude=np.array([h]), gamma=zero, acceleration=zero,
+                       gamma_rate=zero, scale=scale, lo=lo[None], hi=hi[None], phi_fixed=False)
+    z = lattice_starts(model, prob, k=k)
     assert z.shape == (1, k, 3)
     cell = (z[0] - lo) / (hi - lo) * (LATTICE_POINTS - 1)
     np.testing.assert_allclose(cell, np.round(cell), atol=1e-9)   # on the lattice
@@ -192,7 +196,7 @@ def test_stagnation_stop_at_an_infeasible_minimum(monkeypatch):
     # on a bound with a residual left the iteration stops once an accepted step lowers the
     # cost by less than FTOL of itself; the point it reports matches the fully iterated
     # constrained minimum (FTOL = 0, run until the damping saturates) to the 3 digits printed
-    mod = importlib.import_module("hypergap.dynamics.trim")  # the package shadows the name
+    mod = importlib.import_module("hypergap.dynamics.trim_solver")
     model = fold_model(-0.08, -0.3)
     v, h = _speed(7.0, 26000.0), 26000.0
     b = TrimBounds(delta_e=(-0.25, 0.4), phi=(0.0, 0.1))

@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hypergap.atmosphere import standard_atmosphere
+from hypergap.dynamics import TrimStatus, solve_trim
 from hypergap.dynamics.eom import derivatives
 from hypergap.guidance import (
     AscentInfeasible,
@@ -13,7 +14,6 @@ from hypergap.guidance import (
     ConstantMachPhase,
     CruisePhase,
     plan_ascent,
-    trim_path,
 )
 from hypergap.validation import InputError
 
@@ -110,7 +110,8 @@ def test_not_enough_thrust_is_refused_with_mach(toy):
 
     h = altitude_for_dynamic_pressure(95e3, e.mach)
     v = e.mach * standard_atmosphere(h).speed_of_sound
-    tr = trim_path(weak, v, h, 0.0, phi=1.0)
+    tr = solve_trim(weak, v, h, 0.0, phi=1.0, guess=(0.03, 0.0, 1.0))
+    assert tr.status[0] is TrimStatus.OK, tr.message[0]
     assert abs(tr.excess_acceleration[0]) < 2e-3
 
 
@@ -156,25 +157,28 @@ def test_plan_interpolation(toy_plan):
 
 
 def test_failed_trim_points_are_restarted_from_neighbours(toy, toy_plan, monkeypatch):
-    # the plan's batched trim restarts unconverged points from the nearest converged ones
+    # the plan's batched trim restarts unconverged points from their converged neighbours
     import dataclasses
 
+    import hypergap.dynamics.envelope as envelope
     import hypergap.guidance.ascent as ascent
 
     calls = {"n": 0}
-    real = ascent.trim_path
+    real = envelope.solve_trim
 
     def flaky(model, v, h, gam=0.0, *args, **kwargs):
         out = real(model, v, h, gam, *args, **kwargs)
         if np.size(v) == toy_plan.t.size and kwargs.get("phi") is None:
             calls["n"] += 1
-            conv = out.converged.copy()
-            conv[1::7] = False  # pretend every 7th point failed
-            return dataclasses.replace(out, converged=conv,
-                                       alpha=np.where(conv, out.alpha, 0.0))
+            status, z = out.status.copy(), out.z.copy()
+            status[1::7] = TrimStatus.NOT_CONVERGED  # pretend every 7th point failed
+            z[1::7, 0] = 0.0
+            sres = out.scaled_residual.copy()
+            sres[1::7] = 1.0
+            return dataclasses.replace(out, status=status, z=z, scaled_residual=sres)
         return out
 
-    monkeypatch.setattr(ascent, "trim_path", flaky)
+    monkeypatch.setattr(envelope, "solve_trim", flaky)
     p = ascent.plan_ascent(toy)
     assert calls["n"] == 1
     np.testing.assert_allclose(p.alpha, toy_plan.alpha, atol=1e-10)

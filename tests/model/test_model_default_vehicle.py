@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from hypergap.aero import panel_loads
+from hypergap.atmosphere import standard_atmosphere
+from hypergap.dynamics import FlightModel, TrimBounds, TrimStatus, linearize, solve_trim
 from hypergap.model import FullModel
-from hypergap.model.feasibility import level_flight
 from hypergap.propulsion import EngineFlag, scramjet_performance
 
 DEG = np.pi / 180.0
@@ -46,20 +47,34 @@ def test_model_equals_panel_loads_on_the_deflected_mesh(model):
 
 
 def test_default_vehicle_trims_over_the_paper_envelope(model):
-    # level flight at the Table 2 points: alpha in (0, 6) deg, |delta_e| <= 20 deg, phi < 1 and
-    # below the choking limit, statically unstable (dCm/dalpha > 0 about the CG) so that the
-    # short period without pitch damping is a +- real pair (Liu et al. 2023, section 5.1).
-    tr = level_flight(model, TABLE2_MACH, TABLE2_ALT)
-    assert np.all(tr.converged)
-    assert np.all((tr.alpha > 0.0) & (tr.alpha < 6.0 * DEG))
-    assert np.all(np.abs(tr.delta_e) <= 20.0 * DEG)
-    assert np.all((tr.phi > 0.0) & (tr.phi < 1.0) & (tr.phi < tr.limiting_phi))
-    assert np.all((tr.propulsion_flags & (EngineFlag.UNSTART | EngineFlag.THERMALLY_CHOKED))
-                  == 0)
-    assert np.all(tr.cm_alpha > 0.0)
-    sp = tr.short_period
-    assert np.all(np.abs(sp.imag) < 1e-12)
-    assert np.all((sp.real[:, 0] > 0.0) & (sp.real[:, 1] < 0.0))
+    # level flight at the Table 2 points, solved by the one trim (hypergap.dynamics) on the full
+    # model without a guess (ranked lattice starts): alpha in (0, 6) deg, |delta_e| <= 20 deg,
+    # phi < 1 and below the choking limit, statically unstable (dCm/dalpha > 0 about the CG) so
+    # that the short period without pitch damping is a +- real pair (Liu et al. 2023,
+    # section 5.1; Etkin & Reid, *Dynamics of Flight*, 3rd ed., section 6.4).
+    flight = FlightModel.from_full_model(model)
+    v = TABLE2_MACH * standard_atmosphere(TABLE2_ALT).speed_of_sound
+    bounds = TrimBounds(alpha=(-4.0 * DEG, 15.0 * DEG), delta_e=(-30.0 * DEG, 30.0 * DEG),
+                        phi=(0.0, 2.0))
+    sol = solve_trim(flight, v, TABLE2_ALT, bounds=bounds)
+    assert all(s is TrimStatus.OK for s in sol.status), list(sol.message)
+    a, de, phi = sol.alpha, sol.delta_e, sol.phi
+    assert np.all((a > 0.0) & (a < 6.0 * DEG))
+    assert np.all(np.abs(de) <= 20.0 * DEG)
+    r = model.evaluate(a, de, TABLE2_MACH, phi, TABLE2_ALT)
+    assert np.all((phi > 0.0) & (phi < 1.0) & (phi < r.propulsion.limiting_phi.reshape(-1)))
+    assert np.all((r.propulsion_flags.reshape(-1)
+                   & (EngineFlag.UNSTART | EngineFlag.THERMALLY_CHOKED)) == 0)
+    da = 1e-4
+    cm_alpha = (model.evaluate(a + da, de, TABLE2_MACH, phi, TABLE2_ALT).Cm
+                - model.evaluate(a - da, de, TABLE2_MACH, phi, TABLE2_ALT).Cm) / (2 * da)
+    assert np.all(cm_alpha > 0.0)
+    for i in range(TABLE2_MACH.size):
+        jac = linearize(flight, sol.point(i)).A
+        # the alpha-q block without pitch damping: [[Z_a, 1], [M_a, 0]]
+        sp = np.linalg.eigvals(np.array([[jac[2, 2], 1.0], [jac[4, 2], 0.0]]))
+        assert np.all(np.abs(sp.imag) < 1e-12)
+        assert sp.real.max() > 0.0 > sp.real.min()
 
 
 def test_design_point_is_shock_on_lip(model):

@@ -2,8 +2,9 @@
 
 All points are trimmed in one vectorized solve (:func:`hypergap.dynamics.trim.solve_trim`); points
 that fail are then re-solved from their converged grid neighbours (continuation: warm starts along
-the grid lines, repeated while it helps). Linearization evaluates the exact Jacobian at every grid
-point in one vectorized call.
+the grid lines, repeated while it helps). :func:`trim_sequence` does the same along a sequence of
+conditions (with path rates: the ascent plan's trim schedule). Linearization evaluates the exact
+Jacobian at every grid point in one vectorized call.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from hypergap.dynamics.trim import TrimBounds, TrimPoint, TrimSolution, TrimStat
 from hypergap.validation import InputError, check_array, check_range, readonly
 
 __all__ = ["EnvelopeLinearization", "TrimTable", "linearize_envelope", "trim_envelope",
-           "trim_points"]
+           "trim_points", "trim_sequence"]
 
 
 @dataclass(frozen=True)
@@ -107,45 +108,41 @@ class TrimTable:
 
 def _retry_from_neighbours(model, sol: TrimSolution, shape, bounds, max_passes: int
                            ) -> TrimSolution:
-    """Continuation: re-solve failed points from converged grid neighbours."""
+    """Continuation: re-solve failed points from converged grid neighbours.
+
+    ``shape`` is the grid (n_1, n_2) of the flattened points ((N, 1) for a sequence); each pass
+    re-solves every failed point that has a converged neighbour not tried yet, from that
+    neighbour's solution, in one vectorized call.
+    """
     good_status = (TrimStatus.OK, TrimStatus.BOUND_ACTIVE)
     retry_status = (TrimStatus.NOT_CONVERGED, TrimStatus.INFEASIBLE)
-    z = sol.z.reshape(shape + (3,)).copy()
-    fields = {k: getattr(sol, k).reshape(shape + getattr(sol, k).shape[1:]).copy()
-              for k in ("residuals", "scaled_residual", "status", "message", "iterations")}
     tried = np.zeros(shape + (4,), dtype=bool)
     for _ in range(max_passes):
-        good = np.isin(fields["status"], good_status)
-        bad = np.isin(fields["status"], retry_status)
+        status = sol.status.reshape(shape)
+        good = np.isin(status, good_status)
+        bad = np.isin(status, retry_status)
         if not bad.any() or not good.any():
             break
-        idx, guesses, dirs = [], [], []
+        idx, sources, dirs = [], [], []
         for i, j in zip(*np.nonzero(bad)):
             for d, (di, dj) in enumerate(((-1, 0), (1, 0), (0, -1), (0, 1))):
                 ii, jj = i + di, j + dj
                 if (0 <= ii < shape[0] and 0 <= jj < shape[1] and good[ii, jj]
                         and not tried[i, j, d]):
                     idx.append((i, j))
-                    guesses.append(z[ii, jj])
+                    sources.append(np.ravel_multi_index((ii, jj), shape))
                     dirs.append(d)
                     break
         if not idx:
             break
         ii, jj = np.array(idx).T
         tried[ii, jj, dirs] = True
-        new = solve_trim(model, sol.velocity.reshape(shape)[ii, jj],
-                         sol.altitude.reshape(shape)[ii, jj], sol.gamma.reshape(shape)[ii, jj],
-                         bounds=bounds, guess=np.array(guesses))
-        better = new.scaled_residual < fields["scaled_residual"][ii, jj]
-        for k, (a, b) in enumerate(zip(ii, jj)):
-            if better[k] or new.status[k] in good_status:
-                z[a, b] = new.z[k]
-                for name in fields:
-                    fields[name][a, b] = getattr(new, name)[k]
-    flat = {k: v.reshape((-1,) + v.shape[len(shape):]) for k, v in fields.items()}
-    return TrimSolution(velocity=sol.velocity, altitude=sol.altitude, gamma=sol.gamma,
-                        mach=sol.mach, dynamic_pressure=sol.dynamic_pressure,
-                        z=z.reshape(-1, 3), **flat)
+        flat = np.ravel_multi_index((ii, jj), shape)
+        new = sol.resolve(model, flat, bounds=bounds, guess=sol.z[np.array(sources)])
+        keep = (new.scaled_residual < sol.scaled_residual[flat]) | np.isin(new.status,
+                                                                            good_status)
+        sol = sol.updated(flat[keep], new.take(keep))
+    return sol
 
 
 def trim_envelope(model, machs, altitudes, *, bounds: TrimBounds | None = None,
@@ -186,32 +183,56 @@ def trim_envelope(model, machs, altitudes, *, bounds: TrimBounds | None = None,
         status=readonly(sol.status.reshape(shape)), message=readonly(sol.message.reshape(shape)))
 
 
-def trim_points(model, velocity, altitude, gamma=0.0, *, bounds: TrimBounds | None = None,
-                guess=None, max_passes: int = 8) -> tuple[TrimPoint, ...]:
-    """Trim a sequence of flight conditions (e.g. the paper's Table 2 points or a trajectory).
+def trim_sequence(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_rate=0.0,
+                  phi=None, bounds: TrimBounds | None = None, guess=None, max_passes: int = 8,
+                  restart: bool = True) -> TrimSolution:
+    """Trim a sequence of flight conditions (a trajectory, an ascent plan, Table 2's points).
 
-    All points are solved in one vectorized call; points that fail are re-solved from their
-    converged neighbours in the sequence (continuation), as for :func:`trim_envelope`.
+    All points are solved in one vectorized :func:`hypergap.dynamics.trim.solve_trim` call;
+    points that fail are re-solved from their converged neighbours in the sequence
+    (continuation, as for :func:`trim_envelope`); with a ``guess`` and ``restart``, the points
+    still failing are then solved from the ranked lattice starts with restarts (the guess-free
+    search of ``solve_trim``), keeping the result with the smaller residual.
 
     Parameters
     ----------
     model : FlightModel
-    velocity, altitude, gamma : array_like
-        Airspeed [m/s], geometric altitude [m], flight-path angle [rad], broadcast together.
+    velocity, altitude, gamma, acceleration, gamma_rate : array_like
+        Airspeed [m/s], geometric altitude [m], flight-path angle [rad], path acceleration
+        [m/s^2], path rate [rad/s], broadcast together.
+    phi : array_like, optional
+        Fixed equivalence ratio (thrust-limited trim; see ``solve_trim``).
     bounds : TrimBounds, optional
     guess : array_like, optional
         (3,) or (N, 3) starting (alpha, delta_e, phi) for the first solve.
     max_passes : int
         Continuation passes.
+    restart : bool
+        Lattice restarts for the points a guess and the continuation leave unsolved.
 
     Returns
     -------
-    tuple of TrimPoint
-        One per condition, in the broadcast (flattened) order.
+    TrimSolution
+        In the broadcast (flattened) order.
     """
-    sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
-    sol = _retry_from_neighbours(model, sol, (sol.velocity.size, 1), bounds, max_passes)
-    return tuple(sol.point(i) for i in range(sol.velocity.size))
+    sol = solve_trim(model, velocity, altitude, gamma, acceleration=acceleration,
+                     gamma_rate=gamma_rate, phi=phi, bounds=bounds, guess=guess)
+    sol = _retry_from_neighbours(model, sol, (sol.size, 1), bounds, max_passes)
+    left = np.flatnonzero(np.isin(sol.status, (TrimStatus.NOT_CONVERGED,
+                                                TrimStatus.INFEASIBLE)))
+    if guess is not None and restart and left.size:
+        new = sol.resolve(model, left, bounds=bounds)
+        keep = new.scaled_residual < sol.scaled_residual[left]
+        sol = sol.updated(left[keep], new.take(keep))
+    return sol
+
+
+def trim_points(model, velocity, altitude, gamma=0.0, *, bounds: TrimBounds | None = None,
+                guess=None, max_passes: int = 8) -> tuple[TrimPoint, ...]:
+    """:func:`trim_sequence` of steady flight as one :class:`TrimPoint` per condition."""
+    sol = trim_sequence(model, velocity, altitude, gamma, bounds=bounds, guess=guess,
+                        max_passes=max_passes)
+    return tuple(sol.point(i) for i in range(sol.size))
 
 
 @dataclass(frozen=True)

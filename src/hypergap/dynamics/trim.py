@@ -1,182 +1,170 @@
-"""Trim: steady flight at given airspeed, altitude and flight-path angle.
+"""Trim: steady or quasi-steady flight along a path, the one trim solver of the package.
 
-Unknowns z = (alpha, delta_e, phi) with theta = gamma + alpha and q = 0; equations
-V' = 0, alpha' = 0, q' = 0 (DESIGN.md section 4). The residuals are scaled for the solver to
-dimensionless force/moment ratios: V' / g (thrust minus drag over weight), alpha' V / g (normal
-force over weight) and q' I_y / (m g c) (pitching moment over weight times chord).
+At each flight condition (airspeed V, altitude h, flight-path angle gamma, path acceleration
+a_c = V' and path rate gamma'_c) the unknowns z = (alpha, delta_e, phi) solve, with the pitch
+angle theta = gamma + alpha and the pitch rate q = gamma'_c (so that alpha' = q - gamma' = 0)::
 
-Solver: a bounded (projected) Levenberg-Marquardt iteration on the box of alpha, delta_e and phi
-limits with the exact Jacobian from :func:`hypergap.dynamics.eom.eom_jacobian`, vectorized over
-many flight conditions (Nocedal & Wright, *Numerical Optimization*, 2nd ed., sections 10.3 and
-16.7: Gauss-Newton/LM steps with an active set of variables held at their bounds when the
-gradient of the cost points out of the box). Without a caller's guess the starts come from a
-coarse 5x5x5 lattice over the box, ranked by the length of the Newton step each lattice point
-predicts to the nearest root (box-width units, from the lattice's own finite-difference
-Jacobian), not by its residual norm, which the alpha' equation's steep slope dominates; points
-whose solve leaves a residual (INFEASIBLE or NOT_CONVERGED: a local minimum of the cost on a
-bound or at a fold of the moment curve) are re-solved from the next lattice start, vectorized
-over those points, up to ``starts`` times (multi-start; Nocedal & Wright section 11.2: the
-sum-of-squares merit function can have local minimizers that are not roots). With a guess,
-that single start is used. Envelope tables additionally warm-start failed points from converged
-neighbours (continuation).
+    V' = a_c,    alpha' = 0,    q' = 0
+
+(the equations of :mod:`hypergap.dynamics.eom`). Steady level flight is the zero case
+a_c = gamma'_c = gamma = 0; a steady climb has gamma != 0; the ascent plan's quasi-steady trim
+(Liu et al. 2023, Eq. 33: force balance along and normal to the path, zero pitching moment)
+uses all three. With ``phi`` fixed (the thrust-limited case of the ascent planner) the V'
+equation is dropped, (alpha, delta_e) solve the other two, and the excess specific force
+(T cos alpha - D)/m is reported. The residuals are scaled for the solver to dimensionless
+force/moment ratios: V' / g (thrust minus drag over weight), alpha' V / g (normal force over
+weight) and q' I_y / (m g c) (pitching moment over weight times chord).
+
+Solver (:mod:`hypergap.dynamics.trim_solver`): a bounded (projected) Levenberg-Marquardt
+iteration on the box of alpha, delta_e and phi limits with the exact Jacobian from
+:func:`hypergap.dynamics.eom.eom_jacobian`, vectorized over many flight conditions (Nocedal &
+Wright, *Numerical Optimization*, 2nd ed., sections 10.3 and 16.7: Gauss-Newton/LM steps with
+an active set of variables held at their bounds when the gradient of the cost points out of the
+box). Without a caller's guess the starts come from a coarse 5x5x5 lattice over the box (5x5
+with phi fixed), ranked by the length of the Newton step each lattice point predicts to the
+nearest root (box-width units, from the lattice's own finite-difference Jacobian), not by its
+residual norm, which the alpha' equation's steep slope dominates; points whose solve leaves a
+residual (INFEASIBLE or NOT_CONVERGED: a local minimum of the cost on a bound or at a fold of
+the moment curve) are re-solved from the next lattice start, vectorized over those points, up
+to ``starts`` times (multi-start; Nocedal & Wright section 11.2: the sum-of-squares merit
+function can have local minimizers that are not roots). With a guess, that single start is
+used. Sequences and envelope tables additionally warm-start failed points from converged
+neighbours (continuation, :mod:`hypergap.dynamics.envelope`).
 
 Every point gets a :class:`TrimStatus` and a message; nothing fails silently.
 """
 
 from __future__ import annotations
 
-import enum
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.dynamics.eom import derivatives, eom_jacobian
-from hypergap.validation import InputError, check_range
+from hypergap.dynamics.eom import forces
+from hypergap.dynamics.trim_solver import (
+    LATTICE_POINTS,
+    LATTICE_STARTS,
+    TrimProblem,
+    lattice_starts,
+    levenberg_marquardt,
+)
+from hypergap.dynamics.trim_types import (
+    _NAMES,
+    _RES_NAMES,
+    _RES_UNITS,
+    _UNITS,
+    TOLERANCE,
+    TrimBounds,
+    TrimPoint,
+    TrimStatus,
+)
+from hypergap.validation import InputError, check_finite, check_range
 
-__all__ = ["TrimBounds", "TrimPoint", "TrimStatus", "solve_trim", "trim"]
+__all__ = ["TrimBounds", "TrimPoint", "TrimSolution", "TrimStatus", "solve_trim", "trim"]
 
-#: Fallback bounds when the model's domain does not give them [rad, rad, -].
-DEFAULT_ALPHA = (np.deg2rad(-10.0), np.deg2rad(20.0))
-DEFAULT_DELTA_E = (np.deg2rad(-30.0), np.deg2rad(30.0))
-DEFAULT_PHI = (0.0, 1.0)
-#: Scaled residual (force / weight) below which a point is trimmed.
-TOLERANCE = 1e-9
-#: Relative cost decrease below which an accepted step counts as stagnation.
-FTOL = 1e-10
-_NAMES = ("alpha", "delta_e", "phi")
-_UNITS = ("rad", "rad", "")
-_RES_NAMES = ("V'", "alpha'", "q'")
-_RES_UNITS = ("m/s^2", "rad/s", "rad/s^2")
-
-
-class TrimStatus(enum.Enum):
-    """Outcome of a trim at one flight condition."""
-
-    OK = "ok"                      #: trimmed, every variable strictly inside its bounds
-    BOUND_ACTIVE = "bound active"  #: trimmed, but a variable sits on a bound (no margin)
-    INFEASIBLE = "infeasible"      #: no trim inside the bounds: residual left at a bound
-    OUT_OF_DOMAIN = "out of domain"  #: Mach or altitude outside the model's domain
-    NOT_CONVERGED = "not converged"  #: residual left with no bound active
+_TRIMMED = (TrimStatus.OK, TrimStatus.BOUND_ACTIVE)
 
 
-@dataclass(frozen=True)
-class TrimBounds:
-    """Box limits of the trim unknowns (``None``: from the model's domain, else defaults).
-
-    Attributes
-    ----------
-    alpha, delta_e : tuple of float or None
-        (low, high) [rad].
-    phi : tuple of float or None
-        (low, high) equivalence ratio [-]; default the domain's range intersected with [0, 1].
-    """
-
-    alpha: tuple[float, float] | None = None
-    delta_e: tuple[float, float] | None = None
-    phi: tuple[float, float] | None = None
-
-    def __post_init__(self) -> None:
-        for name in _NAMES:
-            val = getattr(self, name)
-            if val is None:
-                continue
-            lo, hi = (float(check_range(f"bounds.{name}", v)) for v in val)
-            if not lo < hi:
-                raise InputError(f"bounds.{name}",
-                                 f"bounds.{name} = ({lo}, {hi}) must have low < high")
-            object.__setattr__(self, name, (lo, hi))
-
-    def resolve(self, model) -> TrimBounds:
-        """Fill unset limits from ``model.domain`` (then the module defaults)."""
-        vals = {}
-        for name, default in zip(_NAMES, (DEFAULT_ALPHA, DEFAULT_DELTA_E, DEFAULT_PHI)):
-            val = getattr(self, name)
-            if val is None:
-                dom = model.bounds(name)
-                val = tuple(dom) if dom is not None else default
-                if name == "phi":
-                    val = (max(val[0], 0.0), min(val[1], 1.0)) if dom is not None else val
-            vals[name] = (float(val[0]), float(val[1]))
-        return TrimBounds(**vals)
-
-    def as_arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper limits as arrays in the order (alpha, delta_e, phi)."""
-        lo = np.array([getattr(self, n)[0] for n in _NAMES])
-        hi = np.array([getattr(self, n)[1] for n in _NAMES])
-        return lo, hi
-
-
-@dataclass(frozen=True)
-class TrimPoint:
-    """A trimmed (or failed) flight condition.
-
-    Attributes
-    ----------
-    velocity, altitude, gamma : float
-        Airspeed [m/s], geometric altitude [m], flight-path angle [rad].
-    mach, dynamic_pressure : float
-        Mach number [-], dynamic pressure [Pa].
-    alpha, delta_e, phi, theta : float
-        Trim angle of attack [rad], elevon [rad], equivalence ratio [-], pitch angle [rad].
-    residuals : numpy.ndarray
-        (V', alpha', q') left at the solution [m/s^2, rad/s, rad/s^2].
-    status : TrimStatus
-    message : str
-        Why the point is not OK (which bound, what residual), or ``""``.
-    iterations : int
-        Solver iterations used (summed over the lattice starts tried).
-    """
-
-    velocity: float
-    altitude: float
-    gamma: float
-    mach: float
-    dynamic_pressure: float
-    alpha: float
-    delta_e: float
-    phi: float
-    theta: float
-    residuals: np.ndarray
-    status: TrimStatus
-    message: str
-    iterations: int = 0
-
-    @property
-    def ok(self) -> bool:
-        """True when trimmed strictly inside the bounds (status OK)."""
-        return self.status is TrimStatus.OK
-
-    @property
-    def trimmed(self) -> bool:
-        """True when the residual is zero (status OK or BOUND_ACTIVE)."""
-        return self.status in (TrimStatus.OK, TrimStatus.BOUND_ACTIVE)
-
-    @property
-    def state(self) -> np.ndarray:
-        """Flight state x = [h, V, alpha, theta, q] [m, m/s, rad, rad, rad/s]."""
-        return np.array([self.altitude, self.velocity, self.alpha, self.theta, 0.0])
-
-    @property
-    def input(self) -> np.ndarray:
-        """Input u = [delta_e, phi] [rad, -]."""
-        return np.array([self.delta_e, self.phi])
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class TrimSolution:
-    """Vectorized trim result over N flight conditions (internal, used by the envelope)."""
+    """Vectorized trim result over N flight conditions (arrays of shape (N,) unless noted).
+
+    Attributes
+    ----------
+    velocity, altitude, gamma, acceleration, gamma_rate : numpy.ndarray
+        The conditions: V [m/s], h [m], gamma [rad], a_c [m/s^2], gamma'_c [rad/s].
+    mach, dynamic_pressure : numpy.ndarray
+        [-], [Pa].
+    z : numpy.ndarray
+        (N, 3) solution (alpha [rad], delta_e [rad], phi [-]).
+    residuals : numpy.ndarray
+        (N, 3) (V' - a_c, alpha', q') [m/s^2, rad/s, rad/s^2]; with ``phi_fixed`` the first
+        is not imposed.
+    scaled_residual : numpy.ndarray
+        Largest scaled residual of the imposed equations (force / weight).
+    status, message : numpy.ndarray
+        Object arrays of :class:`TrimStatus` and str.
+    iterations : numpy.ndarray
+        Solver iterations per point.
+    excess_acceleration : numpy.ndarray
+        (T cos alpha - D)/m at the solution [m/s^2].
+    phi_fixed : bool
+        Whether phi was held (thrust-limited trim).
+    """
 
     velocity: np.ndarray
     altitude: np.ndarray
     gamma: np.ndarray
     mach: np.ndarray
     dynamic_pressure: np.ndarray
-    z: np.ndarray          # (N, 3) alpha, delta_e, phi
-    residuals: np.ndarray  # (N, 3) unscaled
-    scaled_residual: np.ndarray  # (N,) max |scaled residual|
-    status: np.ndarray     # (N,) object array of TrimStatus
-    message: np.ndarray    # (N,) object array of str
+    z: np.ndarray
+    residuals: np.ndarray
+    scaled_residual: np.ndarray
+    status: np.ndarray
+    message: np.ndarray
     iterations: np.ndarray
+    acceleration: np.ndarray
+    gamma_rate: np.ndarray
+    excess_acceleration: np.ndarray
+    phi_fixed: bool = False
+
+    _PER_POINT = ("z", "residuals", "scaled_residual", "status", "message", "iterations",
+                  "excess_acceleration")
+
+    @property
+    def size(self) -> int:
+        """Number of conditions N."""
+        return self.velocity.size
+
+    @property
+    def alpha(self) -> np.ndarray:
+        """Trim angle of attack [rad]."""
+        return self.z[:, 0]
+
+    @property
+    def delta_e(self) -> np.ndarray:
+        """Trim elevon [rad]."""
+        return self.z[:, 1]
+
+    @property
+    def phi(self) -> np.ndarray:
+        """Trim equivalence ratio [-]."""
+        return self.z[:, 2]
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Mask of points with status OK."""
+        return np.array([s is TrimStatus.OK for s in self.status], dtype=bool)
+
+    @property
+    def trimmed(self) -> np.ndarray:
+        """Mask of points with zero residual (OK or BOUND_ACTIVE)."""
+        return np.array([s in _TRIMMED for s in self.status], dtype=bool)
+
+    def take(self, index) -> TrimSolution:
+        """The sub-solution at the points ``index`` (indices or a mask)."""
+        return dataclasses.replace(self, **{
+            f.name: getattr(self, f.name)[index] for f in dataclasses.fields(self)
+            if f.name != "phi_fixed"})
+
+    def updated(self, index, other: TrimSolution) -> TrimSolution:
+        """A copy with the points ``index`` replaced by the N' points of ``other``."""
+        fields = {}
+        for name in self._PER_POINT:
+            arr = getattr(self, name).copy()
+            arr[index] = getattr(other, name)
+            fields[name] = arr
+        return dataclasses.replace(self, **fields)
+
+    def resolve(self, model, index, *, bounds: TrimBounds | None = None, guess=None,
+                **options) -> TrimSolution:
+        """:func:`solve_trim` again at the conditions ``index`` (same path rates and phi)."""
+        return solve_trim(model, self.velocity[index], self.altitude[index], self.gamma[index],
+                          acceleration=self.acceleration[index],
+                          gamma_rate=self.gamma_rate[index],
+                          phi=self.z[index, 2] if self.phi_fixed else None, bounds=bounds,
+                          guess=guess, **options)
 
     def point(self, i: int) -> TrimPoint:
         """One point as a :class:`TrimPoint`."""
@@ -187,169 +175,50 @@ class TrimSolution:
             dynamic_pressure=float(self.dynamic_pressure[i]), alpha=a, delta_e=de, phi=phi,
             theta=float(self.gamma[i]) + a, residuals=self.residuals[i].copy(),
             status=self.status[i], message=str(self.message[i]),
-            iterations=int(self.iterations[i]))
+            iterations=int(self.iterations[i]), acceleration=float(self.acceleration[i]),
+            gamma_rate=float(self.gamma_rate[i]),
+            excess_acceleration=float(self.excess_acceleration[i]))
 
 
-def _residuals(model, v, h, gam, z, scale):
-    """Scaled residuals (N, 3) and their Jacobian (N, 3, 3) w.r.t. z."""
-    n = v.shape[0]
-    x = np.empty((n, 5))
-    x[:, 0] = h
-    x[:, 1] = v
-    x[:, 2] = z[:, 0]
-    x[:, 3] = gam + z[:, 0]
-    x[:, 4] = 0.0
-    f, jac = eom_jacobian(model, x, z[:, 1:])
-    rows = (1, 2, 4)
-    r = f[:, rows] * scale
-    j = np.empty((n, 3, 3))
-    j[:, :, 0] = jac[:, rows, 2] + jac[:, rows, 3]   # alpha (theta = gamma + alpha)
-    j[:, :, 1] = jac[:, rows, 5]
-    j[:, :, 2] = jac[:, rows, 6]
-    return r, j * scale[:, :, None]
+def _conditions(velocity, altitude, gamma, acceleration, gamma_rate, phi):
+    """Validated, broadcast and flattened (N,) arrays of the trim conditions."""
+    args = [velocity, altitude, gamma, acceleration, gamma_rate]
+    if phi is not None:
+        args.append(phi)
+    try:
+        arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in args))
+    except ValueError as exc:
+        raise InputError("velocity", "velocity, altitude, gamma, acceleration, gamma_rate"
+                         f"{' and phi' if phi is not None else ''} must broadcast together: "
+                         f"{exc}") from None
+    arrs = [np.atleast_1d(a).ravel() for a in arrs]
+    check_range("velocity", arrs[0], 0.0, None, lo_open=True, unit="m/s")
+    check_range("gamma", arrs[2], -np.pi / 2, np.pi / 2, lo_open=True, hi_open=True, unit="rad")
+    check_finite("acceleration", arrs[3])
+    check_finite("gamma_rate", arrs[4])
+    if phi is not None:
+        check_finite("phi", arrs[5])
+        check_range("phi", arrs[5], 0.0, None)
+    return arrs if phi is not None else arrs + [None]
 
 
-#: Lattice points per axis of the coarse start search.
-LATTICE_POINTS = 5
-#: Default number of lattice starts tried per point (restarts while a solve leaves a residual).
-LATTICE_STARTS = 4
+def _start_guess(guess, n: int) -> np.ndarray:
+    """A caller's start (3,) or (N, 3) as (N, 3), refused with the field name if malformed."""
+    try:
+        z0 = np.asarray(guess, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("guess", f"guess = {guess!r} must be (alpha [rad], delta_e [rad], "
+                                  f"phi [-]) as 3 numbers or an ({n}, 3) array") from None
+    if z0.shape not in ((3,), (n, 3)):
+        raise InputError("guess", f"guess must have shape (3,) (alpha [rad], delta_e [rad], "
+                                  f"phi [-]) or ({n}, 3), got shape {z0.shape}")
+    check_finite("guess", z0)
+    return np.broadcast_to(z0, (n, 3))
 
 
-def _lattice_starts(model, v, h, gam, lo, hi, scale, n_per_axis=LATTICE_POINTS, k=LATTICE_STARTS):
-    """The ``k`` most promising points of a coarse lattice over the box, per condition.
-
-    Candidates are ranked by the length of their Newton step to the nearest root, in units of
-    the box widths: the residuals on the lattice give a finite-difference Jacobian for free
-    (``numpy.gradient`` along each axis), and the step ``|J^-1 r|`` estimates how far a lattice
-    point is from a trim. Ranking by the residual norm instead would be dominated by the
-    lattice's own spacing in alpha (the alpha' equation is by far the most sensitive one) and
-    can pick a point on the wrong side of a fold of Cm(delta_e), from which the projected
-    iteration ends on a bound (a constrained local minimum of the cost). The ``k`` starts are
-    chosen greedily with a non-neighbour rule (no later pick within one lattice cell of an
-    earlier one) so that the restarts explore different basins; the second start is the node of
-    least residual norm (the former single start) unless that is the first, so that with
-    ``k >= 2`` no point that trimmed from it is lost.
-
-    Returns
-    -------
-    numpy.ndarray
-        (N, k, 3) starting points, best first.
-    """
-    grids = [np.linspace(lo[i], hi[i], n_per_axis) for i in range(3)]
-    za, zd, zp = (g.ravel() for g in np.meshgrid(*grids, indexing="ij"))
-    m = za.size
-    n = v.shape[0]
-    x = np.empty((n, m, 5))
-    x[..., 0] = h[:, None]
-    x[..., 1] = v[:, None]
-    x[..., 2] = za
-    x[..., 3] = gam[:, None] + za
-    x[..., 4] = 0.0
-    u = np.stack(np.broadcast_arrays(zd, zp), axis=-1)
-    f = derivatives(model, x, u[None])
-    # component-major residuals (3, n, 5, 5, 5): each equation's values on the lattice
-    r = np.moveaxis(f[..., (1, 2, 4)] * scale[:, None, :], -1, 0).reshape(
-        (3, n) + (n_per_axis,) * 3)
-    # lattice Jacobian columns a_k = d r / d z_k (second-order central differences inside,
-    # first-order at the faces)
-    a0, a1, a2 = (c.reshape(3, n, m) for c in np.gradient(r, *grids, axis=(2, 3, 4)))
-    r = r.reshape(3, n, m)
-    norm2 = np.sum(r * r, axis=0)
-    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-        # Newton step s = -J^-1 r by Cramer's rule: s_k = -(r . c_k) / det, c_0 = a1 x a2,
-        # c_1 = a2 x a0, c_2 = a0 x a1, det = a0 . c_0
-        dist = np.zeros((n, m))
-        det = None
-        for col, (p, q) in enumerate(((a1, a2), (a2, a0), (a0, a1))):
-            cx = p[1] * q[2] - p[2] * q[1]
-            cy = p[2] * q[0] - p[0] * q[2]
-            cz = p[0] * q[1] - p[1] * q[0]
-            if col == 0:
-                det = np.abs(a0[0] * cx + a0[1] * cy + a0[2] * cz)
-            dist = np.maximum(dist, np.abs(r[0] * cx + r[1] * cy + r[2] * cz) / (hi[col] - lo[col]))
-        dist = dist / det
-    # rank: finite distances first, then points with a singular or non-finite estimate
-    dist = np.where(np.isfinite(dist), np.minimum(dist, 1e300), 1e300)
-    # greedy pick of k distinct starts, nearest predicted root first; lattice neighbours
-    # (within one cell on every axis) of an earlier pick go to the back of the queue
-    idx = np.stack(np.meshgrid(*(np.arange(n_per_axis),) * 3, indexing="ij"), -1).reshape(m, 3)
-    neighbours = np.max(np.abs(idx[:, None, :] - idx[None, :, :]), axis=-1) <= 1  # (m, m)
-    k = min(k, m)
-    picks = np.empty((n, k), dtype=int)
-    rows = np.arange(n)
-    # the node of least residual norm (the former single start) goes second, unless it is the
-    # first pick: a point that trims from it is then never lost to the new ranking
-    least = np.argmin(np.where(np.isfinite(norm2), norm2, np.inf), axis=1)
-    for t in range(k):
-        best = np.argmin(dist, axis=1)
-        if t == 1:
-            best = np.where(least != picks[:, 0], least, best)
-        picks[:, t] = best
-        dist = np.where(neighbours[best], np.maximum(dist, 1e302), dist)
-        dist[rows, best] = np.inf
-    z = np.stack([za, zd, zp], axis=-1)
-    return z[picks]
-
-
-def _lm(model, v, h, gam, z, scale, lo, hi, max_iter, tol):
-    """Projected Levenberg-Marquardt from ``z`` (N, 3); returns z, scaled r, cost, iterations."""
-    n = v.size
-    width = hi - lo
-    mu = np.full(n, 1e-6)
-    r, j = _residuals(model, v, h, gam, z, scale)
-    cost = 0.5 * np.sum(r * r, axis=-1)
-    cost = np.where(np.isfinite(cost), cost, np.inf)
-    done = np.max(np.abs(r), axis=-1) <= tol
-    iters = np.zeros(n, dtype=int)
-    eye = np.eye(3)
-    for _ in range(max_iter):
-        act = ~done
-        if not np.any(act):
-            break
-        iters[act] += 1
-        grad = np.einsum("nij,ni->nj", j, r)
-        at_lo = z <= lo + 1e-12 * width
-        at_hi = z >= hi - 1e-12 * width
-        fixed = (at_lo & (grad > 0)) | (at_hi & (grad < 0))
-        free = ~fixed
-        jf = j * free[:, None, :]
-        jtj = np.einsum("nki,nkj->nij", jf, jf)
-        dg = np.einsum("nii->ni", jtj)
-        hess = jtj + (mu[:, None] * (dg + 1e-12 * (1 + dg.max(axis=1, keepdims=True))))[
-            :, :, None] * eye + fixed[:, :, None] * eye
-        rhs = -np.einsum("nij,ni->nj", jf, r)
-        bad = ~(np.all(np.isfinite(hess), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1))
-        hess = np.where(bad[:, None, None], eye, hess)
-        rhs = np.where(bad[:, None], 0.0, rhs)
-        try:
-            step = np.linalg.solve(hess, rhs[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            step = np.zeros_like(z)
-            for i in np.flatnonzero(act):
-                step[i] = np.linalg.lstsq(hess[i], rhs[i], rcond=None)[0]
-        znew = np.clip(z + step, lo, hi)
-        znew = np.where(act[:, None], znew, z)
-        rn, jn = _residuals(model, v, h, gam, znew, scale)
-        cn = 0.5 * np.sum(rn * rn, axis=-1)
-        ok_step = act & np.isfinite(cn) & (cn < cost)
-        # stagnation at a local minimum with a residual left (on a bound or at a fold): an
-        # accepted step that lowers the cost by less than FTOL of itself (the ftol test of
-        # Moré's MINPACK LM); a root is approached quadratically and never trips it
-        creep = ok_step & (cost - cn <= FTOL * cost)
-        z = np.where(ok_step[:, None], znew, z)
-        r = np.where(ok_step[:, None], rn, r)
-        j = np.where(ok_step[:, None, None], jn, j)
-        cost = np.where(ok_step, cn, cost)
-        mu = np.where(ok_step, np.maximum(mu * 0.1, 1e-12), np.minimum(mu * 10.0, 1e12))
-        done = done | (np.max(np.abs(r), axis=-1) <= tol)
-        stalled = (act & ~ok_step & (mu >= 1e12)) | creep
-        done = done | stalled
-    return z, r, cost, iters
-
-
-def solve_trim(model, velocity, altitude, gamma=0.0, *, bounds: TrimBounds | None = None,
-               guess=None, max_iter: int = 60, tol: float = TOLERANCE,
-               starts: int = LATTICE_STARTS) -> TrimSolution:
+def solve_trim(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_rate=0.0,
+               phi=None, bounds: TrimBounds | None = None, guess=None, max_iter: int = 60,
+               tol: float = TOLERANCE, starts: int = LATTICE_STARTS) -> TrimSolution:
     """Vectorized trim of N flight conditions (see the module docstring for the method).
 
     Parameters
@@ -357,10 +226,18 @@ def solve_trim(model, velocity, altitude, gamma=0.0, *, bounds: TrimBounds | Non
     model : FlightModel
     velocity, altitude, gamma : array_like
         Airspeed [m/s], geometric altitude [m], flight-path angle [rad]; broadcast to (N,).
+    acceleration, gamma_rate : array_like
+        Commanded path acceleration V' = a_c [m/s^2] and path rate gamma'_c [rad/s], which
+        is also the trim pitch rate q (default 0: steady flight).
+    phi : array_like, optional
+        Hold the equivalence ratio at this value [-]: (alpha, delta_e) then solve alpha' = 0
+        and q' = 0 only, the V' equation is not imposed (``acceleration`` is ignored), and
+        ``excess_acceleration`` is the thrust-limited (T cos alpha - D)/m.
     bounds : TrimBounds, optional
         Box limits; unset limits from the model's domain.
     guess : array_like, optional
-        Starting (alpha, delta_e, phi), shape (3,) or (N, 3); default: a lattice search.
+        Starting (alpha, delta_e, phi), shape (3,) or (N, 3) (with ``phi`` fixed its third
+        entry is replaced by the fixed value); default: a lattice search.
     max_iter : int
         Iterations per start.
     tol : float
@@ -369,44 +246,55 @@ def solve_trim(model, velocity, altitude, gamma=0.0, *, bounds: TrimBounds | Non
         Without a guess: lattice starts tried per point. Points whose solve leaves a residual
         (INFEASIBLE or NOT_CONVERGED) are re-solved, vectorized over those points only, from
         their next lattice candidate; the result with the least residual is kept.
+
+    Returns
+    -------
+    TrimSolution
+
+    References
+    ----------
+    Liu et al. 2023, Eq. 33 (quasi-steady trim along the path); Nocedal & Wright, *Numerical
+    Optimization*, 2nd ed., sections 10.3, 11.2 and 16.7.
     """
-    v, h, gam = (np.atleast_1d(np.asarray(a, dtype=float)) for a in
-                 np.broadcast_arrays(velocity, altitude, gamma))
-    v, h, gam = v.ravel(), h.ravel(), gam.ravel()
-    check_range("velocity", v, 0.0, None, lo_open=True, unit="m/s")
-    check_range("gamma", gam, -np.pi / 2, np.pi / 2, lo_open=True, hi_open=True, unit="rad")
+    v, h, gam, acc, gdot, phi_v = _conditions(velocity, altitude, gamma, acceleration,
+                                              gamma_rate, phi)
     check_range("starts", starts, 1, LATTICE_POINTS ** 3)
     if int(starts) != starts:
         raise InputError("starts", f"starts = {starts!r} must be an integer in [1, "
                                    f"{LATTICE_POINTS ** 3}]")
     check_range("max_iter", max_iter, 0, None)
+    n = v.size
+    z0 = None if guess is None else _start_guess(guess, n)
     rho, a = model.atmosphere(h)  # validates the altitude range
     mach = v / a
     qbar = 0.5 * rho * v * v
-    b = (bounds or TrimBounds()).resolve(model)
-    lo, hi = b.as_arrays()
-    n = v.size
+    lo, hi = (bounds or TrimBounds()).resolve(model).as_arrays()
+    lo, hi = np.tile(lo, (n, 1)), np.tile(hi, (n, 1))
+    if phi_v is not None:
+        lo[:, 2] = hi[:, 2] = phi_v
     veh = model.vehicle
     scale = np.stack([np.full(n, 1.0 / model.g), v / model.g,
                       np.full(n, veh.pitch_inertia / (veh.mass * model.g *
                                                       veh.reference_length))], axis=-1)
-    if guess is None:
-        cands = _lattice_starts(model, v, h, gam, lo, hi, scale, k=int(starts))
+    prob = TrimProblem(velocity=v, altitude=h, gamma=gam, acceleration=acc, gamma_rate=gdot,
+                       scale=scale, lo=lo, hi=hi, phi_fixed=phi_v is not None)
+    if z0 is None:
+        cands = lattice_starts(model, prob, k=int(starts))
     else:
-        z0 = np.broadcast_to(np.asarray(guess, dtype=float), (n, 3))
         cands = np.clip(z0, lo, hi)[:, None, :]
-    z, r, cost, iters = _lm(model, v, h, gam, cands[:, 0], scale, lo, hi, max_iter, tol)
+    z, r, cost, iters = levenberg_marquardt(model, prob, cands[:, 0], max_iter, tol)
+    w = prob.weight
     for t in range(1, cands.shape[1]):
-        left = np.flatnonzero(~(np.max(np.abs(r), axis=-1) <= tol))
+        left = np.flatnonzero(~(np.max(np.abs(r * w), axis=-1) <= tol))
         if left.size == 0:
             break
-        zt, rt, ct, it = _lm(model, v[left], h[left], gam[left], cands[left, t],
-                             scale[left], lo, hi, max_iter, tol)
+        zt, rt, ct, it = levenberg_marquardt(model, prob.take(left), cands[left, t], max_iter,
+                                             tol)
         iters[left] += it
         better = ct < cost[left]
         sel = left[better]
         z[sel], r[sel], cost[sel] = zt[better], rt[better], ct[better]
-    return _classify(model, v, h, gam, mach, qbar, z, r, scale, lo, hi, iters, tol)
+    return _classify(model, prob, mach, qbar, z, r, iters, tol)
 
 
 def _fmt_bound(k, z, lo, hi):
@@ -416,14 +304,15 @@ def _fmt_bound(k, z, lo, hi):
     return f"{_NAMES[k]} at its {side} bound {val:.6g}{unit}"
 
 
-def _classify(model, v, h, gam, mach, qbar, z, r, scale, lo, hi, iters, tol) -> TrimSolution:
-    n = v.size
+def _classify(model, p: TrimProblem, mach, qbar, z, r, iters, tol) -> TrimSolution:
+    n, h, lo, hi = p.size, p.altitude, p.lo, p.hi
     width = hi - lo
-    resid = r / scale
-    smax = np.max(np.abs(r), axis=-1)
+    resid = r / p.scale
+    imposed = p.weight > 0
+    smax = np.max(np.abs(r * p.weight), axis=-1)
     res_ok = smax <= tol
-    at_lo = z <= lo + 1e-9 * width
-    at_hi = z >= hi - 1e-9 * width
+    at_lo = (z <= lo + 1e-9 * width) & p.free
+    at_hi = (z >= hi - 1e-9 * width) & p.free
     at_b = at_lo | at_hi
     in_dom = model.check_condition(mach, h)
     any_b = at_b.any(axis=1)
@@ -434,10 +323,10 @@ def _classify(model, v, h, gam, mach, qbar, z, r, scale, lo, hi, iters, tol) -> 
     status = kinds[codes]
     message = np.full(n, "", dtype=object)
     for i in np.flatnonzero(codes != 1):
-        bounds_txt = "; ".join(_fmt_bound(k, z[i, k], lo[k], hi[k])
+        bounds_txt = "; ".join(_fmt_bound(k, z[i, k], lo[i, k], hi[i, k])
                                for k in range(3) if at_b[i, k])
         left = ", ".join(f"{_RES_NAMES[k]} = {resid[i, k]:.3g} {_RES_UNITS[k]}"
-                         for k in range(3))
+                         for k in range(3) if imposed[k])
         if codes[i] == 0:
             parts = []
             for var, val in (("mach", mach[i]), ("altitude", h[i])):
@@ -453,12 +342,18 @@ def _classify(model, v, h, gam, mach, qbar, z, r, scale, lo, hi, iters, tol) -> 
         else:
             message[i] = (f"not converged after {int(iters[i])} iterations; residual left: "
                           f"{left}")
-    return TrimSolution(velocity=v, altitude=h, gamma=gam, mach=mach, dynamic_pressure=qbar,
-                        z=z, residuals=resid, scaled_residual=smax, status=status,
-                        message=message, iterations=iters)
+    f = forces(model, p.states(z[:, 0]), z[:, 1:])
+    excess = (f.thrust * np.cos(z[:, 0]) - f.drag) / model.vehicle.mass
+    return TrimSolution(velocity=p.velocity, altitude=h, gamma=p.gamma, mach=mach,
+                        dynamic_pressure=qbar, z=z, residuals=resid, scaled_residual=smax,
+                        status=status, message=message, iterations=iters,
+                        acceleration=p.acceleration, gamma_rate=p.gamma_rate,
+                        excess_acceleration=np.asarray(excess, dtype=float),
+                        phi_fixed=p.phi_fixed)
 
 
 def trim(model, velocity: float, altitude: float, gamma: float = 0.0, *,
+         acceleration: float = 0.0, gamma_rate: float = 0.0,
          bounds: TrimBounds | None = None, guess=None) -> TrimPoint:
     """Trim the flight model at one flight condition.
 
@@ -471,6 +366,8 @@ def trim(model, velocity: float, altitude: float, gamma: float = 0.0, *,
         Geometric altitude [m].
     gamma : float
         Flight-path angle [rad] (climb positive).
+    acceleration, gamma_rate : float
+        Path acceleration V' [m/s^2] and path rate gamma' = q [rad/s] (default 0: steady).
     bounds : TrimBounds, optional
         Limits of alpha, delta_e, phi; unset limits come from the model's domain.
     guess : sequence of 3 floats, optional
@@ -482,9 +379,11 @@ def trim(model, velocity: float, altitude: float, gamma: float = 0.0, *,
         With :class:`TrimStatus` and a message naming the active bound and the residual left
         when the point is not OK.
     """
-    for name, val in (("velocity", velocity), ("altitude", altitude), ("gamma", gamma)):
+    for name, val in (("velocity", velocity), ("altitude", altitude), ("gamma", gamma),
+                      ("acceleration", acceleration), ("gamma_rate", gamma_rate)):
         if np.ndim(val) != 0:
-            raise InputError(name, f"{name} must be a scalar; use trim_envelope for grids")
-    sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
+            raise InputError(name, f"{name} must be a scalar; use solve_trim or trim_envelope "
+                                   f"for many conditions")
+    sol = solve_trim(model, velocity, altitude, gamma, acceleration=acceleration,
+                     gamma_rate=gamma_rate, bounds=bounds, guess=guess)
     return sol.point(0)
-

@@ -9,7 +9,6 @@ from hypergap.guidance.dynamic_pressure import (
     altitude_for_dynamic_pressure,
     dynamic_pressure,
 )
-from hypergap.guidance.path_trim import PathTrim, trim_path
 from hypergap.guidance.phases import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
@@ -23,12 +22,10 @@ __all__ = [
     "ConstantDynamicPressurePhase",
     "ConstantMachPhase",
     "CruisePhase",
-    "PathTrim",
     "PhaseSummary",
     "altitude_for_density",
     "altitude_for_dynamic_pressure",
     "default_phases",
     "dynamic_pressure",
     "plan_ascent",
-    "trim_path",
 ]

@@ -13,7 +13,8 @@ a_c = M (da/dh) V sin(gamma) (paper Eq. 31) and the same balance bounds the clim
 sin(gamma) <= [(T cos alpha - D)/m] / (g + M V da/dh).  The planner flies ``thrust_margin``
 times these limits with the smooth time law of :mod:`hypergap.guidance.time_law` (path speed,
 flight-path angle and its rate all zero at the junctions, the paper's continuity relations
-Eqs. 32-33), trims every sample (:func:`hypergap.guidance.path_trim.trim_path`) and refuses
+Eqs. 32-33), trims every sample with its path rates (:func:`hypergap.dynamics.trim_sequence`:
+V' = a_c, q = gamma'_c, alpha' = q' = 0, the quasi-steady trim of paper Eq. 33) and refuses
 the plan, naming the Mach number and the shortfall, where the trim needs phi > phi_max, where
 gamma' leaves its limits, or where there is no excess thrust at all.
 """
@@ -26,7 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap.atmosphere import geopotential_altitude, standard_atmosphere
-from hypergap.dynamics.trim import trim
+from hypergap.dynamics.envelope import trim_sequence
+from hypergap.dynamics.trim import TOLERANCE, TrimBounds, TrimSolution, trim
 from hypergap.guidance.dynamic_pressure import (
     altitude_for_density,
     altitude_for_dynamic_pressure,
@@ -34,7 +36,6 @@ from hypergap.guidance.dynamic_pressure import (
     dynamic_pressure,
     speed_of_sound_gradient,
 )
-from hypergap.guidance.path_trim import PathTrim, trim_path
 from hypergap.guidance.phases import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
@@ -270,6 +271,25 @@ def _start_guess(model, v: float, h: float) -> tuple[float, float, float]:
     return 0.03, 0.0, 0.5
 
 
+def _trim_bounds(model) -> TrimBounds:
+    """Trim box of the plan: alpha and delta_e from the model's domain, phi over the whole
+    domain (not capped at 1), so that a plan needing phi > phi_max is refused as such."""
+    dom = model.bounds("phi")
+    return TrimBounds(phi=tuple(dom) if dom is not None else (0.0, 3.0))
+
+
+def _thrust_limited_trim(model, v, h, cfg) -> TrimSolution:
+    """Level trim of alpha' = q' = 0 at phi = phi_max; its excess specific force
+    (T cos alpha - D)/m bounds the acceleration and climb (paper Eqs. 30-31)."""
+    return trim_sequence(model, v, h, 0.0, phi=cfg["phi_max"], bounds=cfg["bounds"],
+                         guess=cfg["guess"])
+
+
+def _converged(tr: TrimSolution) -> np.ndarray:
+    """Points whose imposed residuals vanish (a bound may be active; the domain was checked)."""
+    return tr.scaled_residual <= TOLERANCE
+
+
 def _constant_q(model, phase, q, v0, v1, cfg) -> tuple[_Segment, np.ndarray]:
     g = model.g
     vg = np.linspace(v0, v1, cfg["grid"])
@@ -279,9 +299,9 @@ def _constant_q(model, phase, q, v0, v1, cfg) -> tuple[_Segment, np.ndarray]:
     mach = vg / _speed_of_sound(hg)
     _check_domain(model, mach, hg, f"constant-q phase (q = {q / 1e3:.4g} kPa)")
     cfg.setdefault("guess", _start_guess(model, v0, hg[0]))
-    tr = trim_path(model, vg, hg, 0.0, phi=cfg["phi_max"], guess=cfg["guess"])
-    if not np.all(tr.converged):
-        i = int(np.argmin(tr.converged))
+    tr = _thrust_limited_trim(model, vg, hg, cfg)
+    if not np.all(_converged(tr)):
+        i = int(np.argmin(_converged(tr)))
         raise AscentInfeasible(f"no trim at phi = phi_max at Mach {mach[i]:.2f} "
                                f"(constant q = {q / 1e3:.4g} kPa)", mach=float(mach[i]))
     if np.any(tr.excess_acceleration <= 0.0):
@@ -324,8 +344,8 @@ def _constant_mach(model, phase, h0, h1, cfg) -> tuple[_Segment, np.ndarray]:
     dadh = speed_of_sound_gradient(hg)
     _check_domain(model, np.full_like(hg, mach), hg, "constant-Mach climb")
     cfg.setdefault("guess", _start_guess(model, vg[0], h0))
-    tr = trim_path(model, vg, hg, 0.0, phi=cfg["phi_max"], guess=cfg["guess"])
-    if not np.all(tr.converged):
+    tr = _thrust_limited_trim(model, vg, hg, cfg)
+    if not np.all(_converged(tr)):
         raise AscentInfeasible(f"no trim at phi = phi_max at Mach {mach:.2f} "
                                f"(constant-Mach climb)", mach=mach)
     if np.any(tr.excess_acceleration <= 0.0):
@@ -444,7 +464,7 @@ def plan_ascent(model, phases: Sequence[Phase] | None = None, *, thrust_margin: 
                      unit="rad/s")
     hi = check_range("gamma_rate_limits[1]", gamma_rate_limits[1], 0.0, None, lo_open=True,
                      unit="rad/s")
-    cfg = {"margin": margin, "phi_max": phi_max, "limits": (lo, hi),
+    cfg = {"margin": margin, "bounds": _trim_bounds(model), "phi_max": phi_max, "limits": (lo, hi),
            "ramp_fraction": check_range("ramp_fraction", ramp_fraction, 0.0, 1.0,
                                         lo_open=True),
            "normal": check_range("normal_acceleration_limit", normal_acceleration_limit, 0.0,
@@ -499,24 +519,12 @@ def plan_ascent(model, phases: Sequence[Phase] | None = None, *, thrust_margin: 
     gdot = np.concatenate(gdots)
     a_sound = _speed_of_sound(h)
     mach = v / a_sound
-    tr = trim_path(model, v, h, gam, acc, gdot, guess=cfg["guess"])
-    if not np.all(tr.converged) and np.any(tr.converged):
-        # continuation: restart the failed points from the nearest converged solutions
-        ok = np.flatnonzero(tr.converged)
-        near = ok[np.clip(np.searchsorted(ok, np.arange(t.size)), 0, ok.size - 1)]
-        bad = ~tr.converged
-        retry = trim_path(model, v[bad], h[bad], gam[bad], acc[bad], gdot[bad],
-                          guess=(tr.alpha[near[bad]], tr.delta_e[near[bad]],
-                                 tr.phi[near[bad]]))
-        merged = {}
-        for name in ("alpha", "delta_e", "phi", "excess_acceleration", "converged",
-                     "residual"):
-            arr = getattr(tr, name).copy()
-            arr[bad] = getattr(retry, name)
-            merged[name] = arr
-        tr = PathTrim(**merged)
-    if not np.all(tr.converged):
-        i = int(np.argmin(tr.converged))
+    # the quasi-steady trim of every sample (paper Eq. 33); failed points are restarted from
+    # converged neighbours, then from the ranked lattice starts (trim_sequence)
+    tr = trim_sequence(model, v, h, gam, acceleration=acc, gamma_rate=gdot,
+                       bounds=cfg["bounds"], guess=cfg["guess"])
+    if not np.all(_converged(tr)):
+        i = int(np.argmin(_converged(tr)))
         raise AscentInfeasible(f"no trim along the plan at Mach {mach[i]:.2f}, "
                                f"h = {h[i]:.0f} m, t = {t[i]:.1f} s", mach=float(mach[i]))
     over = tr.phi - phi_max

@@ -1,0 +1,269 @@
+"""Numerical core of the trim (internal): residuals, lattice start ranking, projected LM.
+
+The public interface is :func:`hypergap.dynamics.trim.solve_trim`; see its module docstring and
+docs/dynamics.md for the method. Everything here is vectorized over N flight conditions.
+
+The trim equations at one condition (airspeed V, altitude h, flight-path angle gamma, commanded
+path acceleration a_c and path rate gamma'_c) are, with the unknowns z = (alpha, delta_e, phi),
+the state x = [h, V, alpha, gamma + alpha, gamma'_c] (pitch rate equal to the path rate, so that
+alpha' = q - gamma' = 0) and the input u = [delta_e, phi]::
+
+    V'(x, u) - a_c = 0,    alpha'(x, u) = 0,    q'(x, u) = 0
+
+evaluated by :func:`hypergap.dynamics.eom.eom_jacobian` (the equations of motion are not
+re-implemented here). Level, unaccelerated flight is a_c = gamma'_c = gamma = 0. With phi held
+fixed (the thrust-limited case) the V' equation is dropped and (alpha, delta_e) solve the other
+two. The residuals are scaled to force / weight ratios: V'/g, alpha' V/g, q' I_y/(m g c).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hypergap.dynamics.eom import derivatives, eom_jacobian
+
+#: Relative cost decrease below which an accepted step counts as stagnation.
+FTOL = 1e-10
+#: Lattice points per axis of the coarse start search.
+LATTICE_POINTS = 5
+#: Default number of lattice starts tried per point (restarts while a solve leaves a residual).
+LATTICE_STARTS = 4
+
+_ROWS = (1, 2, 4)   # V', alpha', q' in the state derivative vector
+
+
+@dataclass(frozen=True)
+class TrimProblem:
+    """The trim equations at N conditions (arrays of shape (N,) unless noted).
+
+    Attributes
+    ----------
+    velocity, altitude, gamma : numpy.ndarray
+        V [m/s], geometric h [m], flight-path angle [rad].
+    acceleration, gamma_rate : numpy.ndarray
+        Commanded V' = a_c [m/s^2] and pitch rate q = gamma'_c [rad/s].
+    scale : numpy.ndarray
+        (N, 3) residual scales [s^2/m, s/rad, s^2/rad] to force / weight ratios.
+    lo, hi : numpy.ndarray
+        (N, 3) box of (alpha [rad], delta_e [rad], phi [-]); lo = hi = phi for a fixed phi.
+    phi_fixed : bool
+        Whether phi is held (then the V' equation is not imposed).
+    """
+
+    velocity: np.ndarray
+    altitude: np.ndarray
+    gamma: np.ndarray
+    acceleration: np.ndarray
+    gamma_rate: np.ndarray
+    scale: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    phi_fixed: bool
+
+    @property
+    def size(self) -> int:
+        """Number of conditions N."""
+        return self.velocity.size
+
+    @property
+    def free(self) -> np.ndarray:
+        """(3,) mask of the solved unknowns."""
+        return np.array([True, True, not self.phi_fixed])
+
+    @property
+    def weight(self) -> np.ndarray:
+        """(3,) weights of the equations in the cost (0: not imposed)."""
+        return np.array([0.0 if self.phi_fixed else 1.0, 1.0, 1.0])
+
+    def take(self, idx) -> TrimProblem:
+        """The sub-problem at the conditions ``idx``."""
+        return TrimProblem(*(getattr(self, n)[idx] for n in (
+            "velocity", "altitude", "gamma", "acceleration", "gamma_rate", "scale", "lo",
+            "hi")), phi_fixed=self.phi_fixed)
+
+    def states(self, alpha) -> np.ndarray:
+        """Flight states [h, V, alpha, gamma + alpha, gamma'_c] for ``alpha`` of shape (N, ...)."""
+        shape = np.shape(alpha)
+        lead = (slice(None),) + (None,) * (len(shape) - 1)
+        x = np.empty(shape + (5,))
+        x[..., 0] = self.altitude[lead]
+        x[..., 1] = self.velocity[lead]
+        x[..., 2] = alpha
+        x[..., 3] = self.gamma[lead] + alpha
+        x[..., 4] = self.gamma_rate[lead]
+        return x
+
+
+def residuals(model, p: TrimProblem, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scaled residuals (N, 3) and their Jacobian (N, 3, 3) w.r.t. z (all three equations)."""
+    f, jac = eom_jacobian(model, p.states(z[:, 0]), z[:, 1:])
+    rows = list(_ROWS)
+    r = f[:, rows]
+    r[:, 0] -= p.acceleration
+    r = r * p.scale
+    j = np.empty((p.size, 3, 3))
+    j[:, :, 0] = jac[:, rows, 2] + jac[:, rows, 3]   # alpha (theta = gamma + alpha)
+    j[:, :, 1] = jac[:, rows, 5]
+    j[:, :, 2] = jac[:, rows, 6]
+    return r, j * p.scale[:, :, None]
+
+
+def _newton_distance(r, cols, width):
+    """Length of the Newton step -J^-1 r in box-width units, max over the free axes.
+
+    ``r`` (k, ...) residual components, ``cols`` the k columns a_j = dr/dz_j, each (k, ...);
+    J^-1 r by Cramer's rule (k = 2 or 3). Non-finite where J is singular.
+    """
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        if len(cols) == 2:
+            a0, a1 = cols
+            det = np.abs(a0[0] * a1[1] - a1[0] * a0[1])
+            s0 = np.abs(r[0] * a1[1] - r[1] * a1[0]) / width[0]
+            s1 = np.abs(a0[0] * r[1] - a0[1] * r[0]) / width[1]
+            return np.maximum(s0, s1) / det
+        a0, a1, a2 = cols
+        # s_k = -(r . c_k) / det, c_0 = a1 x a2, c_1 = a2 x a0, c_2 = a0 x a1, det = a0 . c_0
+        dist = np.zeros(r.shape[1:])
+        det = None
+        for col, (p, q) in enumerate(((a1, a2), (a2, a0), (a0, a1))):
+            cx = p[1] * q[2] - p[2] * q[1]
+            cy = p[2] * q[0] - p[0] * q[2]
+            cz = p[0] * q[1] - p[1] * q[0]
+            if col == 0:
+                det = np.abs(a0[0] * cx + a0[1] * cy + a0[2] * cz)
+            dist = np.maximum(dist, np.abs(r[0] * cx + r[1] * cy + r[2] * cz) / width[col])
+        return dist / det
+
+
+def lattice_starts(model, p: TrimProblem, k: int = LATTICE_STARTS,
+                   n_per_axis: int = LATTICE_POINTS) -> np.ndarray:
+    """The ``k`` most promising points of a coarse lattice over the box, per condition.
+
+    The lattice spans the free unknowns (alpha, delta_e and, unless fixed, phi) of the box.
+    Candidates are ranked by the length of their Newton step to the nearest root, in units of
+    the box widths: the residuals on the lattice give a finite-difference Jacobian for free
+    (``numpy.gradient`` along each axis), and the step ``|J^-1 r|`` estimates how far a lattice
+    point is from a trim. Ranking by the residual norm instead would be dominated by the
+    lattice's own spacing in alpha (the alpha' equation is by far the most sensitive one) and
+    can pick a point on the wrong side of a fold of Cm(delta_e), from which the projected
+    iteration ends on a bound (a constrained local minimum of the cost). The ``k`` starts are
+    chosen greedily with a non-neighbour rule (no later pick within one lattice cell of an
+    earlier one) so that the restarts explore different basins; the second start is the node of
+    least residual norm unless that is the first, so that with ``k >= 2`` no point that trims
+    from the least-norm node is lost.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N, k, 3) starting points, best first.
+    """
+    free = np.flatnonzero(p.free)
+    rows = np.flatnonzero(p.weight > 0)
+    lo, hi = p.lo[0], p.hi[0]   # the box is the same at every condition (phi aside)
+    grids = [np.linspace(lo[i], hi[i], n_per_axis) for i in free]
+    nodes = [g.ravel() for g in np.meshgrid(*grids, indexing="ij")]
+    nf = free.size
+    m = nodes[0].size
+    n = p.size
+    z = np.empty((n, m, 3))
+    for axis, vals in zip(free, nodes):
+        z[:, :, axis] = vals
+    if p.phi_fixed:
+        z[:, :, 2] = p.lo[:, 2:3]
+    f = derivatives(model, p.states(z[..., 0]), z[..., 1:])
+    r = f[..., list(_ROWS)]
+    r[..., 0] -= p.acceleration[:, None]
+    r = r * p.scale[:, None, :]
+    # component-major residuals (k, n, 5, 5[, 5]): each solved equation's values on the lattice
+    r = np.moveaxis(r[..., rows], -1, 0).reshape((rows.size, n) + (n_per_axis,) * nf)
+    cols = [c.reshape(rows.size, n, m) for c in
+            np.gradient(r, *grids, axis=tuple(range(2, 2 + nf)))]
+    r = r.reshape(rows.size, n, m)
+    norm2 = np.sum(r * r, axis=0)
+    dist = _newton_distance(r, cols, (hi - lo)[free])
+    # rank: finite distances first, then points with a singular or non-finite estimate
+    dist = np.where(np.isfinite(dist), np.minimum(dist, 1e300), 1e300)
+    idx = np.stack(np.meshgrid(*(np.arange(n_per_axis),) * nf, indexing="ij"), -1).reshape(m, nf)
+    neighbours = np.max(np.abs(idx[:, None, :] - idx[None, :, :]), axis=-1) <= 1  # (m, m)
+    k = min(k, m)
+    picks = np.empty((n, k), dtype=int)
+    rows_n = np.arange(n)
+    least = np.argmin(np.where(np.isfinite(norm2), norm2, np.inf), axis=1)
+    for t in range(k):
+        best = np.argmin(dist, axis=1)
+        if t == 1:
+            best = np.where(least != picks[:, 0], least, best)
+        picks[:, t] = best
+        dist = np.where(neighbours[best], np.maximum(dist, 1e302), dist)
+        dist[rows_n, best] = np.inf
+    return z[rows_n[:, None], picks]
+
+
+def levenberg_marquardt(model, p: TrimProblem, z, max_iter: int, tol: float):
+    """Projected Levenberg-Marquardt from ``z`` (N, 3).
+
+    Returns z, the scaled residuals of all three equations, the cost (over the imposed ones)
+    and the iterations used per point. Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
+    sections 10.3 and 16.7 (active set of variables held at their bounds when the gradient of
+    the cost points out of the box); stagnation test as MINPACK's ``ftol``.
+    """
+    n = p.size
+    lo, hi = p.lo, p.hi
+    width = hi - lo
+    w = p.weight
+    frozen = ~p.free
+    mu = np.full(n, 1e-6)
+    r, j = residuals(model, p, z)
+    rw, jw = r * w, j * w[:, None]
+    cost = 0.5 * np.sum(rw * rw, axis=-1)
+    cost = np.where(np.isfinite(cost), cost, np.inf)
+    done = np.max(np.abs(rw), axis=-1) <= tol
+    iters = np.zeros(n, dtype=int)
+    eye = np.eye(3)
+    for _ in range(max_iter):
+        act = ~done
+        if not np.any(act):
+            break
+        iters[act] += 1
+        grad = np.einsum("nij,ni->nj", jw, rw)
+        at_lo = z <= lo + 1e-12 * width
+        at_hi = z >= hi - 1e-12 * width
+        fixed = (at_lo & (grad > 0)) | (at_hi & (grad < 0)) | frozen
+        free = ~fixed
+        jf = jw * free[:, None, :]
+        jtj = np.einsum("nki,nkj->nij", jf, jf)
+        dg = np.einsum("nii->ni", jtj)
+        hess = jtj + (mu[:, None] * (dg + 1e-12 * (1 + dg.max(axis=1, keepdims=True))))[
+            :, :, None] * eye + fixed[:, :, None] * eye
+        rhs = -np.einsum("nij,ni->nj", jf, rw)
+        bad = ~(np.all(np.isfinite(hess), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1))
+        hess = np.where(bad[:, None, None], eye, hess)
+        rhs = np.where(bad[:, None], 0.0, rhs)
+        try:
+            step = np.linalg.solve(hess, rhs[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            step = np.zeros_like(z)
+            for i in np.flatnonzero(act):
+                step[i] = np.linalg.lstsq(hess[i], rhs[i], rcond=None)[0]
+        znew = np.clip(z + step, lo, hi)
+        znew = np.where(act[:, None], znew, z)
+        rn, jn = residuals(model, p, znew)
+        rnw = rn * w
+        cn = 0.5 * np.sum(rnw * rnw, axis=-1)
+        ok_step = act & np.isfinite(cn) & (cn < cost)
+        # stagnation at a local minimum with a residual left (on a bound or at a fold): an
+        # accepted step that lowers the cost by less than FTOL of itself (the ftol test of
+        # Moré's MINPACK LM); a root is approached quadratically and never trips it
+        creep = ok_step & (cost - cn <= FTOL * cost)
+        z = np.where(ok_step[:, None], znew, z)
+        r = np.where(ok_step[:, None], rn, r)
+        rw = np.where(ok_step[:, None], rnw, rw)
+        jw = np.where(ok_step[:, None, None], jn * w[:, None], jw)
+        cost = np.where(ok_step, cn, cost)
+        mu = np.where(ok_step, np.maximum(mu * 0.1, 1e-12), np.minimum(mu * 10.0, 1e12))
+        done = done | (np.max(np.abs(rw), axis=-1) <= tol)
+        stalled = (act & ~ok_step & (mu >= 1e12)) | creep
+        done = done | stalled
+    return z, r, cost, iters
