@@ -207,3 +207,22 @@ def test_stagnation_stop_at_an_infeasible_minimum(monkeypatch):
     assert early.iterations[0] < full.iterations[0] < 500
     np.testing.assert_allclose(early.residuals, full.residuals, rtol=1e-3)
     np.testing.assert_allclose(early.z, full.z, atol=1e-5)
+
+
+def test_sequence_restarts_from_the_lattice_when_the_guess_fails():
+    # a guess at the infeasible minimum on the phi bound (where a single lattice start ends)
+    # cannot trim by itself; trim_sequence then re-solves from the ranked lattice starts
+    from hypergap.dynamics import trim_sequence
+
+    model = fold_model(-0.03, -0.3)
+    v, h = _speed(7.0, 26000.0), 26000.0
+    trap = solve_trim(model, v, h, starts=1)
+    assert trap.status[0] is TrimStatus.INFEASIBLE
+    stuck = solve_trim(model, v, h, guess=trap.z[0])
+    assert stuck.status[0] is TrimStatus.INFEASIBLE
+    sol = trim_sequence(model, v, h, guess=trap.z[0])
+    assert sol.status[0] is TrimStatus.OK, sol.message[0]
+    tp = sol.point(0)
+    assert tp.delta_e == pytest.approx(elevon_roots(-0.03, -0.3, tp)[1], abs=1e-9)
+    assert trim_sequence(model, v, h, guess=trap.z[0], restart=False).status[0] \
+        is TrimStatus.INFEASIBLE
