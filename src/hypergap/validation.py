@@ -3,6 +3,16 @@
 Every check raises :class:`InputError` (a :class:`ValueError`) whose message names the field,
 the offending value and the allowed range, as the developers' guide asks.  In vectorized calls
 the message says how many entries are bad and quotes the first one.
+
+Two kinds of expected error are kept apart, because they call for different responses:
+
+- :class:`InputError`: the caller's input is wrong (fix the input; the CLI exits with status 2);
+- :class:`StageFailure`: the input is valid but a computation cannot complete on it (no trim,
+  an infeasible ascent, an ill-posed robust-control problem); the pipeline records it in
+  ``results.json`` and the report and goes on with the stages that do not need it (the CLI
+  exits with status 3).
+
+Any other exception is a bug and is never caught to be turned into either.
 """
 
 from __future__ import annotations
@@ -13,6 +23,9 @@ import numpy as np
 
 __all__ = [
     "InputError",
+    "OutputError",
+    "StageFailure",
+    "TrimInfeasible",
     "as_enum",
     "check_array",
     "check_choice",
@@ -36,6 +49,43 @@ class InputError(ValueError):
     def __init__(self, field: str, message: str) -> None:
         super().__init__(message)
         self.field = field
+
+
+class OutputError(InputError):
+    """An output cannot be written (``--out`` under a file, an unwritable folder, a folder in
+    use by another hypergap process, a full disk).  The message starts with "cannot write".
+
+    Parameters
+    ----------
+    field : str
+        The path (or option, e.g. ``"--out"``) concerned.
+    message : str
+        Full message.
+    """
+
+
+class StageFailure(Exception):
+    """A computation on valid input that could not complete (numerical infeasibility).
+
+    Not an :class:`InputError` (nor a :class:`ValueError`): catching bad input must not catch
+    it, and catching it must not hide bad input or bugs.
+
+    Parameters
+    ----------
+    message : str
+        Why the computation could not complete, with the values that matter.
+    field : str
+        What the failure is about (an argument or config key), ``""`` if nothing specific.
+    """
+
+    def __init__(self, message: str, *, field: str = "") -> None:
+        super().__init__(message)
+        self.field = field
+        self.reason = message
+
+
+class TrimInfeasible(StageFailure):
+    """No trim (or no stabilizing design on it) exists at a required flight condition."""
 
 
 def _fmt(x: float) -> str:

@@ -14,7 +14,7 @@ from hypergap.control import (
     design_lqi,
     design_lqi_schedule,
 )
-from hypergap.validation import InputError
+from hypergap.validation import InputError, StageFailure
 
 
 def decoupled_plant():
@@ -152,11 +152,20 @@ def test_random_plants_track(seed):
     ("decoupled", [1, 1, 1], None),
     ("decoupled", None, [1.0, -1.0]),
     ("decoupled", None, [[1.0, 2.0], [0.0, 1.0]]),
-    ((np.diag([1.0, 0, 0, 0, 0]), np.zeros((5, 2)), np.eye(2, 5)), None, None),
 ])
 def test_bad_designs_refused(plant, q, r):
     with pytest.raises(InputError):
         design_lqi(decoupled_plant() if plant == "decoupled" else plant, q, r)
+
+
+def test_unstabilizable_plant_is_a_stage_failure_not_bad_input():
+    # B = 0 with an unstable mode: no stabilizing Riccati solution exists (Kwakernaak & Sivan
+    # 1972, Thm 3.7: the ARE has a stabilizing solution iff (A, B) is stabilizable).  The
+    # input is a valid plant; the design cannot complete: StageFailure, not InputError.
+    plant = (np.diag([1.0, 0, 0, 0, 0]), np.zeros((5, 2)), np.eye(2, 5))
+    with pytest.raises(StageFailure) as err:
+        design_lqi(plant)
+    assert not isinstance(err.value, InputError)
 
 
 def test_named_plant_checked():

@@ -25,7 +25,7 @@ def test_bad_inputs_name_the_field():
         R.ncf_margin(P, 1.0, sign=2)
     with pytest.raises(InputError, match="omega"):
         R.chordal_distance(P, P, [-1.0])
-    with pytest.raises(InputError, match="z = -1"):
+    with pytest.raises(R.IllPosedError, match="z = -1"):  # valid plant, ill-posed problem
         R.nu_gap(control.tf(1, [1, 1], 0.1), control.tf(1, [1, 0.5], 0.1))
     with pytest.raises(InputError, match="input_scaling"):
         R.scale_plant(P, [0.0], [1.0])

@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 from hypergap.analysis.closed_loop import is_internally_stable
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
 from hypergap.units import to_db
-from hypergap.validation import InputError, as_enum, check_range
+from hypergap.validation import InputError, TrimInfeasible, as_enum, check_range
 
 __all__ = [
     "Axis",
@@ -377,8 +377,8 @@ def margin_boundary(
         raise InputError("margin", f"margin = {margin!r} is not one of ['paper', 'certified']")
     design = plant_at(float(design_velocity), float(design_altitude))
     if design is None:
-        raise InputError("design_point", f"no trim at the design point V = "
-                                         f"{design_velocity:.1f} m/s, h = {design_altitude:.0f} m")
+        raise TrimInfeasible(f"no trim at the design point V = {design_velocity:.1f} m/s, "
+                             f"h = {design_altitude:.0f} m", field="design_point")
     b_design = float(ncf_margin(design, controller, sign=sign).value)
     count = [0]
 

@@ -1,22 +1,33 @@
 """``hypergap geometry [CONFIG] --out DIR``: build a vehicle and write its mesh and pictures.
 
 Writes ``vehicle.stl``, ``vehicle.vtu`` (face tags as cell data ``tag`` with the tag names as
-field data; opens in ParaView), ``three_view.png``, ``isometric.png`` and ``summary.json``.
+field data; opens in ParaView), ``three_view.png``, ``isometric.png``, ``summary.json`` and
+``manifest.json``.  The files are written into ``DIR/.staging`` and moved into ``DIR`` one by
+one with :func:`os.replace` once all of them exist (:func:`hypergap.pipeline.manifest.finalize`),
+so an interrupted or failed command never leaves a half-written set.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
+import shutil
+import sys
+from collections.abc import Mapping
 from pathlib import Path
 
+import numpy as np
+
+from hypergap import __version__
+from hypergap.fileio import atomic_write_text
 from hypergap.geometry import build_vehicle, load_vehicle_config
 from hypergap.geometry.quadrature import vehicle_quadrature
+from hypergap.pipeline.manifest import finalize
+from hypergap.pipeline.store import to_json
 from hypergap.report.vehicle_views import plot_isometric, plot_three_view
-from hypergap.validation import check_range
+from hypergap.validation import InputError, check_range
 
-__all__ = ["register", "handler"]
+__all__ = ["check_summary_finite", "handler", "register"]
 
 
 def register(subparsers) -> argparse.ArgumentParser:
@@ -26,7 +37,7 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="build the parametric vehicle and write mesh files, pictures and a summary",
         description="Build the vehicle described by CONFIG (default: the packaged default "
         "vehicle) and write vehicle.stl, vehicle.vtu (with face tags), three_view.png, "
-        "isometric.png and summary.json into DIR.",
+        "isometric.png, summary.json and manifest.json into DIR.",
     )
     p.add_argument("config", nargs="?", default=None, help="vehicle TOML file")
     p.add_argument("--out", default="geometry", metavar="DIR", help="output directory")
@@ -36,19 +47,30 @@ def register(subparsers) -> argparse.ArgumentParser:
     return p
 
 
+def check_summary_finite(summary: Mapping, source: str = "vehicle", prefix: str = "") -> None:
+    """Refuse a vehicle whose summary has a non-finite number (a degenerate shape).
+
+    Raises
+    ------
+    InputError
+        Naming the first non-finite summary key (e.g. ``quadrature.wetted_area``).
+    """
+    for key, value in summary.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            check_summary_finite(value, source, f"{name}.")
+        elif isinstance(value, int | float | np.number | list | tuple | np.ndarray):
+            arr = np.asarray(value)
+            if arr.dtype.kind in "fc" and not np.all(np.isfinite(arr)):
+                raise InputError(name, f"{source}: the shape is degenerate: its {name} is "
+                                       f"{value!r}; check the geometry parameters")
+
+
 def handler(args: argparse.Namespace) -> int:
     """Run the subcommand; returns the exit status."""
     delta = check_range("--delta-e", args.delta_e, -30.0, 30.0, unit="deg")
     config = load_vehicle_config(args.config)
     vehicle = build_vehicle(config)
-    mesh = vehicle.mesh(math.radians(delta))
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    mesh.to_file(out / "vehicle.stl")
-    mesh.to_file(out / "vehicle.vtu")
-    title = f"{config.name} (delta_e = {delta:g} deg)"
-    plot_three_view(mesh, out / "three_view.png", title)
-    plot_isometric(mesh, out / "isometric.png", title)
     summary = vehicle.summary().to_dict()
     q = vehicle_quadrature(vehicle)
     summary["quadrature"] = {
@@ -56,8 +78,24 @@ def handler(args: argparse.Namespace) -> int:
         "wetted_area": q.wetted_area,
         "planform_area": q.planform_area,
     }
+    check_summary_finite(summary, str(args.config or "default vehicle"))
     summary["delta_e_deg"] = delta
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    mesh = vehicle.mesh(math.radians(delta))
+    out = Path(args.out)
+    staging = out / ".staging"
+    if staging.exists():  # left by an interrupted command (the folder lock excludes a live one)
+        shutil.rmtree(staging)
+    staging.mkdir(parents=True)
+    mesh.to_file(staging / "vehicle.stl")
+    mesh.to_file(staging / "vehicle.vtu")
+    title = f"{config.name} (delta_e = {delta:g} deg)"
+    plot_three_view(mesh, staging / "three_view.png", title)
+    plot_isometric(mesh, staging / "isometric.png", title)
+    atomic_write_text(staging / "summary.json", to_json(summary) + "\n")
+    finalize(staging, out, None, {
+        "command": "geometry", "hypergap_version": __version__,
+        "python": sys.version.split()[0], "config_source": str(args.config or "default vehicle"),
+        "delta_e_deg": delta})
     print(f"hypergap geometry: {mesh.n_faces} faces, volume {vehicle.volume:.4g} m^3, "
           f"planform {vehicle.planform_area:.4g} m^2, capture {vehicle.flowpath.capture_area:.4g}"
           f" m^2 -> {out}/")

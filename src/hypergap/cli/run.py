@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
+from hypergap.cli import ExitStatus
 from hypergap.config import load_run_config
 from hypergap.pipeline.run import run_pipeline
 from hypergap.pipeline.runner import Verbosity
@@ -17,7 +19,8 @@ def register(sub) -> None:
         description="geometry -> full model -> database -> surrogate -> trim envelope -> LPV "
         "grid -> ascent plan -> controller -> closed-loop ascent -> robustness maps, cached "
         "by content hash in DIR/.cache; writes DIR/report.html, results.json, tables, "
-        "figures, the mesh, the model file and a manifest.",
+        "figures, the mesh, the model file and a manifest.  Exit status 3 when a stage could not "
+        "complete (the outputs are still written; see 'failures' in results.json).",
     )
     p.add_argument("config", nargs="?", default=None,
                    help="run configuration TOML (default: the built-in default run)")
@@ -33,4 +36,8 @@ def _handle(args: argparse.Namespace) -> int:
     level = Verbosity.QUIET if args.quiet else (Verbosity.VERBOSE if args.verbose
                                                  else Verbosity.NORMAL)
     summary = run_pipeline(cfg, args.out, verbosity=level)
-    return 0 if summary.ok else 1
+    if summary.ok:
+        return ExitStatus.OK
+    for f in summary.failures:
+        print(f"hypergap: {f['stage']} could not complete: {f['reason']}", file=sys.stderr)
+    return ExitStatus.STAGE_FAILURE

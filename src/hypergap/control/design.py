@@ -7,7 +7,7 @@ import control
 from hypergap.control.lqi import LQIController, design_lqi
 from hypergap.dynamics.linearize import StateSet, linearize, linearize_arrays, make_statespace
 from hypergap.dynamics.trim import trim
-from hypergap.validation import InputError, check_range
+from hypergap.validation import TrimInfeasible, check_range
 
 __all__ = ["design_lqi_on_plan", "plan_plant", "trimmed_plant"]
 
@@ -27,13 +27,13 @@ def trimmed_plant(model, velocity: float, altitude: float) -> control.StateSpace
 
     Raises
     ------
-    InputError
+    TrimInfeasible
         If the trim fails (the message of :func:`hypergap.dynamics.trim` is passed on).
     """
     tp = trim(model, float(velocity), float(altitude))
     if not tp.ok:
-        raise InputError("trim", f"no trim at V = {velocity} m/s, h = {altitude} m: "
-                         f"{tp.message}")
+        raise TrimInfeasible(f"no trim at V = {velocity} m/s, h = {altitude} m: {tp.message}",
+                             field="trim")
     return linearize(model, tp, states=StateSet.CONTROL, outputs=("V", "h"))
 
 

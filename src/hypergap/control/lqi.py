@@ -37,7 +37,7 @@ import numpy as np
 import scipy.linalg
 
 from hypergap.units import DEG
-from hypergap.validation import InputError
+from hypergap.validation import InputError, StageFailure
 
 __all__ = [
     "CONTROL_STATES",
@@ -241,14 +241,14 @@ def lqi_gains(a_p, b_p, c_p, q, r):
     try:
         p = scipy.linalg.solve_continuous_are(a, b, qx, r)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise InputError("plant", f"no stabilizing LQI solution: {exc}") from exc
+        raise StageFailure(f"no stabilizing LQI solution: {exc}", field="plant") from exc
     p = 0.5 * (p + p.T)
     rinv_bt = np.linalg.solve(r, b.T)
     k_x = rinv_bt @ p
     poles = np.linalg.eigvals(a - b @ k_x)
     if not np.all(poles.real < 0.0):
-        raise InputError("plant", "the LQI closed loop is not stable (plant not stabilizable "
-                         "or the weighted error not detectable)")
+        raise StageFailure("the LQI closed loop is not stable (plant not stabilizable or the "
+                           "weighted error not detectable)", field="plant")
     s = np.linalg.solve(p @ b @ rinv_bt - a.T, h.T @ q @ mm + p @ g)
     k_z = rinv_bt @ s
     return a, b, g, h, mm, p, k_x, k_z, poles
@@ -278,8 +278,10 @@ def design_lqi(plant, Q=None, R=None, *, design_velocity: float | None = None,
     Raises
     ------
     InputError
-        Bad shapes or weights, or no stabilizing Riccati solution (plant not stabilizable or
-        the weighted error not detectable).
+        Bad shapes or weights.
+    StageFailure
+        No stabilizing Riccati solution (plant not stabilizable or the weighted error not
+        detectable).
 
     References
     ----------

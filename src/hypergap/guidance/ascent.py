@@ -43,15 +43,18 @@ from hypergap.guidance.phases import (
     default_phases,
 )
 from hypergap.guidance.time_law import time_law
-from hypergap.validation import InputError, check_range
+from hypergap.validation import InputError, StageFailure, check_range
 
 __all__ = ["AscentInfeasible", "AscentPlan", "PhaseSummary", "plan_ascent"]
 
 _MAX_RETRIES = 8
 
 
-class AscentInfeasible(InputError):
+class AscentInfeasible(StageFailure):
     """The requested ascent cannot be flown by the vehicle.
+
+    A :class:`~hypergap.validation.StageFailure`, not an ``InputError``: the phases are valid,
+    the vehicle just cannot fly them (too little thrust, no trim along the way).
 
     Attributes
     ----------
@@ -68,8 +71,7 @@ class AscentInfeasible(InputError):
     def __init__(self, reason: str, *, mach: float | None = None,
                  shortfall: float | None = None, shortfall_unit: str = "",
                  field: str = "phases") -> None:
-        super().__init__(field, reason)
-        self.reason = reason
+        super().__init__(reason, field=field)
         self.mach = mach
         self.shortfall = shortfall
         self.shortfall_unit = shortfall_unit

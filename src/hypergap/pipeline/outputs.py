@@ -1,7 +1,8 @@
 """Outputs of ``hypergap run``: results.json, CSV tables, PNG figures, mesh, model file, report.
 
-Everything is written into a staging folder; :func:`finalize` then moves each file into the
-output folder with :func:`os.replace` and writes ``manifest.json`` last.  The schema of
+Everything is written into a staging folder; :func:`~hypergap.pipeline.manifest.finalize` then
+moves each file into the output folder with :func:`os.replace` and writes ``manifest.json``
+last.  The schema of
 ``results.json`` is documented in ``docs/results.md``.
 """
 
@@ -9,9 +10,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
-import os
-import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +20,7 @@ from hypergap.analysis import RobustnessMap, TheoremCheck
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.fileio import atomic_write_text
 from hypergap.pipeline import report_page
+from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1, trim_trends
 from hypergap.pipeline.store import to_json
 
@@ -341,33 +340,3 @@ def _write_tables(o: Outputs, tables: Path, maps) -> None:
              ("velocity_mps", "altitude_m", "ncsm", "nu_gap", "gap_margin", "stable"),
              np.column_stack([vv.ravel(), hh.ravel(), m.ncsm.ravel(), m.nu_gap.ravel(),
                               m.gap_margin.ravel(), m.stable.ravel().astype(int)]).tolist())
-
-
-def finalize(staging: Path, out: Path, results: dict, manifest: dict) -> None:
-    """Move the staged outputs into ``out`` (file by file, atomically); manifest last.
-
-    Files that the previous run listed in its manifest but this run did not write (e.g. the
-    ascent tables of a run whose ascent is now infeasible) are removed, so the folder always
-    holds one run's consistent set of outputs.
-    """
-    atomic_write_text(staging / "results.json", to_json(results))
-    new_files = sorted(str(p.relative_to(staging)) for p in staging.rglob("*") if p.is_file())
-    old_files: list[str] = []
-    previous = out / "manifest.json"
-    if previous.is_file():
-        try:
-            old_files = list(json.loads(previous.read_text()).get("files", []))
-        except (OSError, ValueError):
-            old_files = []
-    for rel in new_files:
-        dst = out / rel
-        dst.parent.mkdir(parents=True, exist_ok=True)
-        os.replace(staging / rel, dst)
-    shutil.rmtree(staging, ignore_errors=True)
-    for rel in set(old_files) - set(new_files):
-        stale = out / rel
-        # only files inside the output folder that an earlier run wrote
-        if stale.is_file() and out.resolve() in stale.resolve().parents:
-            stale.unlink()
-    manifest = dict(manifest, files=new_files)
-    atomic_write_text(out / "manifest.json", to_json(manifest))

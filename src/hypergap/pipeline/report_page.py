@@ -174,7 +174,7 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
     if o.failures:
         sec = rep.section("Stages that could not complete")
         for f in o.failures:
-            sec.paragraph(f, css="warn")
+            sec.paragraph(f"{f['stage']}: {f['reason']} ({f['kind']})", css="warn")
     _summary(rep.section("Summary"), results)
 
     v = results["vehicle"]

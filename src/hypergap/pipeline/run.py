@@ -4,7 +4,16 @@ geometry -> full model -> database -> surrogate -> trim envelope -> LPV grid -> 
 controller -> closed-loop ascent -> robustness maps -> report.  Expensive stages are cached in
 ``OUT/.cache`` by a content hash of their inputs (see :mod:`hypergap.pipeline.store`); outputs
 are first written to ``OUT/.staging`` and moved into place only when the run has finished, so
-the output folder never holds a half-written set of files.
+the output folder never holds a half-written set of files.  The folder is locked for the whole
+run (:func:`hypergap.fileio.output_folder`), so a second run into it is refused.
+
+Error handling: a stage that cannot complete on valid input raises a
+:class:`~hypergap.validation.StageFailure`.  For the stages after the LPV grid (ascent plan,
+controllers, closed-loop ascent, robustness maps) it is recorded in ``failures`` (results.json,
+manifest.json and the report) and the stages that do not depend on it still run.  A
+StageFailure in an earlier stage, which every later one needs, propagates with its ``stage``
+attribute set (no outputs are written).  Bad input (:class:`~hypergap.validation.InputError`)
+and any other exception always propagate: they are never recorded as a stage failure.
 """
 
 from __future__ import annotations
@@ -24,18 +33,20 @@ from hypergap import __version__
 from hypergap.config import RunConfig
 from hypergap.control import AscentSimulation, TrackingMetrics
 from hypergap.dynamics import FlightModel
+from hypergap.fileio import output_folder
 from hypergap.geometry import build_vehicle, parse_vehicle_config
 from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
 from hypergap.model import FullModel
 from hypergap.pipeline import stages
+from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
 from hypergap.pipeline.store import StageStore
 from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
-from hypergap.validation import InputError
+from hypergap.validation import InputError, StageFailure
 
-__all__ = ["RunSummary", "run_pipeline"]
+__all__ = ["RunSummary", "failure_record", "run_pipeline"]
 
 #: Flight condition of the fit-versus-model curves.  The paper plots Mach 4, 25.9 km (its
 #: Figures 2-3), below this run's database; we keep its altitude and use a Mach inside it.
@@ -62,12 +73,43 @@ class RunSummary:
         False when a stage could not complete (the report says which and why).
     seconds : float
         Wall time of the run [s].
+    failures : tuple of dict
+        The stages that could not complete (:func:`failure_record` entries).
     """
 
     out: Path
     results: dict
     ok: bool
     seconds: float
+    failures: tuple = ()
+
+
+def failure_record(stage: str, exc: StageFailure) -> dict:
+    """The ``failures`` entry of a stage that could not complete.
+
+    Keys: ``stage`` (stage name), ``kind`` (exception class, e.g. ``"AscentInfeasible"``),
+    ``field`` (what it is about, may be empty) and ``reason`` (the message).
+    """
+    return {"stage": stage, "kind": type(exc).__name__, "field": exc.field,
+            "reason": str(exc)}
+
+
+def _attempt(failures: list, stage: str, compute):
+    """``compute()``, or None with the StageFailure recorded (nothing else is caught)."""
+    try:
+        return compute()
+    except StageFailure as exc:
+        failures.append(failure_record(stage, exc))
+        return None
+
+
+def _required(stage: str, compute):
+    """``compute()``; a StageFailure propagates tagged with the stage it came from."""
+    try:
+        return compute()
+    except StageFailure as exc:
+        exc.stage = stage
+        raise
 
 
 def _surrogate_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_hash: str,
@@ -187,14 +229,25 @@ def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
     Returns
     -------
     RunSummary
+
+    Raises
+    ------
+    InputError
+        Bad input; :class:`~hypergap.validation.OutputError` (an InputError) when ``out``
+        cannot be written or another process is writing into it.  Checked before any
+        computation.
+    StageFailure
+        A stage up to the LPV grid could not complete (``exc.stage`` names it).
     """
+    with output_folder(out):
+        return _run(cfg, Path(out), verbosity)
+
+
+def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     t_start = time.perf_counter()
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise InputError("--out", f"--out {str(out)!r} exists and is not a folder")
     cache = out / ".cache"
     runner = Runner(StageStore(cache / "stages"), verbosity=verbosity)
-    failures: list[str] = []
+    failures: list[dict] = []
 
     # the vehicle is parsed from the text the configuration hashed (read once at load)
     source = str(cfg.vehicle_path) if cfg.vehicle_path else "default_vehicle.toml"
@@ -203,50 +256,50 @@ def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
     except tomllib.TOMLDecodeError as exc:
         raise InputError("run.vehicle", f"{source}: invalid TOML: {exc}") from exc
     vehicle_cfg = parse_vehicle_config(vehicle_data, path=source, text=cfg.vehicle_text)
-    vehicle = runner.timed("geometry", lambda: build_vehicle(vehicle_cfg))
+    vehicle = _required("geometry", lambda: runner.timed(
+        "geometry", lambda: build_vehicle(vehicle_cfg)))
     vehicle_hash = content_hash("vehicle", cfg.vehicle_text, __version__)
-    full = runner.timed("full model", lambda: FullModel(vehicle))
+    full = _required("full model", lambda: runner.timed("full model", lambda: FullModel(vehicle)))
 
-    key_s, sur = _surrogate_stage(runner, cfg, full, vehicle_hash, cache)
+    key_s, sur = _required("surrogate", lambda: _surrogate_stage(runner, cfg, full,
+                                                                 vehicle_hash, cache))
     model_file = loads_model_file(sur.meta["model_toml"], source="surrogate stage")
     model = FlightModel.from_model_file(model_file)
 
-    trim_rows = runner.timed("trim table", lambda: stages.table2(model, cfg))
-    _, full_trim = _full_trim_stage(runner, cfg, full, vehicle_hash)
-    envelope = runner.timed("trim envelope", lambda: stages.envelope_table(model, cfg))
+    trim_rows = _required("trim table", lambda: runner.timed(
+        "trim table", lambda: stages.table2(model, cfg)))
+    _, full_trim = _required("full-model trim", lambda: _full_trim_stage(
+        runner, cfg, full, vehicle_hash))
+    envelope = _required("trim envelope", lambda: runner.timed(
+        "trim envelope", lambda: stages.envelope_table(model, cfg)))
     lpv_env = Envelope.from_mach(cfg.envelope.mach, cfg.envelope.altitude)
-    lpv = runner.timed("lpv grid", lambda: build_lpv_grid(
-        model, lpv_env, cfg.lpv.eps_max, metric=cfg.lpv.metric, bounds=stages.trim_bounds(cfg)))
+    lpv = _required("lpv grid", lambda: runner.timed("lpv grid", lambda: build_lpv_grid(
+        model, lpv_env, cfg.lpv.eps_max, metric=cfg.lpv.metric,
+        bounds=stages.trim_bounds(cfg))))
 
-    plan = design_start = design_end = sim = None
+    design_start = design_end = sim = None
     robust = []
-    try:
-        plan = runner.timed("ascent plan", lambda: stages.make_plan(model, cfg))
-    except InputError as exc:  # AscentInfeasible is an InputError: the reason is reported
-        failures.append(f"ascent plan: {exc}")
+    plan = _attempt(failures, "ascent plan",
+                    lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
     if plan is not None:
-        try:
-            def design_at(name: str, i: int):
-                return stages.design_controller(
-                    model, cfg, name, float(plan.velocity[i]), float(plan.altitude[i]),
-                    guess=(plan.alpha[i], plan.delta_e[i], plan.phi[i]))
+        def design_at(name: str, i: int):
+            return stages.design_controller(
+                model, cfg, name, float(plan.velocity[i]), float(plan.altitude[i]),
+                guess=(plan.alpha[i], plan.delta_e[i], plan.phi[i]))
 
-            design_start = runner.timed("controller", lambda: design_at("ascent start", 0))
-            design_end = design_at("terminal point", -1)
-        except InputError as exc:
-            failures.append(f"controller: {exc}")
+        design_start = _attempt(failures, "controller (ascent start)", lambda: runner.timed(
+            "controller", lambda: design_at("ascent start", 0)))
+        design_end = _attempt(failures, "controller (terminal point)",
+                              lambda: design_at("terminal point", -1))
+    upstream = content_hash(key_s, cfg.section_settings("ascent"))
     if design_start is not None:
-        upstream = content_hash(key_s, cfg.section_settings("ascent"))
-        try:
-            sim = _simulation_stage(runner, cfg, model, plan, design_start, upstream)
-        except InputError as exc:
-            failures.append(f"closed-loop ascent: {exc}")
-        for design in (d for d in (design_start, design_end) if d is not None):
-            try:
-                robust.append(_robustness_stage(runner, cfg, model, design, plan,
-                                                upstream)[1])
-            except InputError as exc:
-                failures.append(f"robustness ({design.name}): {exc}")
+        sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
+            runner, cfg, model, plan, design_start, upstream))
+    for design in (d for d in (design_start, design_end) if d is not None):
+        stage = _attempt(failures, f"robustness ({design.name})", lambda d=design:
+                         _robustness_stage(runner, cfg, model, d, plan, upstream))
+        if stage is not None:
+            robust.append(stage[1])
 
     outputs = Outputs(
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,
@@ -257,7 +310,7 @@ def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
         curve_alphas_deg=CURVE_ALPHAS_DEG, curve_deltas_deg=CURVE_DELTAS_DEG,
     )
     staging = out / ".staging"
-    if staging.exists():
+    if staging.exists():  # left by an interrupted run (the folder lock excludes a live one)
         shutil.rmtree(staging)
     results = runner.timed("report", lambda: write_outputs(outputs, staging, runner))
     seconds = time.perf_counter() - t_start
@@ -272,8 +325,9 @@ def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
         "stages": [r.__dict__ for r in runner.records], "peak_memory_mib": peak_memory_mib(),
         "total_seconds": seconds, "failures": list(failures),
     }
-    from hypergap.pipeline.outputs import finalize
-
     finalize(staging, out, results, manifest)
     runner.log(f"[green]wrote[/green] {out / 'report.html'} ({seconds:.1f} s)")
-    return RunSummary(out=out, results=results, ok=not failures, seconds=seconds)
+    for f in failures:
+        runner.log(f"[yellow]could not complete[/yellow] {f['stage']}: {f['reason']}")
+    return RunSummary(out=out, results=results, ok=not failures, seconds=seconds,
+                      failures=tuple(failures))

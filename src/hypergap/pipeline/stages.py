@@ -46,7 +46,7 @@ from hypergap.guidance import (
 )
 from hypergap.robust import scale_controller, scale_plant
 from hypergap.surrogate.build import SurrogateSettings, build_surrogate
-from hypergap.validation import InputError
+from hypergap.validation import TrimInfeasible
 
 __all__ = [
     "PAPER_TABLE2",
@@ -203,8 +203,9 @@ def design_controller(model: FlightModel, cfg: RunConfig, name: str, velocity: f
     """
     tp = trim(model, velocity, altitude, gamma, bounds=trim_bounds(cfg), guess=guess)
     if not tp.ok:
-        raise InputError("design_point", f"no trim at the {name} (V = {velocity:.1f} m/s, "
-                                         f"h = {altitude:.0f} m): {tp.message}")
+        raise TrimInfeasible(f"no trim at the {name} (V = {velocity:.1f} m/s, "
+                                         f"h = {altitude:.0f} m): {tp.message}",
+                             field="design_point")
     plant = linearize(model, tp, states=StateSet.CONTROL, outputs=("V", "h"))
     q, r = bryson_weights(cfg)
     ctrl = design_lqi(plant, q, r, design_velocity=velocity, design_altitude=altitude)

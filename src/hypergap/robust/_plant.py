@@ -11,8 +11,10 @@ from __future__ import annotations
 
 from collections import OrderedDict
 
+from hypergap.validation import InputError
+
 from ._balance import balanced_stable
-from ._ss import IllPosedError, Realization, as_realization, minimal, to_continuous
+from ._ss import Realization, as_realization, minimal, to_continuous
 from .coprime import _left_graph, _right_graph
 
 __all__ = ["PlantData", "plant_data", "check_compatible"]
@@ -126,14 +128,14 @@ def plant_data(sys, name: str = "P") -> PlantData:
 
 
 def check_compatible(a: PlantData, b: PlantData) -> None:
-    """Same input/output dimensions and sampling time, else :class:`IllPosedError`."""
+    """Same input/output dimensions and sampling time, else :class:`InputError` (bad input)."""
     if (a.p, a.m) != (b.p, b.m):
-        raise IllPosedError(
+        raise InputError(
             b.name,
             f"{a.name} is {a.p}x{a.m} but {b.name} is {b.p}x{b.m}; the distance between plants "
             "needs equal input and output dimensions",
         )
     if a.dt != b.dt:
-        raise IllPosedError(
+        raise InputError(
             b.name, f"{a.name} has sampling time {a.dt} s but {b.name} has {b.dt} s"
         )

@@ -18,7 +18,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.signal as ssig
 
-from hypergap.validation import InputError
+from hypergap.validation import InputError, StageFailure
 
 from ._balance import system_scaling
 
@@ -34,13 +34,26 @@ __all__ = [
 ]
 
 
-class IllPosedError(InputError):
+class IllPosedError(StageFailure):
     """A robust-control problem that has no (well-defined) solution for the given input.
 
     Raised, for example, when a plant realization has uncontrollable or unobservable modes on
     the imaginary axis that cannot be removed, when a Riccati equation has no stabilizing
-    solution, or when two plants do not have the same dimensions or sampling time.
+    solution, or when a discrete plant has a pole at z = -1.  A
+    :class:`~hypergap.validation.StageFailure`, not an ``InputError``: the plant is a valid
+    plant, the problem posed on it has no solution.  Plants of different dimensions or
+    sampling times are bad input (:class:`~hypergap.validation.InputError`).
+
+    Parameters
+    ----------
+    field : str
+        Name of the plant or argument concerned.
+    message : str
+        Why the problem is ill-posed.
     """
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(message, field=field)
 
 
 class Realization:

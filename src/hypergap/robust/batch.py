@@ -254,7 +254,7 @@ def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> Ma
         else:
             r0 = as_realization(P, f"plants[{i}]")
             if (r0.D.shape, r0.dt) != shape:
-                raise IllPosedError(
+                raise InputError(
                     f"plants[{i}]", f"plants[{i}] differs in dimensions or sampling time"
                 )
             rp = to_continuous(minimal(r0), f"plants[{i}]")

@@ -22,7 +22,6 @@ import numpy as np
 from hypergap.validation import InputError, check_choice, check_range
 
 from ._ss import (
-    IllPosedError,
     Realization,
     as_realization,
     minimal,
@@ -125,7 +124,7 @@ def _prepare_pair(P, K, sign):
     if rp.dt and not rk.dt and rk.A.shape[0] == 0:
         rk = Realization(rk.A, rk.B, rk.C, rk.D, rp.dt)
     if rp.dt != rk.dt:
-        raise IllPosedError("K", f"P has sampling time {rp.dt} s but K has {rk.dt} s")
+        raise InputError("K", f"P has sampling time {rp.dt} s but K has {rk.dt} s")
     dt = rp.dt
     rp = to_continuous(minimal(rp), "P")
     rk = to_continuous(minimal(rk), "K")
