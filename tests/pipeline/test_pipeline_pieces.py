@@ -82,8 +82,9 @@ def test_finalize_replaces_the_previous_set_of_outputs(tmp_path):
     (staging / "tables" / "a.csv").write_text("1")
     (staging / "tables" / "b.csv").write_text("2")
     finalize(staging, out, {"x": 1}, {"m": 1})
-    assert json.loads((out / "manifest.json").read_text())["files"] == [
-        "results.json", "tables/a.csv", "tables/b.csv"]
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert sorted(manifest["files"]) == ["results.json", "tables/a.csv", "tables/b.csv"]
+    assert manifest["generator"] == "hypergap" and manifest["m"] == 1
     (out / "notes.txt").write_text("the user's own file")
     (staging / "tables").mkdir(parents=True)
     (staging / "tables" / "a.csv").write_text("3")
