@@ -141,3 +141,46 @@ def test_interrupted_run_leaves_no_outputs_and_resumes(tmp_path, monkeypatch):
     assert cached["surrogate"] and cached["full-model trim"] and cached["closed-loop ascent"]
     assert not cached["robustness (ascent start)"]
     assert (out / "report.html").is_file() and summary.results["schema"] == "hypergap-results/1"
+
+
+@pytest.mark.slow
+def test_stage_failure_is_recorded_bad_input_and_bugs_propagate(tmp_path, monkeypatch, capsys):
+    # issue 12: an infeasible ascent is reported (results.json, report, exit 3); an InputError
+    # or any other exception raised in the same stage is never swallowed into `failures`.
+    from hypergap.guidance import AscentInfeasible
+    from hypergap.pipeline import stages
+    from hypergap.validation import InputError
+
+    cfg = tmp_path / "small.toml"
+    cfg.write_text(SMALL)
+    out = tmp_path / "out"
+
+    def infeasible(model, cfg):
+        raise AscentInfeasible("not enough thrust at Mach 7.20 (shortfall 1.2e3 N)", mach=7.2)
+
+    monkeypatch.setattr(stages, "make_plan", infeasible)
+    assert main(["run", str(cfg), "--out", str(out), "--quiet"]) == 3
+    results = json.loads((out / "results.json").read_text())
+    assert results["failures"] == [{"stage": "ascent plan", "kind": "AscentInfeasible",
+                                    "field": "phases",
+                                    "reason": "not enough thrust at Mach 7.20 (shortfall "
+                                              "1.2e3 N)"}]
+    assert "not enough thrust at Mach 7.20" in (out / "report.html").read_text()
+    assert json.loads((out / "manifest.json").read_text())["failures"] == results["failures"]
+    assert "ascent plan could not complete" in capsys.readouterr().err
+    first = (out / "results.json").read_text()
+
+    def bad_input(model, cfg):
+        raise InputError("ascent.phases", "ascent.phases: a bad value")
+
+    monkeypatch.setattr(stages, "make_plan", bad_input)
+    assert main(["run", str(cfg), "--out", str(out), "--quiet"]) == 2
+    assert "ascent.phases" in capsys.readouterr().err
+    assert (out / "results.json").read_text() == first    # the earlier outputs are untouched
+
+    def bug(model, cfg):
+        raise IndexError("a bug in a stage")
+
+    monkeypatch.setattr(stages, "make_plan", bug)
+    with pytest.raises(IndexError):
+        main(["run", str(cfg), "--out", str(out), "--quiet"])
