@@ -1,12 +1,17 @@
-"""The console script answers --version and --help from day one."""
+"""The console script: --version and --help, exit statuses, the output folder's lock and write
+checks."""
 
+import json
+import os
 import subprocess
 import sys
+import textwrap
 
 import pytest
 
 import hypergap
-from hypergap.cli import main
+from hypergap.cli import ExitStatus, main
+from hypergap.validation import InputError, StageFailure
 
 
 def test_version(capsys):
@@ -26,14 +31,6 @@ def test_help_runs_as_module():
 
 
 # --- exit statuses, output folder lock, write failures (issue 12) -------------------------
-
-import json  # noqa: E402
-import os  # noqa: E402
-import textwrap  # noqa: E402
-import time  # noqa: E402
-
-from hypergap.cli import ExitStatus  # noqa: E402
-from hypergap.validation import InputError, StageFailure  # noqa: E402
 
 
 def _env():

@@ -8,6 +8,7 @@ import sys
 import pytest
 
 from hypergap.cli import main
+from hypergap.fileio import LOCK_NAME
 
 SMALL = """
 [database]
@@ -131,8 +132,9 @@ def test_interrupted_run_leaves_no_outputs_and_resumes(tmp_path, monkeypatch):
     monkeypatch.setattr(stages, "robustness_study", interrupted)
     with pytest.raises(KeyboardInterrupt):
         run_pipeline(cfg, out, verbosity=Verbosity.QUIET)
-    # nothing but the cache was written: no half set of outputs
-    assert sorted(p.name for p in out.iterdir()) == [".cache"]
+    # nothing but the cache was written: no half set of outputs (the folder's lock file may
+    # remain, depending on the filelock release)
+    assert {p.name for p in out.iterdir()} - {LOCK_NAME} == {".cache"}
     monkeypatch.undo()
     summary = run_pipeline(cfg, out, verbosity=Verbosity.QUIET)
     manifest = json.loads((out / "manifest.json").read_text())
