@@ -1,10 +1,16 @@
 """Panel aerodynamics on triangulated surfaces.
 
 :class:`PanelMesh` (mesh I/O and checks), local-inclination surface-pressure methods
-(tangent wedge, modified Newtonian, Prandtl-Meyer) and vectorized load integration
-(:func:`panel_loads`).  Frame and signs: DESIGN.md section 3 (x aft, y starboard, z up).
+(tangent wedge, modified Newtonian, Prandtl-Meyer), skin friction from the panels' edge state
+(:func:`flat_plate_skin_friction`, :mod:`hypergap.aero.viscous`) and vectorized load
+integration (:func:`panel_loads`, with quasi-steady pitch rate ``q_hat``).  Frame and signs: DESIGN.md section 3 (x aft, y starboard, z up).
 """
 
+from hypergap.aero.friction import (
+    BoundaryLayerRegime,
+    flat_plate_skin_friction,
+    sutherland_viscosity,
+)
 from hypergap.aero.loads import (
     AeroCoefficients,
     PanelLoads,
@@ -18,9 +24,26 @@ from hypergap.aero.loads import (
 from hypergap.aero.mesh import PanelMesh
 from hypergap.aero.pressure import PanelFlag, PanelMethod, panel_pressure_coefficients
 from hypergap.aero.reference import Reference
+from hypergap.aero.viscous import (
+    Freestream,
+    ViscousSettings,
+    WallTemperatureMode,
+    friction_coefficients,
+    friction_stress,
+    running_lengths,
+)
 
 __all__ = [
     "AeroCoefficients",
+    "BoundaryLayerRegime",
+    "Freestream",
+    "ViscousSettings",
+    "WallTemperatureMode",
+    "flat_plate_skin_friction",
+    "friction_coefficients",
+    "friction_stress",
+    "running_lengths",
+    "sutherland_viscosity",
     "PanelFlag",
     "PanelLoads",
     "PanelMesh",

@@ -33,6 +33,13 @@ from hypergap.aero.pressure import (
     check_conditions,
 )
 from hypergap.aero.reference import Reference
+from hypergap.aero.viscous import (
+    Freestream,
+    ViscousSettings,
+    friction_coefficients,
+    friction_stress,
+    running_lengths,
+)
 from hypergap.validation import InputError, check_range, readonly
 
 __all__ = [
@@ -220,6 +227,11 @@ class PanelLoads:
         Number of integrated panels per :class:`PanelFlag` in each condition.
     valid : numpy.ndarray of bool
         False where any panel pressure was not finite (its flag is ``FAILED``).
+    friction : AeroCoefficients or None
+        The skin-friction part of the coefficients above (already included in them); ``None``
+        for an inviscid evaluation (no ``freestream``).
+    q_hat : numpy.ndarray
+        Non-dimensional pitch rate q c / (2 V) of the conditions [-] (0 without rotation).
     cp : numpy.ndarray or None, shape (..., n_faces)
         Pressure coefficient of every face (``return_cp=True``), including faces excluded
         from the integration by ``mask``.
@@ -242,6 +254,8 @@ class PanelLoads:
     method: PanelMethod
     flag_counts: np.ndarray
     valid: np.ndarray
+    friction: AeroCoefficients | None = None
+    q_hat: np.ndarray | float = 0.0
     cp: np.ndarray | None = None
     method_flags: np.ndarray | None = None
 
@@ -249,6 +263,11 @@ class PanelLoads:
     def lift_to_drag(self) -> np.ndarray:
         """CL / CD."""
         return self.CL / self.CD
+
+    @property
+    def CD_friction(self) -> np.ndarray:  # noqa: N802 (the coefficient's name)
+        """Skin-friction drag coefficient (0 for an inviscid evaluation)."""
+        return np.zeros_like(self.CD) if self.friction is None else self.friction.CD
 
 
 def _check_mask(mesh: PanelMesh, mask) -> np.ndarray | None:
@@ -278,6 +297,10 @@ def panel_loads(
     mask=None,
     return_cp: bool = False,
     chunk_elements: int = CHUNK_ELEMENTS,
+    freestream: Freestream | None = None,
+    viscous: ViscousSettings | None = None,
+    components=None,
+    q_hat=None,
 ) -> PanelLoads:
     """Pressure force and moment coefficients of a panel mesh, vectorized over conditions.
 
@@ -304,6 +327,17 @@ def panel_loads(
     chunk_elements : int
         Conditions are processed in chunks of about this many condition x panel elements, so
         peak memory stays bounded whatever the number of conditions.
+    freestream : Freestream, optional
+        Static freestream state (pressure, temperature), broadcast against the conditions.
+        Given, skin friction is added (:mod:`hypergap.aero.viscous`); ``None``: inviscid.
+    viscous : ViscousSettings, optional
+        Friction options (default :class:`ViscousSettings`); ``enabled=False`` is inviscid.
+    components : array_like of int, shape (n_faces,), optional
+        Component label of each face for the friction running length (default: the mesh's
+        connected shells, :attr:`PanelMesh.face_component`).
+    q_hat : float or array_like, optional
+        Non-dimensional pitch rate q c / (2 V) [-], positive nose up, in [-0.05, 0.05]:
+        quasi-steady rotation about the moment reference point (see Notes).
 
     Returns
     -------
@@ -314,6 +348,14 @@ def panel_loads(
     Composed of :func:`freestream_direction`, :func:`local_inclination`,
     :func:`hypergap.aero.pressure.panel_pressure_coefficients` and :func:`load_weights`;
     the geometry weights are computed once, then one matrix product per chunk.
+
+    Rotation (DESIGN.md section 3): the body turns at omega = (0, q, 0) in this frame (+y is
+    nose up: a point ahead of the moment point, r_x < 0, moves up).  A panel at r (from the
+    moment point) moves at omega x r, so the air it sees moves at V_inf d - omega x r
+    = V_inf (d - (2 q_hat / c) (r_z, 0, -r_x)): panels aft of the moment point see the flow
+    turned upward (more windward), the nose sees it turned downward, giving Cm_q < 0.  Each
+    panel's inclination, local Mach number M |u| and dynamic pressure (|u|^2 q_inf) follow
+    from its own relative velocity u; the friction running length stays the freestream one.
     """
     if not isinstance(mesh, PanelMesh):
         raise InputError("mesh", f"mesh must be a PanelMesh, got {type(mesh).__name__}")
@@ -327,12 +369,31 @@ def panel_loads(
     beta = check_range("beta", beta, -np.pi / 2, np.pi / 2, lo_open=True, hi_open=True, unit="rad")
     chunk_elements = int(check_range("chunk_elements", chunk_elements, 1, None))
     sel = _check_mask(mesh, mask)
-
-    m_b, a_b, b_b, g_b = np.broadcast_arrays(
-        *(np.asarray(x, float) for x in (mach, alpha, beta, gamma))
-    )
-    shape = m_b.shape
-    mf, af, bf, gf = (np.ascontiguousarray(x).reshape(-1) for x in (m_b, a_b, b_b, g_b))
+    rotating = q_hat is not None
+    qh = 0.0 if q_hat is None else check_range("q_hat", q_hat, -0.05, 0.05)
+    if freestream is not None and not isinstance(freestream, Freestream):
+        raise InputError("freestream", f"freestream must be a Freestream, got "
+                                       f"{type(freestream).__name__}")
+    viscous = ViscousSettings() if viscous is None else viscous
+    if not isinstance(viscous, ViscousSettings):
+        raise InputError("viscous", "viscous must be a ViscousSettings")
+    viscid = freestream is not None and viscous.enabled
+    comp = mesh.face_component if components is None else np.asarray(components)
+    if comp.shape != (mesh.n_faces,) or not np.issubdtype(comp.dtype, np.integer) or (
+            comp.size and comp.min() < 0):
+        raise InputError("components", f"components must be {mesh.n_faces} non-negative "
+                                       f"integer labels (one per face), got {comp.dtype} "
+                                       f"shape {comp.shape}")
+    fs_p = freestream.pressure if viscid else 1.0
+    fs_t = freestream.temperature if viscid else 1.0
+    try:
+        bcast = np.broadcast_arrays(
+            *(np.asarray(x, float) for x in (mach, alpha, beta, gamma, qh, fs_p, fs_t))
+        )
+    except ValueError as exc:
+        raise InputError("mach", f"conditions do not broadcast: {exc}") from exc
+    shape = bcast[0].shape
+    mf, af, bf, gf, qf, pf, tf = (np.ascontiguousarray(x).reshape(-1) for x in bcast)
     ncond = mf.size
     scalar_gamma = bool(np.all(gf == gf[0]))
 
@@ -345,6 +406,13 @@ def panel_loads(
         normals, areas, centroids = mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel]
         weights = load_weights(normals, areas, centroids, reference)
     npan = normals.shape[0]
+    faces_used = mesh.faces if (return_cp or sel is None) else mesh.faces[sel]
+    comp_used = comp if (return_cp or sel is None) else comp[sel]
+    _, comp_used = np.unique(comp_used, return_inverse=True)
+    keep = None if (sel is None or not return_cp) else sel
+    r_rel = centroids - np.asarray(reference.moment_point)
+    y_cross_r = np.stack([r_rel[:, 2], np.zeros(npan), -r_rel[:, 0]], axis=1)  # y x r
+    coeffs_f = np.zeros((ncond, 6)) if viscid else None
     counted = np.ones(npan, dtype=bool) if (sel is None or not return_cp) else sel
 
     coeffs = np.empty((ncond, 6))
@@ -357,9 +425,35 @@ def panel_loads(
     dirs = freestream_direction(af, bf)
     for i0 in range(0, ncond, step):
         i1 = min(ncond, i0 + step)
-        theta = local_inclination(normals, dirs[i0:i1])
         g = float(gf[0]) if scalar_gamma else gf[i0:i1, None]
-        cp, flags = _pressure_kernel(mf[i0:i1, None], theta, g, method)
+        if rotating:
+            u = dirs[i0:i1, None, :] - (2.0 * qf[i0:i1] / reference.length)[:, None, None] * (
+                y_cross_r[None])
+            speed = np.linalg.norm(u, axis=-1)
+            flow = u / speed[..., None]
+            theta = np.arcsin(np.clip(-np.sum(flow * normals, axis=-1), -1.0, 1.0))
+            mloc = mf[i0:i1, None] * speed
+            if np.any(mloc <= 1.0):
+                raise InputError("q_hat", "q_hat makes the flow some panels see subsonic "
+                                          f"(local Mach down to {float(mloc.min()):.4g})")
+            cp_loc, flags = _pressure_kernel(mloc, theta, g, method)
+            cp = cp_loc * speed**2
+        else:
+            flow = dirs[i0:i1]
+            theta = local_inclination(normals, flow)
+            mloc = mf[i0:i1, None]
+            cp, flags = _pressure_kernel(mloc, theta, g, method)
+            cp_loc = cp
+        if viscid:
+            x = running_lengths(mesh.vertices, faces_used, comp_used, centroids, dirs[i0:i1])
+            tau = friction_stress(mloc, g, cp_loc, flags, x, pf[i0:i1, None], tf[i0:i1, None],
+                                  freestream.gas_constant, viscous)
+            if rotating:
+                tau = tau * speed**2
+            if keep is not None:
+                tau = tau * keep
+            coeffs_f[i0:i1] = friction_coefficients(tau, normals, areas, centroids, flow,
+                                                    reference)
         if np.any(flags == PanelFlag.FAILED):  # keep excluded failures out of the sums
             coeffs[i0:i1] = np.where(flags == PanelFlag.FAILED, 0.0, cp) @ weights
         else:
@@ -373,9 +467,13 @@ def panel_loads(
             cp_all[i0:i1] = cp
             flags_all[i0:i1] = flags
     failed = counts[:, PanelFlag.FAILED] > 0
+    if viscid:
+        coeffs += coeffs_f
     if np.any(failed):
         valid &= ~failed
         coeffs[failed] = np.nan
+        if viscid:
+            coeffs_f[failed] = np.nan
 
     c = coefficients_from_body_vectors(coeffs[:, :3], coeffs[:, 3:], af, bf)
 
@@ -398,6 +496,10 @@ def panel_loads(
         beta=out(bf),
         gamma=out(gf),
         method=method,
+        friction=None if not viscid else AeroCoefficients(**{
+            k: out(v) for k, v in vars(coefficients_from_body_vectors(
+                coeffs_f[:, :3], coeffs_f[:, 3:], af, bf)).items()}),
+        q_hat=out(qf),
         flag_counts=readonly(counts.reshape(*shape, N_FLAGS), copy=False),
         valid=out(valid),
         cp=None if cp_all is None else readonly(cp_all.reshape(*shape, npan), copy=False),

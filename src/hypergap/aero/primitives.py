@@ -124,11 +124,17 @@ def prism(profile_xz, span: float, n_span: int = 1) -> PanelMesh:
     return PanelMesh(verts, np.concatenate(faces), orient="outward")
 
 
-def flat_plate(chord: float, thickness: float, span: float) -> PanelMesh:
-    """A thin rectangular plate (closed box) with its leading edge at x = 0, mid-plane z = 0."""
+def flat_plate(chord: float, thickness: float, span: float, n_chord: int = 1) -> PanelMesh:
+    """A thin rectangular plate (closed box) with its leading edge at x = 0, mid-plane z = 0.
+
+    ``n_chord`` panels along the chord on each face (collinear profile points), so that
+    chordwise-varying loads (e.g. under pitch rate) are resolved.
+    """
     c = check_range("chord", chord, 0.0, None, lo_open=True, unit="m")
     t = check_range("thickness", thickness, 0.0, None, lo_open=True, unit="m")
-    prof = [(0.0, -t / 2), (c, -t / 2), (c, t / 2), (0.0, t / 2)]
+    nc = int(check_range("n_chord", n_chord, 1, None))
+    xs = np.linspace(0.0, c, nc + 1)
+    prof = [(x, -t / 2) for x in xs] + [(x, t / 2) for x in xs[::-1]]
     return prism(prof, span)
 
 

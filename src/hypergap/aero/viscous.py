@@ -1,0 +1,322 @@
+"""Viscous (skin-friction) loads of panels from their own inviscid edge state.
+
+Per panel and flight condition (Anderson, *Hypersonic and High-Temperature Gas Dynamics*,
+2nd ed., AIAA 2006, ch. 6, the "local flat plate" approach of HABP-type codes; Gentry, Smyth &
+Oliver, AFFDL-TR-73-159, 1973):
+
+1. **Edge state.**  The total temperature T_0 = T_inf (1 + (gamma-1)/2 M^2) is kept across
+   shocks and expansions; the edge static pressure is the panel's, p_e = p_inf (1 + gamma/2 M^2
+   Cp); the edge total pressure is the freestream's on expansion/parallel/shadowed panels, that
+   behind the panel's oblique shock on attached-shock panels (its normal Mach component
+   M^2 sin^2 beta = M^2 ((gamma+1)/4 Cp + 1/M^2) follows from the tangent-wedge Cp itself:
+   Cp = 4/(gamma+1) (sin^2 beta - 1/M^2)), and that behind a normal shock on Newtonian panels.
+   Then M_e from p_0e/p_e (isentropic) and T_e = T_0 / (1 + (gamma-1)/2 M_e^2).  Vacuum
+   panels carry no friction.
+2. **Running length** x: the distance along the freestream from the most upstream vertex of
+   the panel's component (a connected shell, or a caller-given grouping) to the centroid.
+3. **Regime**: laminar while Re_x = rho_e u_e x / mu_e < Re_x,tr, turbulent beyond (a fixed
+   transition Reynolds number; Anderson 2006, section 6.x quotes hypersonic flat-plate
+   transition at Re_x of order 1e6 to 1e7 -- the default 1e6 is the conservative (early
+   transition, more drag) end).  Turbulent flow is evaluated from the leading edge (no virtual
+   origin shift).
+4. **Wall temperature**: fixed, or radiative equilibrium eps sigma T_w^4 = q_conv with the
+   Reynolds analogy St = cf / (2 Pr^(2/3)) (Colburn), q_conv = St rho_e u_e c_p (T_aw - T_w),
+   T_aw = T_e (1 + r (gamma-1)/2 M_e^2), r = Pr^(1/2) laminar, 0.89 turbulent (White,
+   *Viscous Fluid Flow*, 3rd ed., 2006, sections 7-3 and 7-8); solved by Newton iterations from
+   T_w = T_aw (the residual is convex and increasing in T_w, so the iterates decrease
+   monotonically to the root), with cf re-evaluated at the new wall temperature.
+5. **Force**: tau_w = cf rho_e u_e^2 / 2 along the panel-tangent component of the local flow
+   direction, tau/q_inf = cf (p_e / p_inf) (M_e / M_inf)^2.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from hypergap.aero.friction import (
+    TURBULENT_RECOVERY_FACTOR,
+    _eckert_laminar,
+    _van_driest_ii,
+    sutherland_viscosity,
+)
+from hypergap.aero.pressure import PanelFlag
+from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
+from hypergap.validation import InputError, as_enum, check_range
+
+__all__ = [
+    "Freestream",
+    "STEFAN_BOLTZMANN",
+    "ViscousSettings",
+    "WallTemperatureMode",
+    "friction_coefficients",
+    "friction_stress",
+    "running_lengths",
+]
+
+#: Stefan-Boltzmann constant [W/(m^2 K^4)] (CODATA 2018, exact in the SI).
+STEFAN_BOLTZMANN = 5.670374419e-8
+#: Newton iterations of the radiative-equilibrium wall temperature.
+_NEWTON_STEPS = 6
+#: Evaluations of cf (at the current wall temperature) in the radiative-equilibrium solve.
+_CF_PASSES = 2
+
+
+class WallTemperatureMode(enum.Enum):
+    """How the wall temperature is set."""
+
+    FIXED = "fixed"
+    RADIATIVE_EQUILIBRIUM = "radiative_equilibrium"
+
+
+@dataclass(frozen=True)
+class Freestream:
+    """Static freestream state for viscous loads (the Mach number comes with the conditions).
+
+    Parameters
+    ----------
+    pressure : float or array_like
+        Static pressure p_inf [Pa] (> 0), broadcast against the flight conditions.
+    temperature : float or array_like
+        Static temperature T_inf [K] (> 0), broadcast likewise.
+    gas_constant : float
+        Specific gas constant R [J/(kg K)] (default air, US 1976).
+    """
+
+    pressure: float | np.ndarray
+    temperature: float | np.ndarray
+    gas_constant: float = GAS_CONSTANT_AIR
+
+    def __post_init__(self) -> None:
+        for name, unit in (("pressure", "Pa"), ("temperature", "K")):
+            v = check_range(name, getattr(self, name), 0.0, np.inf, lo_open=True,
+                            hi_open=True, unit=unit)
+            object.__setattr__(self, name, v)
+        object.__setattr__(self, "gas_constant", check_range(
+            "gas_constant", self.gas_constant, 0.0, np.inf, lo_open=True, hi_open=True))
+
+    @classmethod
+    def from_atmosphere(cls, state: AtmosphereState) -> Freestream:
+        """The freestream of a :class:`hypergap.atmosphere.AtmosphereState`."""
+        return cls(pressure=state.pressure, temperature=state.temperature)
+
+    @classmethod
+    def at_altitude(cls, altitude) -> Freestream:
+        """US Standard Atmosphere 1976 at geometric altitude(s) [m]."""
+        return cls.from_atmosphere(standard_atmosphere(altitude))
+
+    @property
+    def density(self):
+        """rho = p / (R T) [kg/m^3]."""
+        return np.asarray(self.pressure) / (self.gas_constant * np.asarray(self.temperature))
+
+    @property
+    def viscosity(self):
+        """Sutherland viscosity mu(T_inf) [Pa s]."""
+        return sutherland_viscosity(self.temperature)
+
+
+@dataclass(frozen=True)
+class ViscousSettings:
+    """Skin-friction model options (the vehicle file's ``[viscous]`` table).
+
+    Parameters
+    ----------
+    enabled : bool
+        Add skin friction (``False``: inviscid).
+    transition_reynolds : float
+        Transition Reynolds number Re_x,tr [-] in [1e4, inf]; ``inf`` keeps every panel
+        laminar (default 1e6, see the module docstring).
+    wall_mode : WallTemperatureMode or str
+        ``"radiative_equilibrium"`` (default) or ``"fixed"``.
+    wall_temperature : float
+        Wall temperature of the fixed mode [K] (> 0).
+    emissivity : float
+        Surface emissivity of the radiative-equilibrium mode, in (0, 1] (default 0.8).
+    prandtl : float
+        Prandtl number of air (default 0.71).
+    """
+
+    enabled: bool = True
+    transition_reynolds: float = 1e6
+    wall_mode: WallTemperatureMode | str = WallTemperatureMode.RADIATIVE_EQUILIBRIUM
+    wall_temperature: float = 1000.0
+    emissivity: float = 0.8
+    prandtl: float = 0.71
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "enabled", bool(self.enabled))
+        object.__setattr__(self, "transition_reynolds", check_range(
+            "transition_reynolds", self.transition_reynolds, 1e4, np.inf))
+        object.__setattr__(self, "wall_mode",
+                           as_enum("wall_mode", self.wall_mode, WallTemperatureMode))
+        object.__setattr__(self, "wall_temperature", check_range(
+            "wall_temperature", self.wall_temperature, 0.0, np.inf, lo_open=True,
+            hi_open=True, unit="K"))
+        object.__setattr__(self, "emissivity", check_range(
+            "emissivity", self.emissivity, 0.0, 1.0, lo_open=True))
+        object.__setattr__(self, "prandtl", check_range(
+            "prandtl", self.prandtl, 0.0, np.inf, lo_open=True, hi_open=True))
+
+
+def running_lengths(vertices, faces, components, centroids, directions) -> np.ndarray:
+    """Distance along the flow from each face's component leading point to its centroid [m].
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n_v, 3)
+        Mesh vertices [m].
+    faces : numpy.ndarray of int, shape (n, 3)
+        Vertex indices of the faces considered.
+    components : numpy.ndarray of int, shape (n,)
+        Component label of each face (labels 0..k-1).
+    centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
+        Face centroids [m] (per condition for moving faces).
+    directions : numpy.ndarray, shape (m, 3)
+        Unit flow direction of each condition.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, n)
+        x = d . (c - r_lead) with r_lead the component vertex of least d . r.
+    """
+    comp = np.asarray(components, dtype=np.int64)
+    k = int(comp.max()) + 1 if comp.size else 0
+    # component of each vertex (through the faces that use it)
+    vcomp = np.full(vertices.shape[0], -1, dtype=np.int64)
+    vcomp[faces.ravel()] = np.repeat(comp, 3)
+    used = np.flatnonzero(vcomp >= 0)
+    order = used[np.argsort(vcomp[used], kind="stable")]
+    starts = np.searchsorted(vcomp[order], np.arange(k))
+    proj = directions @ vertices[order].T  # (m, n_used)
+    lead = np.minimum.reduceat(proj, starts, axis=1)  # (m, k)
+    c = np.asarray(centroids)
+    pc = directions @ c.T if c.ndim == 2 else np.einsum("mnk,mk->mn", c, directions)
+    return pc - lead[:, comp]
+
+
+def _edge_state(mach, gamma, cp, flags):
+    """Edge p_e/p_inf, M_e, T_e/T_inf of each panel (see the module docstring, step 1)."""
+    gm1 = gamma - 1.0
+    m2 = mach * mach
+    t0 = 1.0 + 0.5 * gm1 * m2  # T0 / T_inf
+    expo = gamma / gm1
+    pe = 1.0 + 0.5 * gamma * m2 * cp
+    p0 = np.broadcast_to(t0**expo, np.broadcast_shapes(np.shape(mach), np.shape(cp))).copy()
+    shock = flags == PanelFlag.WINDWARD_SHOCK
+    newt = (flags == PanelFlag.DETACHED_NEWTONIAN) | (flags == PanelFlag.WINDWARD_NEWTONIAN)
+    if np.any(shock) or np.any(newt):
+        mn2 = np.where(shock, m2 * (0.25 * (gamma + 1.0) * cp) + 1.0, m2)
+        mn2 = np.maximum(mn2, 1.0)
+        gp1 = gamma + 1.0
+        p0r = (gp1 * mn2 / (gm1 * mn2 + 2.0)) ** expo * (gp1 / (2.0 * gamma * mn2 - gm1)) ** (
+            1.0 / gm1)  # NACA Report 1135, Eq. 99
+        p0 = np.where(shock | newt, p0 * p0r, p0)
+    live = (pe > 0.0) & (flags != PanelFlag.VACUUM) & (flags != PanelFlag.FAILED)
+    pe_s = np.where(live, pe, 1.0)
+    me2 = np.maximum(2.0 / gm1 * (np.maximum(p0 / pe_s, 1.0) ** (1.0 / expo) - 1.0), 1e-12)
+    te = t0 / (1.0 + 0.5 * gm1 * me2)
+    return np.where(live, pe, 0.0), np.sqrt(me2), te, live
+
+
+def _cf(me, re, te, tw, gamma, turbulent):
+    lam = _eckert_laminar(me, np.maximum(re, 1e-300), te, tw)
+    if not np.any(turbulent):
+        return lam
+    tur = _van_driest_ii(me, np.where(turbulent, re, 1e6), te, tw, gamma)
+    return np.where(turbulent, tur, lam)
+
+
+def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
+                    settings: ViscousSettings):
+    """Wall shear stress over freestream dynamic pressure, tau_w / q_inf, of each panel.
+
+    Unchecked kernel (arrays already validated and broadcastable).
+
+    Parameters
+    ----------
+    mach : numpy.ndarray, shape (m, 1) or (m, n)
+        Mach number of the flow the panel sees (the freestream's, or local under rotation).
+    gamma : float or numpy.ndarray, shape (m, 1)
+        Ratio of specific heats.
+    cp : numpy.ndarray, shape (m, n)
+        Pressure coefficients on the dynamic pressure of ``mach``.
+    flags : numpy.ndarray of int8, shape (m, n)
+        :class:`PanelFlag` of each panel.
+    x : numpy.ndarray, shape (m, n)
+        Running lengths [m] (> 0).
+    freestream_p, freestream_t : numpy.ndarray, shape (m, 1)
+        Freestream static pressure [Pa] and temperature [K].
+    r_gas : float
+        Gas constant [J/(kg K)].
+    settings : ViscousSettings
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, n)
+        tau_w / (rho u^2 / 2) with rho u^2 / 2 the dynamic pressure at ``mach``.
+    """
+    pe, me, te_r, live = _edge_state(mach, gamma, cp, flags)
+    te = te_r * freestream_t
+    rho_e = pe * freestream_p / (r_gas * te)
+    u_e = me * np.sqrt(gamma * r_gas * te)
+    re = rho_e * u_e * np.maximum(x, 0.0) / sutherland_viscosity(te)
+    turbulent = re >= settings.transition_reynolds
+    if settings.wall_mode is WallTemperatureMode.FIXED:
+        tw = np.full_like(te, settings.wall_temperature)
+        cf = _cf(me, re, te, tw, gamma, turbulent)
+    else:
+        pr = settings.prandtl
+        r = np.where(turbulent, TURBULENT_RECOVERY_FACTOR, np.sqrt(pr))
+        taw = te * (1.0 + r * 0.5 * (gamma - 1.0) * me * me)
+        cp_gas = gamma * r_gas / (gamma - 1.0)
+        es = settings.emissivity * STEFAN_BOLTZMANN
+        tw = taw.copy()
+        for _ in range(_CF_PASSES):
+            cf = _cf(me, re, te, tw, gamma, turbulent)
+            h = cf / (2.0 * pr ** (2.0 / 3.0)) * rho_e * u_e * cp_gas  # W/(m^2 K)
+            tw = taw.copy()
+            for _ in range(_NEWTON_STEPS):
+                t3 = tw * tw * tw
+                tw = tw - (es * t3 * tw - h * (taw - tw)) / (4.0 * es * t3 + h)
+        cf = _cf(me, re, te, tw, gamma, turbulent)
+    tau = np.where(live & (re > 0.0), cf * pe * (me / mach) ** 2, 0.0)
+    if not np.all(np.isfinite(tau)):
+        raise InputError("freestream", "skin friction is not finite on some panels "
+                                       "(check the freestream state and running lengths)")
+    return tau
+
+
+def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np.ndarray:
+    """Friction force and moment coefficients [C_F, C_M] per condition, shape (m, 6).
+
+    The friction force of a panel is tau A along its tangent flow direction
+    t = (d - (d.n) n) / |d - (d.n) n| (none on panels normal to the flow); force and moment
+    columns as in :func:`hypergap.aero.loads.load_weights` (moments about the reference point,
+    body frame, divided by (b, c, b)).
+
+    Parameters
+    ----------
+    tau : numpy.ndarray, shape (m, n)
+        tau_w / q_inf of each panel.
+    normals, centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
+        Outward unit normals and centroids [m].
+    areas : numpy.ndarray, shape (n,) or (m, n)
+        Panel areas [m^2].
+    dirs : numpy.ndarray, shape (m, 3) or (m, n, 3)
+        Unit flow direction each panel sees.
+    reference : Reference
+    """
+    d = dirs[:, None, :] if dirs.ndim == 2 else dirs
+    dn = np.sum(d * normals, axis=-1)
+    tang = d - dn[..., None] * normals
+    norm = np.linalg.norm(tang, axis=-1)
+    ok = norm > 1e-12
+    scale = np.where(ok, tau * areas / (reference.area * np.where(ok, norm, 1.0)), 0.0)
+    f = tang * scale[..., None]
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
+    lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
+    mom = np.cross(r, f).sum(axis=1) / lengths
+    return np.concatenate([f.sum(axis=1), mom], axis=-1)
