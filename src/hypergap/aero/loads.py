@@ -44,12 +44,14 @@ from hypergap.validation import InputError, check_range, readonly
 
 __all__ = [
     "AeroCoefficients",
+    "FrictionInputs",
     "PanelLoads",
     "coefficients_from_body_vectors",
     "freestream_direction",
     "integrate_loads",
     "load_weights",
     "local_inclination",
+    "panel_chunk_loads",
     "panel_loads",
 ]
 
@@ -270,6 +272,103 @@ class PanelLoads:
         return np.zeros_like(self.CD) if self.friction is None else self.friction.CD
 
 
+@dataclass(frozen=True)
+class FrictionInputs:
+    """What the friction kernel needs for one chunk of conditions (see :mod:`.viscous`).
+
+    Attributes
+    ----------
+    running_length : numpy.ndarray, shape (m, n)
+        Running length of each panel [m] (:func:`hypergap.aero.viscous.running_lengths`).
+    pressure, temperature : numpy.ndarray, shape (m, 1)
+        Freestream static pressure [Pa] and temperature [K].
+    gas_constant : float
+        [J/(kg K)].
+    settings : ViscousSettings
+    """
+
+    running_length: np.ndarray
+    pressure: np.ndarray
+    temperature: np.ndarray
+    gas_constant: float
+    settings: ViscousSettings
+
+
+def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: PanelMethod,
+                      reference: Reference, *, weights=None, q_hat=None,
+                      friction: FrictionInputs | None = None, include=None):
+    """Pressure (and friction) coefficients of one chunk of conditions: the shared kernel of
+    :func:`panel_loads` and :class:`hypergap.model.FullModel` (unchecked inputs).
+
+    Parameters
+    ----------
+    normals, centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
+        Outward unit normals and centroids [m].
+    areas : numpy.ndarray, shape (n,) or (m, n)
+        Areas [m^2].
+    dirs : numpy.ndarray, shape (m, 3)
+        Freestream directions.
+    mach : numpy.ndarray, shape (m, 1)
+        Freestream Mach numbers.
+    gamma : float or numpy.ndarray, shape (m, 1)
+    method : PanelMethod
+    reference : Reference
+    weights : numpy.ndarray, shape (n, 6), optional
+        Precomputed :func:`load_weights` (fixed panels).
+    q_hat : numpy.ndarray, shape (m,), optional
+        Pitch rate q c / (2 V) (see :func:`panel_loads`, Notes).
+    friction : FrictionInputs, optional
+        Given: the friction coefficients are computed too.
+    include : numpy.ndarray of bool, shape (n,), optional
+        Panels to integrate (others get cp and flags but add nothing).
+
+    Returns
+    -------
+    pressure : numpy.ndarray, shape (m, 6)
+        Pressure force and moment coefficients (FAILED panels left out).
+    friction : numpy.ndarray, shape (m, 6) or None
+    cp : numpy.ndarray, shape (m, n)
+        Pressure coefficients on the freestream dynamic pressure.
+    flags : numpy.ndarray of int8, shape (m, n)
+    """
+    if q_hat is not None:
+        r = np.asarray(centroids) - np.asarray(reference.moment_point)
+        ycr = np.stack([r[..., 2], np.zeros(r.shape[:-1]), -r[..., 0]], axis=-1)  # y x r
+        u = dirs[:, None, :] - (2.0 * q_hat / reference.length)[:, None, None] * ycr
+        speed = np.linalg.norm(u, axis=-1)
+        flow = u / speed[..., None]
+        theta = np.arcsin(np.clip(-np.sum(flow * normals, axis=-1), -1.0, 1.0))
+        mloc = mach * speed
+        if np.any(mloc <= 1.0):
+            raise InputError("q_hat", "q_hat makes the flow some panels see subsonic "
+                                      f"(local Mach down to {float(mloc.min()):.4g})")
+        cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
+        cp = cp_loc * speed**2
+    else:
+        flow = dirs
+        theta = local_inclination(normals, dirs)
+        mloc = mach
+        cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
+        cp = cp_loc
+    w = load_weights(normals, areas, centroids, reference) if weights is None else weights
+    if include is not None:
+        w = w * include[:, None]
+    cpi = np.where(flags == PanelFlag.FAILED, 0.0, cp) if np.any(
+        flags == PanelFlag.FAILED) else cp
+    pressure = cpi @ w if w.ndim == 2 else np.einsum("mn,mnk->mk", cpi, w)
+    fric = None
+    if friction is not None:
+        tau = friction_stress(mloc, gamma, cp_loc, flags, friction.running_length,
+                              friction.pressure, friction.temperature, friction.gas_constant,
+                              friction.settings)
+        if q_hat is not None:
+            tau = tau * speed**2
+        if include is not None:
+            tau = tau * include
+        fric = friction_coefficients(tau, normals, areas, centroids, flow, reference)
+    return pressure, fric, cp, flags
+
+
 def _check_mask(mesh: PanelMesh, mask) -> np.ndarray | None:
     if mask is None:
         return None
@@ -400,18 +499,12 @@ def panel_loads(
     if return_cp or sel is None:
         normals, areas, centroids = mesh.normals, mesh.areas, mesh.centroids
         weights = load_weights(normals, areas, centroids, reference)
-        if sel is not None:
-            weights = weights * sel[:, None]
     else:
         normals, areas, centroids = mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel]
         weights = load_weights(normals, areas, centroids, reference)
     npan = normals.shape[0]
-    faces_used = mesh.faces if (return_cp or sel is None) else mesh.faces[sel]
-    comp_used = comp if (return_cp or sel is None) else comp[sel]
-    _, comp_used = np.unique(comp_used, return_inverse=True)
+    sub = None if (return_cp or sel is None) else np.flatnonzero(sel)
     keep = None if (sel is None or not return_cp) else sel
-    r_rel = centroids - np.asarray(reference.moment_point)
-    y_cross_r = np.stack([r_rel[:, 2], np.zeros(npan), -r_rel[:, 0]], axis=1)  # y x r
     coeffs_f = np.zeros((ncond, 6)) if viscid else None
     counted = np.ones(npan, dtype=bool) if (sel is None or not return_cp) else sel
 
@@ -426,38 +519,18 @@ def panel_loads(
     for i0 in range(0, ncond, step):
         i1 = min(ncond, i0 + step)
         g = float(gf[0]) if scalar_gamma else gf[i0:i1, None]
-        if rotating:
-            u = dirs[i0:i1, None, :] - (2.0 * qf[i0:i1] / reference.length)[:, None, None] * (
-                y_cross_r[None])
-            speed = np.linalg.norm(u, axis=-1)
-            flow = u / speed[..., None]
-            theta = np.arcsin(np.clip(-np.sum(flow * normals, axis=-1), -1.0, 1.0))
-            mloc = mf[i0:i1, None] * speed
-            if np.any(mloc <= 1.0):
-                raise InputError("q_hat", "q_hat makes the flow some panels see subsonic "
-                                          f"(local Mach down to {float(mloc.min()):.4g})")
-            cp_loc, flags = _pressure_kernel(mloc, theta, g, method)
-            cp = cp_loc * speed**2
-        else:
-            flow = dirs[i0:i1]
-            theta = local_inclination(normals, flow)
-            mloc = mf[i0:i1, None]
-            cp, flags = _pressure_kernel(mloc, theta, g, method)
-            cp_loc = cp
+        fr = None
         if viscid:
-            x = running_lengths(mesh.vertices, faces_used, comp_used, centroids, dirs[i0:i1])
-            tau = friction_stress(mloc, g, cp_loc, flags, x, pf[i0:i1, None], tf[i0:i1, None],
-                                  freestream.gas_constant, viscous)
-            if rotating:
-                tau = tau * speed**2
-            if keep is not None:
-                tau = tau * keep
-            coeffs_f[i0:i1] = friction_coefficients(tau, normals, areas, centroids, flow,
-                                                    reference)
-        if np.any(flags == PanelFlag.FAILED):  # keep excluded failures out of the sums
-            coeffs[i0:i1] = np.where(flags == PanelFlag.FAILED, 0.0, cp) @ weights
-        else:
-            coeffs[i0:i1] = cp @ weights
+            x = running_lengths(mesh.vertices, mesh.faces, comp, centroids, dirs[i0:i1], sub)
+            fr = FrictionInputs(x, pf[i0:i1, None], tf[i0:i1, None], freestream.gas_constant,
+                                viscous)
+        pres, fric, cp, flags = panel_chunk_loads(
+            normals, areas, centroids, dirs[i0:i1], mf[i0:i1, None], g, method, reference,
+            weights=weights, q_hat=qf[i0:i1] if rotating else None, friction=fr,
+            include=keep)
+        coeffs[i0:i1] = pres
+        if viscid:
+            coeffs_f[i0:i1] = fric
         fl = flags if counted.all() else flags[:, counted]
         rows = np.arange(i1 - i0, dtype=np.int64)[:, None] * N_FLAGS
         counts[i0:i1] = np.bincount((fl + rows).ravel(), minlength=(i1 - i0) * N_FLAGS).reshape(

@@ -161,30 +161,32 @@ class ViscousSettings:
             "prandtl", self.prandtl, 0.0, np.inf, lo_open=True, hi_open=True))
 
 
-def running_lengths(vertices, faces, components, centroids, directions) -> np.ndarray:
+def running_lengths(vertices, faces, components, centroids, directions, subset=None
+                    ) -> np.ndarray:
     """Distance along the flow from each face's component leading point to its centroid [m].
 
     Parameters
     ----------
     vertices : numpy.ndarray, shape (n_v, 3)
         Mesh vertices [m].
-    faces : numpy.ndarray of int, shape (n, 3)
-        Vertex indices of the faces considered.
-    components : numpy.ndarray of int, shape (n,)
-        Component label of each face (labels 0..k-1).
+    faces : numpy.ndarray of int, shape (n_f, 3)
+        Vertex indices of all faces (every face of a component sets its leading point).
+    components : numpy.ndarray of int, shape (n_f,)
+        Component label of each face (non-negative integers).
     centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
-        Face centroids [m] (per condition for moving faces).
+        Centroids of the faces wanted [m] (per condition for moving faces).
     directions : numpy.ndarray, shape (m, 3)
         Unit flow direction of each condition.
+    subset : numpy.ndarray of int, shape (n,), optional
+        Indices (into ``faces``) of the faces of ``centroids`` (default: all).
 
     Returns
     -------
     numpy.ndarray, shape (m, n)
-        x = d . (c - r_lead) with r_lead the component vertex of least d . r.
+        x = d . c - min over the component's vertices of d . r.
     """
-    comp = np.asarray(components, dtype=np.int64)
-    k = int(comp.max()) + 1 if comp.size else 0
-    # component of each vertex (through the faces that use it)
+    labels, comp = np.unique(np.asarray(components, dtype=np.int64), return_inverse=True)
+    k = labels.size
     vcomp = np.full(vertices.shape[0], -1, dtype=np.int64)
     vcomp[faces.ravel()] = np.repeat(comp, 3)
     used = np.flatnonzero(vcomp >= 0)
@@ -194,7 +196,8 @@ def running_lengths(vertices, faces, components, centroids, directions) -> np.nd
     lead = np.minimum.reduceat(proj, starts, axis=1)  # (m, k)
     c = np.asarray(centroids)
     pc = directions @ c.T if c.ndim == 2 else np.einsum("mnk,mk->mn", c, directions)
-    return pc - lead[:, comp]
+    sub = comp if subset is None else comp[np.asarray(subset)]
+    return pc - lead[:, sub]
 
 
 def _edge_state(mach, gamma, cp, flags):
