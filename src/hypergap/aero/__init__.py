@@ -13,12 +13,14 @@ from hypergap.aero.friction import (
 )
 from hypergap.aero.loads import (
     AeroCoefficients,
+    FrictionInputs,
     PanelLoads,
     coefficients_from_body_vectors,
     freestream_direction,
     integrate_loads,
     load_weights,
     local_inclination,
+    panel_chunk_loads,
     panel_loads,
 )
 from hypergap.aero.mesh import PanelMesh
@@ -37,6 +39,7 @@ __all__ = [
     "AeroCoefficients",
     "BoundaryLayerRegime",
     "Freestream",
+    "FrictionInputs",
     "ViscousSettings",
     "WallTemperatureMode",
     "flat_plate_skin_friction",
@@ -54,6 +57,7 @@ __all__ = [
     "integrate_loads",
     "load_weights",
     "local_inclination",
+    "panel_chunk_loads",
     "panel_loads",
     "panel_pressure_coefficients",
 ]

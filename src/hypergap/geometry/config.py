@@ -30,6 +30,7 @@ __all__ = [
     "MeshConfig",
     "ReferenceConfig",
     "VehicleConfig",
+    "ViscousConfig",
     "WingConfig",
     "load_vehicle_config",
     "parse_vehicle_config",
@@ -120,6 +121,18 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
     "reference": (
         Option("area", Kind.FLOAT, 0.0, 0.0, 1e6, "S [m^2]; 0 = total planform area"),
         Option("length", Kind.FLOAT, 0.0, 0.0, 1e4, "reference length [m]; 0 = body length"),
+    ),
+    "viscous": (
+        Option("enabled", Kind.BOOL, True, doc="add panel skin friction to the aerodynamics"),
+        Option("transition_reynolds", Kind.FLOAT, 1.0e6, 1.0e4, 1.0e12,
+               "transition Reynolds number Re_x,tr (laminar below) [-]"),
+        Option("wall_mode", Kind.STR, "radiative_equilibrium",
+               doc="'radiative_equilibrium' or 'fixed' wall temperature",
+               choices=("radiative_equilibrium", "fixed")),
+        Option("wall_temperature", Kind.FLOAT, 1000.0, 1.0, 5000.0,
+               "wall temperature of the fixed mode [K]"),
+        Option("emissivity", Kind.FLOAT, 0.8, 0.01, 1.0,
+               "surface emissivity of the radiative-equilibrium mode [-]"),
     ),
     "mesh": (
         Option("body_stations", Kind.INT, 90, 16, 2000, "x stations along the body"),
@@ -237,6 +250,17 @@ class MeshConfig:
 
 
 @dataclass(frozen=True)
+class ViscousConfig:
+    """Skin-friction options (``[viscous]``; see :class:`hypergap.aero.ViscousSettings`)."""
+
+    enabled: bool = True
+    transition_reynolds: float = 1.0e6
+    wall_mode: str = "radiative_equilibrium"
+    wall_temperature: float = 1000.0
+    emissivity: float = 0.8
+
+
+@dataclass(frozen=True)
 class VehicleConfig:
     """A complete, validated vehicle description (the parsed vehicle TOML)."""
 
@@ -248,6 +272,7 @@ class VehicleConfig:
     mass: MassConfig
     reference: ReferenceConfig
     mesh: MeshConfig
+    viscous: ViscousConfig = ViscousConfig()
 
 
 _CLASSES = {
@@ -257,6 +282,7 @@ _CLASSES = {
     "mass": MassConfig,
     "reference": ReferenceConfig,
     "mesh": MeshConfig,
+    "viscous": ViscousConfig,
 }
 
 

@@ -24,13 +24,15 @@ from pathlib import Path
 import numpy as np
 
 from hypergap.aero import (
+    FrictionInputs,
     PanelFlag,
     PanelMethod,
     Reference,
+    ViscousSettings,
     freestream_direction,
     load_weights,
-    local_inclination,
-    panel_pressure_coefficients,
+    panel_chunk_loads,
+    running_lengths,
 )
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.model.constants import AeroCoefficients, VehicleConstants
@@ -38,7 +40,7 @@ from hypergap.model.elevon import split_moving_panels
 from hypergap.propulsion import CombustionParameters, ScramjetPerformance, scramjet_performance
 from hypergap.validation import InputError, check_range
 
-__all__ = ["FullModel", "FullModelResult", "ModelCurves"]
+__all__ = ["AeroPart", "FullModel", "FullModelResult", "ModelCurves", "Q_HAT_STEP"]
 
 #: Accepted ranges of the conditions (SI, rad).
 ALPHA_LIMIT = np.pi / 6.0
@@ -49,6 +51,37 @@ ALTITUDE_RANGE = (0.0, 86000.0)
 
 #: condition x panel elements per chunk (bounds temporaries to a few tens of MiB)
 _CHUNK = 1 << 17
+#: Step in q_hat of the central difference for CL_q, Cm_q [-] (truncation O(step^2) ~ 1e-8
+#: relative; the pressure laws are smooth in the inclination through theta = 0).
+Q_HAT_STEP = 1e-3
+
+
+@dataclass(frozen=True)
+class AeroPart:
+    """Aerodynamic coefficients of flat arrays of conditions (:meth:`FullModel.aero_coefficients`).
+
+    Attributes
+    ----------
+    CL, CD, Cm : numpy.ndarray, shape (n,)
+        Totals (pressure + friction), Cm about the CG.
+    CL_friction, CD_friction, Cm_friction : numpy.ndarray, shape (n,)
+        The skin-friction part of the totals (zeros when inviscid).
+    CL_q, Cm_q : numpy.ndarray or None, shape (n,)
+        Rate derivatives dCL/dq_hat, dCm/dq_hat with q_hat = q c / (2 V) (``None`` unless
+        asked for).
+    valid : numpy.ndarray of bool, shape (n,)
+        False where a panel pressure failed.
+    """
+
+    CL: np.ndarray
+    CD: np.ndarray
+    Cm: np.ndarray
+    CL_friction: np.ndarray
+    CD_friction: np.ndarray
+    Cm_friction: np.ndarray
+    CL_q: np.ndarray | None
+    Cm_q: np.ndarray | None
+    valid: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -61,7 +94,12 @@ class FullModelResult:
     ----------
     CL, CD, Cm, CT : numpy.ndarray
         Lift, drag, aerodynamic pitching moment (about the CG, nose up) on S, S c, and the
-        thrust coefficient on S_cap [-].
+        thrust coefficient on S_cap [-].  CL, CD, Cm include skin friction.
+    CD_friction, CL_friction, Cm_friction : numpy.ndarray
+        Skin-friction part of CD, CL, Cm [-] (zeros when friction is disabled).
+    CL_q, Cm_q : numpy.ndarray or None
+        Pitch-damping derivatives dCL/dq_hat, dCm/dq_hat, q_hat = q c / (2 V) positive nose up
+        [-] (central difference of the rotating-panel loads; ``None`` with ``rates=False``).
     lift, drag : numpy.ndarray
         q S CL, q S CD [N].
     pitching_moment : numpy.ndarray
@@ -94,6 +132,11 @@ class FullModelResult:
     propulsion_flags: np.ndarray
     aero_valid: np.ndarray
     propulsion: ScramjetPerformance
+    CD_friction: np.ndarray | None = None
+    CL_friction: np.ndarray | None = None
+    Cm_friction: np.ndarray | None = None
+    CL_q: np.ndarray | None = None
+    Cm_q: np.ndarray | None = None
 
     @property
     def coefficients(self) -> AeroCoefficients:
@@ -147,6 +190,9 @@ class FullModel:
         Surface-pressure method (default tangent wedge + Prandtl-Meyer).
     gamma : float
         Ratio of specific heats of the panel method [-].
+    viscous : ViscousSettings, optional
+        Skin-friction options; default: the vehicle file's ``[viscous]`` table
+        (``vehicle.config.viscous``), or the :class:`ViscousSettings` defaults.
 
     Notes
     -----
@@ -163,13 +209,24 @@ class FullModel:
         combustion: CombustionParameters | None = None,
         method: PanelMethod | str = PanelMethod.TANGENT_WEDGE_PM,
         gamma: float = 1.4,
+        viscous: ViscousSettings | None = None,
     ) -> None:
         self.vehicle = vehicle
         self.combustion = CombustionParameters() if combustion is None else combustion
         self.method = PanelMethod.coerce(method)
         self.gamma = float(check_range("gamma", gamma, 1.0, 3.0, lo_open=True))
+        if viscous is None:
+            cfg = getattr(getattr(vehicle, "config", None), "viscous", None)
+            viscous = ViscousSettings() if cfg is None else ViscousSettings(
+                enabled=cfg.enabled, transition_reynolds=cfg.transition_reynolds,
+                wall_mode=cfg.wall_mode, wall_temperature=cfg.wall_temperature,
+                emissivity=cfg.emissivity)
+        if not isinstance(viscous, ViscousSettings):
+            raise InputError("viscous", "viscous must be a ViscousSettings")
+        self.viscous = viscous
         mesh = vehicle.mesh(0.0)
         self.mesh = mesh
+        self._components = mesh.face_component
         integrate = np.asarray(vehicle.integration_mask, dtype=bool)
         if integrate.shape != (mesh.n_faces,):
             raise InputError("integration_mask", "integration_mask must have one entry per face")
@@ -182,7 +239,10 @@ class FullModel:
             span=getattr(ref, "span", None),
         )
         sel = self._fixed
+        self._i_fixed = np.flatnonzero(sel)
         self._n_fixed = mesh.normals[sel]
+        self._a_fixed = mesh.areas[sel]
+        self._c_fixed = mesh.centroids[sel]
         self._w_fixed = load_weights(mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel],
                                      self.reference)
         fp = vehicle.flowpath
@@ -215,52 +275,91 @@ class FullModel:
         return self._moving.count
 
     # ----------------------------------------------------------------------------------------
-    def aero_coefficients(self, alpha, delta_e, mach) -> tuple[np.ndarray, ...]:
-        """CL, CD, Cm (about the CG) and a validity mask, for flat arrays of conditions.
+    def aero_coefficients(self, alpha, delta_e, mach, altitude=None, *, rates: bool = False
+                          ) -> AeroPart:
+        """Aerodynamic coefficients (about the CG) for flat arrays of conditions.
 
         Parameters
         ----------
         alpha, delta_e, mach : numpy.ndarray, shape (n,)
             Angle of attack [rad], elevon deflection [rad], Mach number [-].
+        altitude : numpy.ndarray, shape (n,), optional
+            Geometric altitude [m] (US 1976 freestream for the skin friction); ``None``
+            leaves the friction out (inviscid).
+        rates : bool
+            Also compute CL_q and Cm_q (central difference in q_hat, step
+            :data:`Q_HAT_STEP`, two more panel evaluations).
 
         Returns
         -------
-        CL, CD, Cm : numpy.ndarray, shape (n,)
-        valid : numpy.ndarray of bool, shape (n,)
+        AeroPart
         """
         n = alpha.size
         dirs = freestream_direction(alpha)
-        coeff = np.zeros((n, 6))
+        viscid = altitude is not None and self.viscous.enabled
+        if viscid:
+            atm = standard_atmosphere(altitude)
+            p_inf = np.asarray(atm.pressure, dtype=float).reshape(-1)
+            t_inf = np.asarray(atm.temperature, dtype=float).reshape(-1)
+        steps = (0.0, Q_HAT_STEP, -Q_HAT_STEP) if rates else (0.0,)
+        tot = np.zeros((len(steps), n, 6))
+        fric = np.zeros((n, 6))
         failed = np.zeros(n, dtype=bool)
-        nf = max(self.n_fixed_panels, 1)
-        step = max(1, _CHUNK // nf)
-        for i0 in range(0, n, step):
-            i1 = min(n, i0 + step)
-            theta = local_inclination(self._n_fixed, dirs[i0:i1])
-            cp, fl = panel_pressure_coefficients(mach[i0:i1, None], theta, self.gamma,
-                                                 self.method)
-            bad = fl == PanelFlag.FAILED
-            failed[i0:i1] |= bad.any(axis=1)
-            coeff[i0:i1] = np.where(bad, 0.0, cp) @ self._w_fixed
+        mesh, comp, ref, method, g = self.mesh, self._components, self.reference, self.method, \
+            self.gamma
         mv = self._moving
+        groups = [(self._i_fixed, max(1, _CHUNK // max(self.n_fixed_panels, 1)))]
         if mv.count:
-            step = max(1, _CHUNK // (4 * mv.count))
+            groups.append((mv.faces, max(1, _CHUNK // (4 * mv.count))))
+        for gi, (faces, step) in enumerate(groups):
             for i0 in range(0, n, step):
                 i1 = min(n, i0 + step)
-                moved = np.asarray(self.vehicle.deflected_vertices(delta_e[i0:i1]), dtype=float)
-                normals, areas, centroids = mv.geometry(moved)
-                theta = local_inclination(normals, dirs[i0:i1])
-                cp, fl = panel_pressure_coefficients(mach[i0:i1, None], theta, self.gamma,
-                                                     self.method)
-                bad = fl == PanelFlag.FAILED
-                failed[i0:i1] |= bad.any(axis=1)
-                w = load_weights(normals, areas, centroids, self.reference)
-                coeff[i0:i1] += np.einsum("mn,mnk->mk", np.where(bad, 0.0, cp), w)
-        cx, cz, my = coeff[:, 0], coeff[:, 2], coeff[:, 4]
+                d = dirs[i0:i1]
+                if gi == 0:
+                    geom = (self._n_fixed, self._a_fixed, self._c_fixed)
+                    w = self._w_fixed
+                else:
+                    moved = np.asarray(self.vehicle.deflected_vertices(delta_e[i0:i1]),
+                                       dtype=float)
+                    geom = mv.geometry(moved)
+                    w = load_weights(*geom, ref)
+                fr = None
+                if viscid:
+                    x = running_lengths(mesh.vertices, mesh.faces, comp, geom[2], d, faces)
+                    fr = FrictionInputs(x, p_inf[i0:i1, None], t_inf[i0:i1, None],
+                                        self.combustion.gas_constant, self.viscous)
+                m = mach[i0:i1, None]
+                for k, qh in enumerate(steps):
+                    qv = None if qh == 0.0 else np.full(i1 - i0, qh)
+                    pres, f, _, flags = panel_chunk_loads(
+                        *geom, d, m, g, method, ref, weights=w, q_hat=qv,
+                        friction=fr)
+                    tot[k, i0:i1] += pres if f is None else pres + f
+                    if k == 0:
+                        failed[i0:i1] |= (flags == PanelFlag.FAILED).any(axis=1)
+                        if f is not None:
+                            fric[i0:i1] += f
         ca, sa = np.cos(alpha), np.sin(alpha)
-        return -cx * sa + cz * ca, cx * ca + cz * sa, my, ~failed
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> FullModelResult:
+        def lift(c):
+            return -c[..., 0] * sa + c[..., 2] * ca
+
+        def drag(c):
+            return c[..., 0] * ca + c[..., 2] * sa
+
+        t0 = tot[0]
+        cl_q = cm_q = None
+        if rates:
+            cl_q = (lift(tot[1]) - lift(tot[2])) / (2.0 * Q_HAT_STEP)
+            cm_q = (tot[1, :, 4] - tot[2, :, 4]) / (2.0 * Q_HAT_STEP)
+        return AeroPart(
+            CL=lift(t0), CD=drag(t0), Cm=t0[:, 4].copy(),
+            CL_friction=lift(fric), CD_friction=drag(fric), Cm_friction=fric[:, 4].copy(),
+            CL_q=cl_q, Cm_q=cm_q, valid=~failed,
+        )
+
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, *, rates: bool = True
+                 ) -> FullModelResult:
         """Aero-propulsive coefficients, forces and moments (vectorized, broadcast).
 
         Parameters
@@ -275,6 +374,9 @@ class FullModel:
             Fuel equivalence ratio [-], in [0, 10].
         altitude : array_like
             Geometric altitude [m], in [0, 86000].
+        rates : bool
+            Also compute the pitch-damping derivatives CL_q, Cm_q (two more panel
+            evaluations); ``False`` leaves them ``None``.
 
         Returns
         -------
@@ -297,7 +399,8 @@ class FullModel:
         shape = arrs[0].shape
         a, d, m, p, h = (np.ascontiguousarray(x).reshape(-1) for x in arrs)
 
-        cl, cd, cm, valid = self.aero_coefficients(a, d, m)
+        aero = self.aero_coefficients(a, d, m, h, rates=rates)
+        cl, cd, cm, valid = aero.CL, aero.CD, aero.Cm, aero.valid
         eng = scramjet_performance(self.flowpath, m.reshape(shape), a.reshape(shape),
                                    p.reshape(shape), h.reshape(shape), self.combustion)
         # the same freestream as the engine's C_T: V = M sqrt(gamma R T), rho = p / (R T)
@@ -319,6 +422,10 @@ class FullModel:
             thrust=rs(thrust), thrust_moment=rs(k.thrust_offset * thrust),
             dynamic_pressure=rs(q), velocity=rs(v),
             propulsion_flags=eng.flags, aero_valid=rs(valid), propulsion=eng,
+            CD_friction=rs(aero.CD_friction), CL_friction=rs(aero.CL_friction),
+            Cm_friction=rs(aero.Cm_friction),
+            CL_q=None if aero.CL_q is None else rs(aero.CL_q),
+            Cm_q=None if aero.Cm_q is None else rs(aero.Cm_q),
         )
 
     def curves(self, mach: float, altitude: float, alphas, delta_es, phi: float = 0.0
