@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hypergap.aero import panel_loads
+from hypergap.aero import Freestream, panel_loads
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, TrimStatus, linearize, solve_trim
 from hypergap.model import FullModel
@@ -37,13 +37,29 @@ def test_model_equals_panel_loads_on_the_deflected_mesh(model):
     des = np.array([-20.0, 0.0, 7.5, 20.0]) * DEG
     alphas = np.array([1.0, -2.0, 4.0, 6.0]) * DEG
     machs = np.array([4.0, 6.0, 8.0, 10.0])
-    r = model.evaluate(alphas, des, machs, 0.0, 26e3)
+    r = model.evaluate(alphas, des, machs, 0.0, 26e3, rates=False)
+    fs = Freestream.at_altitude(26e3)
+    fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
     for i in range(des.size):
         pl = panel_loads(v.mesh(des[i]), machs[i], alphas[i], reference=model.reference,
-                         mask=v.integration_mask)
+                         mask=v.integration_mask, freestream=fs, viscous=model.viscous)
         assert r.CL[i] == pytest.approx(pl.CL, rel=1e-9, abs=1e-12)
         assert r.CD[i] == pytest.approx(pl.CD, rel=1e-9, abs=1e-12)
         assert r.Cm[i] == pytest.approx(pl.Cm, rel=1e-9, abs=1e-12)
+        assert r.CD_friction[i] == pytest.approx(pl.CD_friction, rel=1e-9, abs=1e-12)
+        assert r.Cm_friction[i] == pytest.approx(pl.friction.Cm, rel=1e-9, abs=1e-12)
+
+
+def test_friction_share_of_drag_at_mach6_25km(model):
+    """Issue #15: at Mach 6 / 25 km, alpha = 2 deg, CD_friction is 10-40 % of the total CD
+    (a reference-temperature hand estimate gives 17-19 % of the pressure drag at the Table 2
+    trims, i.e. ~15 % of the total; the range allows the transition and wall-temperature
+    choices)."""
+    r = model.evaluate(2.0 * DEG, 0.0, 6.0, 0.5, 25e3)
+    share = float(r.CD_friction / r.CD)
+    assert 0.10 <= share <= 0.40
+    assert r.CL_q is not None and r.Cm_q is not None
+    assert float(r.Cm_q) < 0.0  # pitch damping
 
 
 def test_default_vehicle_trims_over_the_paper_envelope(model):

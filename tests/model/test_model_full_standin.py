@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hypergap.aero import Reference, panel_loads
+from hypergap.aero import Freestream, Reference, panel_loads
 from hypergap.model.full import FullModel
 from hypergap.validation import InputError
 
@@ -25,13 +25,23 @@ def test_aero_equals_panel_loads_on_deflected_mesh(model, vehicle):
     des = np.array([-20.0, -5.0, 0.0, 10.0, 20.0]) * DEG
     machs = np.array([4.0, 6.0, 7.5, 9.0, 10.0])
     r = model.evaluate(alphas, des, machs, 0.0, 26e3)
+    fs = Freestream.at_altitude(26e3)
+    fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
+    h = 1e-3  # the model's central-difference step (Q_HAT_STEP)
     for i in range(alphas.size):
-        pl = panel_loads(vehicle.mesh(des[i]), machs[i], alphas[i], reference=ref,
-                         mask=vehicle.integration_mask)
+        kw = dict(reference=ref, mask=vehicle.integration_mask, freestream=fs)
+        mesh = vehicle.mesh(des[i])
+        pl = panel_loads(mesh, machs[i], alphas[i], **kw)
         assert r.CL[i] == pytest.approx(pl.CL, rel=1e-10, abs=1e-13)
         assert r.CD[i] == pytest.approx(pl.CD, rel=1e-10, abs=1e-13)
         assert r.Cm[i] == pytest.approx(pl.Cm, rel=1e-10, abs=1e-13)
+        assert r.CD_friction[i] == pytest.approx(pl.CD_friction, rel=1e-10, abs=1e-13)
+        up = panel_loads(mesh, machs[i], alphas[i], q_hat=h, **kw)
+        dn = panel_loads(mesh, machs[i], alphas[i], q_hat=-h, **kw)
+        assert r.CL_q[i] == pytest.approx((up.CL - dn.CL) / (2 * h), rel=1e-8, abs=1e-10)
+        assert r.Cm_q[i] == pytest.approx((up.Cm - dn.Cm) / (2 * h), rel=1e-8, abs=1e-10)
     assert np.all(r.aero_valid)
+    assert np.all(r.CD_friction > 0.0) and np.all(r.Cm_q < 0.0)
 
 
 def test_elevon_trailing_edge_down_adds_lift_and_nose_down_moment(model):
