@@ -1,0 +1,177 @@
+"""Viscous panel loads and pitch-rate derivatives of panel_loads."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hypergap.aero import (
+    Freestream,
+    Reference,
+    ViscousSettings,
+    flat_plate_skin_friction,
+    panel_loads,
+)
+from hypergap.aero.primitives import flat_plate
+from hypergap.validation import InputError
+
+FS = Freestream(pressure=2549.2, temperature=221.552)  # US 1976 at 25 km (DESIGN.md 6)
+LAMINAR_FIXED = ViscousSettings(transition_reynolds=np.inf, wall_mode="fixed",
+                                wall_temperature=600.0)
+
+
+def _plate(chord=1.0, n_chord=400):
+    return flat_plate(chord, 1e-5 * chord, chord, n_chord=n_chord)  # similar shapes
+
+
+def _ref(chord=1.0, x0=0.0):
+    return Reference(area=chord * chord, length=chord, moment_point=(x0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("mach", [3.0, 6.0, 10.0])
+def test_laminar_flat_plate_drag_is_the_integral_of_eckert(mach):
+    """A flat plate at alpha = 0 sees the freestream on both faces: the mean laminar cf over a
+    chord c is 2 cf(c) (cf ~ x^-1/2), so CD_f = 2 faces * 2 cf(Re_c) (Eckert/Blasius;
+    Anderson 2006, section 6.9).  Centroid quadrature of x^-1/2 on 400 strips errs by
+    0.26 sqrt(h/c) = 1.3 % on the first strip, hence 2 %."""
+    chord = 1.0
+    loads = panel_loads(_plate(chord), mach, 0.0, reference=_ref(chord), freestream=FS,
+                        viscous=LAMINAR_FIXED)
+    v = mach * math.sqrt(1.4 * FS.gas_constant * FS.temperature)
+    re_c = FS.density * v * chord / FS.viscosity
+    cf_c = flat_plate_skin_friction(mach, re_c, FS.temperature, 600.0)
+    assert float(loads.CD_friction) == pytest.approx(4.0 * cf_c, rel=0.02)
+    assert float(loads.CD) == pytest.approx(float(loads.CD_friction) + float(
+        panel_loads(_plate(chord), mach, 0.0, reference=_ref(chord)).CD), rel=1e-12)
+    assert abs(float(loads.friction.CL)) < 1e-12  # symmetric faces: no friction lift
+
+
+def test_running_length_scaling():
+    """Laminar cf ~ (rho u x / mu)^-1/2 at a fixed wall temperature, so a plate twice as long
+    has a mean cf smaller by sqrt(2) exactly (same mesh shape, same quadrature error)."""
+    a = panel_loads(_plate(1.0, 50), 6.0, 0.0, reference=_ref(1.0), freestream=FS,
+                    viscous=LAMINAR_FIXED)
+    b = panel_loads(_plate(2.0, 50), 6.0, 0.0, reference=_ref(2.0), freestream=FS,
+                    viscous=LAMINAR_FIXED)
+    assert float(b.CD_friction) == pytest.approx(float(a.CD_friction) / math.sqrt(2.0),
+                                                 rel=1e-9)
+
+
+def test_turbulent_transition_and_wall_temperature_trends():
+    """Earlier transition adds drag (turbulent cf > laminar at the same Re_x); a radiating wall
+    lies between the adiabatic and a cold wall (laminar: colder wall, more friction)."""
+    plate, ref = _plate(10.0, 100), _ref(10.0)
+
+    def cdf(**kw):
+        return float(panel_loads(plate, 6.0, 0.0, reference=ref, freestream=FS,
+                                 viscous=ViscousSettings(**kw)).CD_friction)
+
+    lam = cdf(transition_reynolds=np.inf, wall_mode="fixed", wall_temperature=600.0)
+    tur = cdf(transition_reynolds=1e5, wall_mode="fixed", wall_temperature=600.0)
+    assert tur > 2.0 * lam
+    taw = FS.temperature * (1.0 + math.sqrt(0.71) * 0.2 * 36.0)
+    hot = cdf(transition_reynolds=np.inf, wall_mode="fixed", wall_temperature=taw)
+    cold = cdf(transition_reynolds=np.inf, wall_mode="fixed", wall_temperature=250.0)
+    rad = cdf(transition_reynolds=np.inf, emissivity=0.8)
+    rad_dim = cdf(transition_reynolds=np.inf, emissivity=0.1)
+    assert hot < rad_dim < rad < cold
+
+
+def test_inviscid_without_freestream_or_when_disabled():
+    plate, ref = _plate(1.0, 20), _ref(1.0)
+    inv = panel_loads(plate, 6.0, 0.03, reference=ref)
+    off = panel_loads(plate, 6.0, 0.03, reference=ref, freestream=FS,
+                      viscous=ViscousSettings(enabled=False))
+    assert inv.friction is None and off.friction is None
+    assert float(inv.CD_friction) == 0.0
+    assert float(off.CD) == float(inv.CD)
+
+
+def test_friction_vectorized_over_conditions_matches_loop():
+    plate, ref = _plate(1.0, 20), _ref(1.0, 0.5)
+    machs = np.array([3.0, 6.0, 9.0])
+    alphas = np.array([-0.05, 0.02, 0.1])
+    fs = Freestream(pressure=np.array([5000.0, 2549.2, 1000.0]),
+                    temperature=np.array([216.65, 221.552, 226.0]))
+    vec = panel_loads(plate, machs, alphas, reference=ref, freestream=fs, q_hat=0.01,
+                      chunk_elements=7)
+    for i in range(3):
+        one = panel_loads(plate, machs[i], alphas[i], reference=ref, q_hat=0.01,
+                          freestream=Freestream(fs.pressure[i], fs.temperature[i]))
+        assert vec.CD[i] == pytest.approx(float(one.CD), rel=1e-12)
+        assert vec.Cm[i] == pytest.approx(float(one.Cm), rel=1e-12, abs=1e-15)
+        assert vec.CD_friction[i] == pytest.approx(float(one.CD_friction), rel=1e-12)
+
+
+@pytest.mark.parametrize("mach", [3.0, 4.5, 6.0, 8.0, 10.0])
+def test_flat_plate_rate_derivatives_match_linear_theory(mach):
+    """Thin flat plate, linear (Ackeret) theory (Bisplinghoff, Ashley & Halfman,
+    *Aeroelasticity*, 1955, ch. 5; Ashley & Landahl, *Aerodynamics of Wings and Bodies*, 1965):
+    with q_hat = q c / (2 V), Cm_q = -2/(3 beta) about mid-chord, CL_q = 4/beta and
+    Cm_q = -8/(3 beta) about the leading edge, beta = sqrt(M^2 - 1).
+
+    The tangent-wedge and Prandtl-Meyer laws both have dCp/dtheta = 2/beta at theta = 0
+    exactly, so a central difference at small q_hat (1e-4: local inclinations <= 2e-4 rad,
+    curvature terms cancel by symmetry) reproduces linear theory; 100 chordwise strips resolve
+    the moment (centroid quadrature error ~ 1/(4 n^2)).  Tolerance 1 % (the issue's)."""
+    beta = math.sqrt(mach * mach - 1.0)
+    plate = flat_plate(1.0, 1e-4, 1.0, n_chord=100)
+    h = 1e-4
+
+    def rates(x0):
+        ref = _ref(1.0, x0)
+        up = panel_loads(plate, mach, 0.0, reference=ref, q_hat=h)
+        dn = panel_loads(plate, mach, 0.0, reference=ref, q_hat=-h)
+        return float(up.CL - dn.CL) / (2 * h), float(up.Cm - dn.Cm) / (2 * h)
+
+    _, cmq_mid = rates(0.5)
+    clq_le, cmq_le = rates(0.0)
+    assert cmq_mid == pytest.approx(-2.0 / (3.0 * beta), rel=0.01)
+    assert clq_le == pytest.approx(4.0 / beta, rel=0.01)
+    assert cmq_le == pytest.approx(-8.0 / (3.0 * beta), rel=0.01)
+
+
+def test_pitch_up_rotation_sign():
+    """q_hat > 0 (nose up): the aft plate sees the flow turned up into its lower face
+    (positive lift aft of the leading edge) and the moment about mid-chord is nose down."""
+    plate = flat_plate(1.0, 1e-4, 1.0, n_chord=20)
+    le = panel_loads(plate, 6.0, 0.0, reference=_ref(1.0, 0.0), q_hat=0.01)
+    mid = panel_loads(plate, 6.0, 0.0, reference=_ref(1.0, 0.5), q_hat=0.01)
+    assert float(le.CL) > 0.0 and float(mid.Cm) < 0.0 and float(le.Cm) < 0.0
+    assert float(le.q_hat) == 0.01
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"q_hat": float("nan")}, "q_hat"),
+        ({"q_hat": 0.2}, "q_hat"),
+        ({"freestream": (2549.2, 221.5)}, "freestream"),
+        ({"freestream": FS, "viscous": "laminar"}, "viscous"),
+        ({"freestream": FS, "components": np.zeros(3, dtype=int)}, "components"),
+    ],
+)
+def test_bad_panel_loads_arguments(kwargs, field):
+    with pytest.raises(InputError) as err:
+        panel_loads(_plate(1.0, 4), 6.0, 0.0, reference=_ref(), **kwargs)
+    assert err.value.field == field
+
+
+@pytest.mark.parametrize(
+    ("make", "field"),
+    [
+        (lambda: Freestream(pressure=-1.0, temperature=220.0), "pressure"),
+        (lambda: Freestream(pressure=1e3, temperature=float("inf")), "temperature"),
+        (lambda: ViscousSettings(emissivity=0.0), "emissivity"),
+        (lambda: ViscousSettings(transition_reynolds=float("nan")), "transition_reynolds"),
+        (lambda: ViscousSettings(wall_mode="adiabatic"), "wall_mode"),
+        (lambda: ViscousSettings(wall_temperature=-5.0), "wall_temperature"),
+    ],
+)
+def test_bad_settings_are_named(make, field):
+    with pytest.raises(InputError) as err:
+        make()
+    assert err.value.field == field
+    assert field in str(err.value)
