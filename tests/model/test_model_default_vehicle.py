@@ -37,7 +37,7 @@ def test_model_equals_panel_loads_on_the_deflected_mesh(model):
     des = np.array([-20.0, 0.0, 7.5, 20.0]) * DEG
     alphas = np.array([1.0, -2.0, 4.0, 6.0]) * DEG
     machs = np.array([4.0, 6.0, 8.0, 10.0])
-    r = model.evaluate(alphas, des, machs, 0.0, 26e3, rates=False)
+    r = model.evaluate(alphas, des, machs, 0.0, 26e3)
     fs = Freestream.at_altitude(26e3)
     fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
     for i in range(des.size):
@@ -55,7 +55,7 @@ def test_friction_share_of_drag_at_mach6_25km(model):
     (a reference-temperature hand estimate gives 17-19 % of the pressure drag at the Table 2
     trims, i.e. ~15 % of the total; the range allows the transition and wall-temperature
     choices)."""
-    r = model.evaluate(2.0 * DEG, 0.0, 6.0, 0.5, 25e3)
+    r = model.evaluate(2.0 * DEG, 0.0, 6.0, 0.5, 25e3, rates=True)
     share = float(r.CD_friction / r.CD)
     assert 0.10 <= share <= 0.40
     assert r.CL_q is not None and r.Cm_q is not None

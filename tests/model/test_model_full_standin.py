@@ -24,7 +24,8 @@ def test_aero_equals_panel_loads_on_deflected_mesh(model, vehicle):
     alphas = np.array([-3.0, 0.0, 2.0, 5.0, 8.0]) * DEG
     des = np.array([-20.0, -5.0, 0.0, 10.0, 20.0]) * DEG
     machs = np.array([4.0, 6.0, 7.5, 9.0, 10.0])
-    r = model.evaluate(alphas, des, machs, 0.0, 26e3)
+    r = model.evaluate(alphas, des, machs, 0.0, 26e3, rates=True)
+    assert model.evaluate(alphas, des, machs, 0.0, 26e3).Cm_q is None
     fs = Freestream.at_altitude(26e3)
     fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
     h = 1e-3  # the model's central-difference step (Q_HAT_STEP)

@@ -68,25 +68,32 @@ def sutherland_viscosity(temperature):
     return SUTHERLAND_BETA * t * np.sqrt(t) / (t + SUTHERLAND_S)
 
 
-def _eckert_laminar(mach, re_x, t_e, t_w):
+def _eckert_laminar(mach, re_x, t_e, t_w, mu_e=None):
     t_star = t_e * (0.5 + 0.039 * mach * mach + 0.5 * t_w / t_e)
-    c_star = (t_e / t_star) * (sutherland_viscosity(t_star) / sutherland_viscosity(t_e))
+    mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
+    c_star = (t_e / t_star) * (sutherland_viscosity(t_star) / mu_e)
     return 0.664 * np.sqrt(c_star / re_x)
 
 
-def _van_driest_ii(mach, re_x, t_e, t_w, gamma):
-    r = TURBULENT_RECOVERY_FACTOR
-    rm = r * 0.5 * (gamma - 1.0) * mach * mach
-    a2 = rm * t_e / t_w
-    b = (1.0 + rm) * t_e / t_w - 1.0
-    den = np.sqrt(b * b + 4.0 * a2)
-    big_a = (2.0 * a2 - b) / den
-    big_b = b / den
-    s = np.arcsin(np.clip(big_a, -1.0, 1.0)) + np.arcsin(np.clip(big_b, -1.0, 1.0))
+def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
+    """van Driest II (White 2006, section 7-8.3), with asin A + asin B evaluated as one atan2.
+
+    With s = sqrt(T_e/T_w) one has 1 + b - a^2 = s^2, sqrt(1 - B^2) = 2a/D and
+    sqrt(1 - A^2) = 2 a s / D (D = sqrt(b^2 + 4 a^2)), so
+    sin(asin A + asin B) = 2a (2a^2 - b + b s) / D^2 and
+    cos(asin A + asin B) = (4 a^2 s - (2a^2 - b) b) / D^2: the sum is atan2 of the two
+    numerators (no clipping, one inverse trigonometric call).
+    """
+    rm = TURBULENT_RECOVERY_FACTOR * 0.5 * (gamma - 1.0) * mach * mach
+    ratio = t_e / t_w
+    a2 = rm * ratio
+    b = ratio + a2 - 1.0  # T_aw/T_w - 1
+    c = 2.0 * a2 - b
+    s = np.arctan2(2.0 * np.sqrt(a2) * (c + b * np.sqrt(ratio)), 4.0 * a2 * np.sqrt(ratio) - c * b)
     f_c = rm / (s * s)
-    f_rx = (sutherland_viscosity(t_e) / sutherland_viscosity(t_w)) / f_c
-    ln = np.log(0.06 * f_rx * re_x)
-    return 0.455 / (ln * ln) / f_c
+    mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
+    ln = np.log((0.06 * re_x) * (mu_e / sutherland_viscosity(t_w)) / f_c)
+    return 0.455 / (ln * ln * f_c)
 
 
 def flat_plate_skin_friction(

@@ -58,10 +58,12 @@ __all__ = [
 
 #: Stefan-Boltzmann constant [W/(m^2 K^4)] (CODATA 2018, exact in the SI).
 STEFAN_BOLTZMANN = 5.670374419e-8
-#: Newton iterations of the radiative-equilibrium wall temperature.
-_NEWTON_STEPS = 6
-#: Evaluations of cf (at the current wall temperature) in the radiative-equilibrium solve.
-_CF_PASSES = 2
+#: Newton iterations of the radiative-equilibrium wall temperature: from the upper bound
+#: u0 = (k/(1+k))^(1/4) of the root of u^4 + k u - k = 0, three steps leave a relative error
+#: below 1e-6 for every k in [1e-6, 1e6] (checked in tests/aero/test_aero_viscous.py).
+_NEWTON_STEPS = 3
+#: Evaluations of cf setting the heat-transfer coefficient of the wall-temperature solve.
+_CF_PASSES = 1
 
 
 class WallTemperatureMode(enum.Enum):
@@ -201,40 +203,53 @@ def running_lengths(vertices, faces, components, centroids, directions, subset=N
 
 
 def _edge_state(mach, gamma, cp, flags):
-    """Edge p_e/p_inf, M_e, T_e/T_inf of each panel (see the module docstring, step 1)."""
+    """Edge p_e/p_inf, M_e^2, T_e/T_inf of each panel (see the module docstring, step 1).
+
+    T_e from the panel's own process, without iteration: behind an attached oblique shock the
+    static-temperature jump of its normal Mach component (NACA Report 1135, Eq. 94, a rational
+    function); on expansion/parallel/shadowed panels isentropic from the freestream,
+    (p_e/p_inf)^((gamma-1)/gamma); on Newtonian panels isentropic from the normal-shock total
+    pressure, T_0 (p_e/p_0')^((gamma-1)/gamma).  M_e^2 = 2/(gamma-1) (T_0/T_e - 1).
+    """
     gm1 = gamma - 1.0
+    gp1 = gamma + 1.0
     m2 = mach * mach
     t0 = 1.0 + 0.5 * gm1 * m2  # T0 / T_inf
-    expo = gamma / gm1
-    pe = 1.0 + 0.5 * gamma * m2 * cp
-    p0 = np.broadcast_to(t0**expo, np.broadcast_shapes(np.shape(mach), np.shape(cp))).copy()
-    shock = flags == PanelFlag.WINDWARD_SHOCK
-    newt = (flags == PanelFlag.DETACHED_NEWTONIAN) | (flags == PanelFlag.WINDWARD_NEWTONIAN)
-    if np.any(shock) or np.any(newt):
-        mn2 = np.where(shock, m2 * (0.25 * (gamma + 1.0) * cp) + 1.0, m2)
-        mn2 = np.maximum(mn2, 1.0)
-        gp1 = gamma + 1.0
-        p0r = (gp1 * mn2 / (gm1 * mn2 + 2.0)) ** expo * (gp1 / (2.0 * gamma * mn2 - gm1)) ** (
-            1.0 / gm1)  # NACA Report 1135, Eq. 99
-        p0 = np.where(shock | newt, p0 * p0r, p0)
+    pe = 1.0 + (0.5 * gamma) * m2 * cp
     live = (pe > 0.0) & (flags != PanelFlag.VACUUM) & (flags != PanelFlag.FAILED)
-    pe_s = np.where(live, pe, 1.0)
-    me2 = np.maximum(2.0 / gm1 * (np.maximum(p0 / pe_s, 1.0) ** (1.0 / expo) - 1.0), 1e-12)
-    te = t0 / (1.0 + 0.5 * gm1 * me2)
-    return np.where(live, pe, 0.0), np.sqrt(me2), te, live
+    base = np.where(live, pe, 1.0)
+    newt = (flags == PanelFlag.DETACHED_NEWTONIAN) | (flags == PanelFlag.WINDWARD_NEWTONIAN)
+    any_newt = bool(np.any(newt))
+    if any_newt:
+        # total pressure behind the normal shock over p_inf (NACA Report 1135, Eq. 99)
+        p0n = (gp1 * m2 / (gm1 * m2 + 2.0)) ** (gamma / gm1) * (
+            gp1 / (2.0 * gamma * m2 - gm1)) ** (1.0 / gm1) * t0 ** (gamma / gm1)
+        base = np.where(newt, base / p0n, base)
+    te = base ** (gm1 / gamma)
+    if any_newt:
+        te = np.where(newt, te * t0, te)
+    shock = flags == PanelFlag.WINDWARD_SHOCK
+    if np.any(shock):
+        mn2 = np.maximum(m2 * ((0.25 * gp1) * cp) + 1.0, 1.0)  # M^2 sin^2(beta)
+        tr = (2.0 * gamma * mn2 - gm1) * (gm1 * mn2 + 2.0) / (gp1 * gp1 * mn2)
+        te = np.where(shock, tr, te)
+    me2 = np.maximum((2.0 / gm1) * (t0 / te - 1.0), 1e-12)
+    return np.where(live, pe, 0.0), me2, te, live
 
 
-def _cf(me, re, te, tw, gamma, turbulent):
-    lam = _eckert_laminar(me, np.maximum(re, 1e-300), te, tw)
+def _cf(me, re, te, tw, gamma, turbulent, mu_e):
+    """cf on each panel: Eckert where laminar, van Driest II where turbulent."""
     if not np.any(turbulent):
-        return lam
-    tur = _van_driest_ii(me, np.where(turbulent, re, 1e6), te, tw, gamma)
-    return np.where(turbulent, tur, lam)
+        return _eckert_laminar(me, re, te, tw, mu_e)
+    tur = _van_driest_ii(me, re, te, tw, gamma, mu_e)
+    if np.all(turbulent):
+        return tur
+    return np.where(turbulent, tur, _eckert_laminar(me, re, te, tw, mu_e))
 
 
 def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
                     settings: ViscousSettings):
-    """Wall shear stress over freestream dynamic pressure, tau_w / q_inf, of each panel.
+    """Wall shear stress over the dynamic pressure of ``mach``, tau_w / (rho u^2 / 2).
 
     Unchecked kernel (arrays already validated and broadcastable).
 
@@ -259,33 +274,45 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     Returns
     -------
     numpy.ndarray, shape (m, n)
-        tau_w / (rho u^2 / 2) with rho u^2 / 2 the dynamic pressure at ``mach``.
+        tau_w / (rho u^2 / 2) = cf (p_e / p) (M_e / M)^2.
+
+    Notes
+    -----
+    Radiative equilibrium: cf at the adiabatic wall T_aw sets the heat-transfer coefficient
+    h = St rho_e u_e c_p; with u = T_w / T_aw and k = h / (eps sigma T_aw^3) the balance
+    eps sigma T_w^4 = h (T_aw - T_w) reads u^4 + k u - k = 0, solved by Newton iterations from
+    u0 = (k / (1 + k))^(1/4) -- an upper bound of the root (the residual there is
+    k (u0 - k/(1+k)) >= 0), so the iterates on this convex, increasing residual fall
+    monotonically to it; cf is then evaluated at T_w (one fixed-point pass on the weak cf(T_w)
+    dependence; ``tests/aero/test_aero_viscous.py`` bounds its effect on the friction drag).
     """
-    pe, me, te_r, live = _edge_state(mach, gamma, cp, flags)
+    pe, me2, te_r, live = _edge_state(mach, gamma, cp, flags)
+    me = np.sqrt(me2)
     te = te_r * freestream_t
     rho_e = pe * freestream_p / (r_gas * te)
     u_e = me * np.sqrt(gamma * r_gas * te)
-    re = rho_e * u_e * np.maximum(x, 0.0) / sutherland_viscosity(te)
+    mu_e = sutherland_viscosity(te)
+    re = np.maximum(rho_e * u_e * x / mu_e, 1e-300)
     turbulent = re >= settings.transition_reynolds
     if settings.wall_mode is WallTemperatureMode.FIXED:
         tw = np.full_like(te, settings.wall_temperature)
-        cf = _cf(me, re, te, tw, gamma, turbulent)
     else:
         pr = settings.prandtl
         r = np.where(turbulent, TURBULENT_RECOVERY_FACTOR, np.sqrt(pr))
-        taw = te * (1.0 + r * 0.5 * (gamma - 1.0) * me * me)
-        cp_gas = gamma * r_gas / (gamma - 1.0)
+        taw = te * (1.0 + r * (0.5 * (gamma - 1.0)) * me2)
         es = settings.emissivity * STEFAN_BOLTZMANN
-        tw = taw.copy()
+        hfac = rho_e * u_e * (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0)))
+        tw = taw
         for _ in range(_CF_PASSES):
-            cf = _cf(me, re, te, tw, gamma, turbulent)
-            h = cf / (2.0 * pr ** (2.0 / 3.0)) * rho_e * u_e * cp_gas  # W/(m^2 K)
-            tw = taw.copy()
+            h = _cf(me, re, te, tw, gamma, turbulent, mu_e) * hfac  # W/(m^2 K)
+            k = h / (es * taw * taw * taw)  # u^4 + k u - k = 0 with u = T_w / T_aw
+            u = np.maximum(np.sqrt(np.sqrt(k / (1.0 + k))), 1e-3)  # an upper bound of the root
             for _ in range(_NEWTON_STEPS):
-                t3 = tw * tw * tw
-                tw = tw - (es * t3 * tw - h * (taw - tw)) / (4.0 * es * t3 + h)
-        cf = _cf(me, re, te, tw, gamma, turbulent)
-    tau = np.where(live & (re > 0.0), cf * pe * (me / mach) ** 2, 0.0)
+                u3 = u * u * u
+                u -= (u3 * u + k * (u - 1.0)) / (4.0 * u3 + k)
+            tw = u * taw
+    cf = _cf(me, re, te, tw, gamma, turbulent, mu_e)
+    tau = np.where(live, cf * pe * (me2 / (mach * mach)), 0.0)
     if not np.all(np.isfinite(tau)):
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
@@ -312,6 +339,20 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np
         Unit flow direction each panel sees.
     reference : Reference
     """
+    lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
+    if dirs.ndim == 2 and normals.ndim == 2 and r.ndim == 2:
+        # fixed panels, one direction per condition: t_i |t_i| = d - (d.n_i) n_i, so the sums
+        # are matrix products (no (m, n, 3) temporaries)
+        dn = dirs @ normals.T  # (m, n)
+        norm = np.sqrt(np.maximum(1.0 - dn * dn, 0.0))
+        ok = norm > 1e-12
+        sc = np.where(ok, tau * (areas / reference.area) / np.where(ok, norm, 1.0), 0.0)
+        ssum = sc.sum(axis=1)
+        sdn = sc * dn
+        force = dirs * ssum[:, None] - sdn @ normals
+        mom = np.cross(sc @ r, dirs) - sdn @ np.cross(r, normals)
+        return np.concatenate([force, mom / lengths], axis=-1)
     d = dirs[:, None, :] if dirs.ndim == 2 else dirs
     dn = np.sum(d * normals, axis=-1)
     tang = d - dn[..., None] * normals
@@ -319,7 +360,5 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np
     ok = norm > 1e-12
     scale = np.where(ok, tau * areas / (reference.area * np.where(ok, norm, 1.0)), 0.0)
     f = tang * scale[..., None]
-    r = np.asarray(centroids) - np.asarray(reference.moment_point)
-    lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
     mom = np.cross(r, f).sum(axis=1) / lengths
     return np.concatenate([f.sum(axis=1), mom], axis=-1)

@@ -99,7 +99,7 @@ class FullModelResult:
         Skin-friction part of CD, CL, Cm [-] (zeros when friction is disabled).
     CL_q, Cm_q : numpy.ndarray or None
         Pitch-damping derivatives dCL/dq_hat, dCm/dq_hat, q_hat = q c / (2 V) positive nose up
-        [-] (central difference of the rotating-panel loads; ``None`` with ``rates=False``).
+        [-] (central difference of the rotating-panel loads; ``None`` unless ``rates=True``).
     lift, drag : numpy.ndarray
         q S CL, q S CD [N].
     pitching_moment : numpy.ndarray
@@ -358,7 +358,7 @@ class FullModel:
             CL_q=cl_q, Cm_q=cm_q, valid=~failed,
         )
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude, *, rates: bool = True
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, *, rates: bool = False
                  ) -> FullModelResult:
         """Aero-propulsive coefficients, forces and moments (vectorized, broadcast).
 
@@ -376,7 +376,8 @@ class FullModel:
             Geometric altitude [m], in [0, 86000].
         rates : bool
             Also compute the pitch-damping derivatives CL_q, Cm_q (two more panel
-            evaluations); ``False`` leaves them ``None``.
+            evaluations, about 3x the aerodynamic cost); ``False`` (default) leaves them
+            ``None``.
 
         Returns
         -------
