@@ -175,3 +175,30 @@ def test_bad_settings_are_named(make, field):
         make()
     assert err.value.field == field
     assert field in str(err.value)
+
+
+def test_radiative_wall_ratio_solves_the_balance():
+    """u^4 + k u - k = 0 (eps sigma Tw^4 = h (Taw - Tw)) to 1e-6 for k in [1e-6, 1e6], against
+    scipy's bracketing root finder (Brent 1973) on (0, 1]."""
+    from scipy.optimize import brentq
+
+    from hypergap.aero.viscous import radiative_wall_ratio
+
+    ks = np.logspace(-6, 6, 61)
+    u = radiative_wall_ratio(ks)
+    ref = np.array([brentq(lambda v, k=k: v**4 + k * v - k, 0.0, 1.0, xtol=1e-15) for k in ks])
+    np.testing.assert_allclose(u, ref, rtol=1e-6)
+
+
+def test_one_fixed_point_pass_for_the_wall_temperature(monkeypatch):
+    """cf at the adiabatic wall sets h for the radiating-wall solve (one pass): against the
+    converged fixed point (8 passes), the friction drag of a 10 m plate at Mach 6-10 differs by
+    under 3 % (the weak cf(Tw) dependence; measured 1-2 % on the default vehicle)."""
+    import hypergap.aero.viscous as visc
+
+    plate, ref = _plate(10.0, 100), _ref(10.0)
+    machs = np.array([6.0, 8.0, 10.0])
+    one = panel_loads(plate, machs, 0.02, reference=ref, freestream=FS).CD_friction
+    monkeypatch.setattr(visc, "_CF_PASSES", 8)
+    conv = panel_loads(plate, machs, 0.02, reference=ref, freestream=FS).CD_friction
+    np.testing.assert_allclose(one, conv, rtol=0.03)

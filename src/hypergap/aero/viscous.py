@@ -53,6 +53,7 @@ __all__ = [
     "WallTemperatureMode",
     "friction_coefficients",
     "friction_stress",
+    "radiative_wall_ratio",
     "running_lengths",
 ]
 
@@ -202,6 +203,21 @@ def running_lengths(vertices, faces, components, centroids, directions, subset=N
     return pc - lead[:, sub]
 
 
+def radiative_wall_ratio(k):
+    """Root u in (0, 1) of u^4 + k u - k = 0: the radiative-equilibrium T_w / T_aw.
+
+    eps sigma T_w^4 = h (T_aw - T_w) with u = T_w / T_aw and k = h / (eps sigma T_aw^3) >= 0.
+    Newton iterations (:data:`_NEWTON_STEPS`) from u0 = max((k/(1+k))^(1/4), 1e-3), an upper
+    bound of the root (the residual there is k (u0 - k/(1+k)) >= 0; the residual is convex and
+    increasing in u, so the iterates fall monotonically to the root).
+    """
+    u = np.maximum(np.sqrt(np.sqrt(k / (1.0 + k))), 1e-3)
+    for _ in range(_NEWTON_STEPS):
+        u3 = u * u * u
+        u = u - (u3 * u + k * (u - 1.0)) / (4.0 * u3 + k)
+    return u
+
+
 def _edge_state(mach, gamma, cp, flags):
     """Edge p_e/p_inf, M_e^2, T_e/T_inf of each panel (see the module docstring, step 1).
 
@@ -305,12 +321,7 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
         tw = taw
         for _ in range(_CF_PASSES):
             h = _cf(me, re, te, tw, gamma, turbulent, mu_e) * hfac  # W/(m^2 K)
-            k = h / (es * taw * taw * taw)  # u^4 + k u - k = 0 with u = T_w / T_aw
-            u = np.maximum(np.sqrt(np.sqrt(k / (1.0 + k))), 1e-3)  # an upper bound of the root
-            for _ in range(_NEWTON_STEPS):
-                u3 = u * u * u
-                u -= (u3 * u + k * (u - 1.0)) / (4.0 * u3 + k)
-            tw = u * taw
+            tw = radiative_wall_ratio(h / (es * taw * taw * taw)) * taw
     cf = _cf(me, re, te, tw, gamma, turbulent, mu_e)
     tau = np.where(live, cf * pe * (me2 / (mach * mach)), 0.0)
     if not np.all(np.isfinite(tau)):
