@@ -3,7 +3,8 @@
 :class:`PanelMesh` (mesh I/O and checks), local-inclination surface-pressure methods
 (tangent wedge, modified Newtonian, Prandtl-Meyer), skin friction from the panels' edge state
 (:func:`flat_plate_skin_friction`, :mod:`hypergap.aero.viscous`) and vectorized load
-integration (:func:`panel_loads`, with quasi-steady pitch rate ``q_hat``).  Frame and signs: DESIGN.md section 3 (x aft, y starboard, z up).
+integration (:func:`panel_loads`, with quasi-steady pitch rate ``q_hat``).  Frame and signs:
+DESIGN.md section 3 (x aft, y starboard, z up).
 """
 
 from hypergap.aero.friction import (
