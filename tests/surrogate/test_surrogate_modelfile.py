@@ -106,11 +106,14 @@ def test_round_trip_is_exact(seed):
         domain={"mach": (4.0, float(rng.uniform(5, 12))), "alpha": (-0.1, 1 / 3)},
         provenance={"seed": seed, "vaf": [99.1, 1 / 7], "when": "2026-12-12",
                     "metrics": {"CL": {"rmse": float(rng.uniform())}}, "ok": True},
+        rate_coefficients={k: _random_poly(rng, int(rng.integers(1, 4))) for k in
+                           ("CL", "Cm") if rng.uniform() < 0.7},
     )
     back = loads_model_file(dumps_model_file(model))
     assert back.name == model.name and back.vehicle == model.vehicle
     for k in ("CL", "CD", "Cm", "CT"):
         assert back.coefficients[k] == model.coefficients[k]  # bit-exact
+        assert back.rate_coefficients[k] == model.rate_coefficients[k]
     assert dict(back.domain) == dict(model.domain)
     assert back.provenance["vaf"] == [99.1, 1 / 7]
     assert back.provenance["metrics"] == model.provenance["metrics"]
@@ -152,8 +155,8 @@ def test_unknown_keys_and_variables_refused_with_line_and_name(old, new, name):
 
 
 def test_unknown_format_and_coefficient_refused():
-    text = HAND.replace("hypergap-model/1", "hypergap-model/2")
-    with pytest.raises(InputError, match=r"^m.toml:1: format = 'hypergap-model/2'"):
+    text = HAND.replace("hypergap-model/1", "hypergap-model/3")
+    with pytest.raises(InputError, match=r"^m.toml:1: format = 'hypergap-model/3'"):
         loads_model_file(text, "m.toml")
     text = HAND.replace("[[coefficients.CT]]", "[[coefficients.CY]]")
     with pytest.raises(InputError, match="'CY'") as info:
@@ -187,3 +190,82 @@ def test_documented_example_is_a_valid_model_file():
     assert m.vehicle.mass == 63500.0 and m.coefficients["CL"].n_terms == 4
     assert m.evaluate(0.05, 0.0, 6.0, 0.5, 25000.0).CL == pytest.approx(
         0.0182 + 2.5138 * 0.05 + 17.99 * 0.05 / 6.0 - 3.4e-4 / 36.0, rel=1e-14)
+
+
+# ---- format 2: the rate variable q_hat = q c_bar / (2 V) ----------------------------------------
+
+RATE_TERMS = """
+[[coefficients.Cm]]
+c = -0.2289
+powers = { q_hat = 1 }
+[[coefficients.Cm]]
+c = -6.796
+powers = { alpha = 2, q_hat = 1 }
+[[coefficients.CL]]
+c = 1.5
+powers = { q_hat = 1, mach = -1 }
+"""
+
+
+def _v2(extra=RATE_TERMS):
+    text = HAND.replace("hypergap-model/1", "hypergap-model/2")
+    return text.replace("[provenance]", extra + "\n[provenance]")
+
+
+def test_version_1_file_still_loads_without_rate_terms():
+    m = loads_model_file(HAND)
+    assert not m.has_rate_terms
+    np.testing.assert_array_equal(m.rate_derivatives(0.1, 0.0, 6.0, 0.5, 25e3), np.zeros(4))
+    c0, c1 = m.evaluate(0.1, 0.2, 5.0, 0.5, 25e3), m.evaluate(0.1, 0.2, 5.0, 0.5, 25e3, 0.3)
+    assert c0 == c1  # no q_hat terms: the rate is ignored exactly
+
+
+def test_version_2_rate_terms_evaluate_as_written():
+    # C = P(x) + q_hat P_q(x), written out by hand from the file's terms
+    m = loads_model_file(_v2(), "m.toml")
+    a, mach, qh = 0.1, 5.0, 0.02
+    c = m.evaluate(a, 0.2, mach, 0.5, 25000.0, qh)
+    assert c.Cm == pytest.approx(-0.17 * 0.2 + qh * (-0.2289 - 6.796 * a * a), rel=1e-14)
+    assert c.CL == pytest.approx(0.0182 + 2.5 * a + 18.0 * a / mach + qh * 1.5 / mach,
+                                 rel=1e-14)
+    assert c.CD == pytest.approx(0.0066 + 6.3 * a * a, rel=1e-15)
+    rd = m.rate_derivatives(a, 0.2, mach, 0.5, 25000.0)
+    np.testing.assert_allclose(rd, [1.5 / mach, 0.0, -0.2289 - 6.796 * a * a, 0.0], rtol=1e-14)
+    g = m.gradient(a, 0.2, mach, 0.5, 25000.0, qh)
+    assert g[2, 0] == pytest.approx(qh * (-2 * 6.796 * a), rel=1e-14)  # dCm/dalpha at q_hat
+    assert g[0, 2] == pytest.approx(-18.0 * a / mach**2 - qh * 1.5 / mach**2, rel=1e-14)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(-0.1, 0.2), st.floats(4.0, 12.0), st.floats(-0.05, 0.05))
+def test_coefficients_are_linear_in_q_hat(alpha, mach, qh):
+    # invariant: C(q_hat) - C(0) = q_hat dC/dq_hat exactly up to round-off
+    m = loads_model_file(_v2())
+    c1 = m.evaluate(alpha, 0.0, mach, 0.5, 25e3, qh).as_array()
+    c0 = m.evaluate(alpha, 0.0, mach, 0.5, 25e3).as_array()
+    rd = m.rate_derivatives(alpha, 0.0, mach, 0.5, 25e3)
+    np.testing.assert_allclose(c1 - c0, qh * rd, rtol=0, atol=1e-15)
+
+
+def test_rate_variable_refused_in_version_1_and_above_power_1():
+    text = HAND.replace("[provenance]", RATE_TERMS + "\n[provenance]")
+    with pytest.raises(InputError, match="needs format = \"hypergap-model/2\"") as info:
+        loads_model_file(text, "m.toml")
+    # CL is read before Cm: the first refused term is CL's
+    assert f"m.toml:{_line_of(text, 'q_hat = 1, mach')}:" in str(info.value)
+    for bad in ("2", "-1", "1.0", "true"):
+        with pytest.raises(InputError, match=r"q_hat = .* outside the allowed range \[0, 1\]"):
+            loads_model_file(_v2(RATE_TERMS.replace("{ q_hat = 1 }", f"{{ q_hat = {bad} }}")))
+
+
+def test_version_2_only_rate_terms_round_trip(tmp_path):
+    # a coefficient with rate terms only (no q_hat-free part) is written and read back
+    m = loads_model_file(_v2())
+    only = ModelFile("r", VEHICLE, {"CL": Polynomial.zero(), "CD": Polynomial.zero(),
+                                    "Cm": Polynomial.zero(), "CT": Polynomial.zero()},
+                     rate_coefficients={"Cm": m.rate_coefficients["Cm"]})
+    text = dumps_model_file(only)
+    assert text.startswith('format = "hypergap-model/2"')
+    back = read_model_file(write_model_file(only, tmp_path / "r.toml"))
+    assert back.rate_coefficients["Cm"] == m.rate_coefficients["Cm"]
+    assert back.coefficients["Cm"].n_terms == 0 and back.rate_coefficients["CL"].n_terms == 0

@@ -1,8 +1,13 @@
 """The model file: a TOML description of a polynomial aero-propulsive model.
 
 The surrogate stage writes it, the flight-model stage reads it, and a user can write one by hand
-for a published curve fit.  The format (``format = "hypergap-model/1"``) is documented with a full
-example in ``docs/model-file.md``.  Reading uses :mod:`tomllib` only (the file is never evaluated
+for a published curve fit.  The format (``format = "hypergap-model/2"``; version 1 files, which
+have no rate variable, still load) is documented with a full example in ``docs/model-file.md``.
+
+Version 2 adds the rate variable ``q_hat = q c_bar / (2 V)`` (DESIGN.md section 3): a term may
+carry ``q_hat = 1`` in its powers (quasi-steady rate derivatives are linear in q_hat, so the
+allowed power range is [0, 1]).  Each coefficient is then C = P(x) + q_hat * P_q(x) with P_q the
+rate derivative dC/dq_hat (e.g. Cm_q, CL_q), a polynomial in the five flight variables.  Reading uses :mod:`tomllib` only (the file is never evaluated
 as code); unknown formats, keys or variables are refused with the line number and the name.
 Writing is done by hand (no TOML writer dependency), atomically (temporary file plus
 :func:`os.replace`), with ``repr`` floats so that a write/read round trip is exact.
@@ -31,11 +36,15 @@ from hypergap.model.constants import (
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
 
-__all__ = ["FORMAT", "ModelFile", "read_model_file", "write_model_file", "dumps_model_file",
+__all__ = ["FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file", "write_model_file", "dumps_model_file",
            "loads_model_file"]
 
-#: The format tag this module reads and writes.
-FORMAT = "hypergap-model/1"
+#: The format tag this module writes.
+FORMAT = "hypergap-model/2"
+#: The format tags this module reads (version 1 has no ``q_hat`` variable).
+FORMATS = ("hypergap-model/1", FORMAT)
+#: Name of the rate variable of format 2: q_hat = q c_bar / (2 V) [-].
+RATE_VARIABLE = "q_hat"
 
 _TOP_KEYS = ("format", "name", "vehicle", "domain", "coefficients", "provenance")
 _VEHICLE_KEYS = ("mass", "pitch_inertia", "reference_area", "reference_length", "capture_area",
@@ -63,6 +72,11 @@ class ModelFile:
     provenance : Mapping[str, object]
         Free-form metadata (config hash, sample count, seed, metrics, date ...): TOML values
         (str, int, float, bool, lists and nested mappings of them).
+    rate_coefficients : Mapping[str, Polynomial]
+        Rate derivatives dC/dq_hat per coefficient (``Cm_q``, ``CL_q`` ...), polynomials in the
+        five flight variables; the coefficient is C = P + q_hat P_q with
+        q_hat = q c_bar / (2 V) [-].  Missing keys are identically zero (always the case for a
+        version-1 file).
     """
 
     name: str
@@ -70,6 +84,7 @@ class ModelFile:
     coefficients: Mapping[str, Polynomial]
     domain: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     provenance: Mapping[str, object] = field(default_factory=dict)
+    rate_coefficients: Mapping[str, Polynomial] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
@@ -94,13 +109,28 @@ class ModelFile:
                 raise InputError(f"domain.{k}", f"domain.{k} = [{lo}, {hi}] must be finite with "
                                                 f"lower < upper")
             dom[k] = (lo, hi)
+        rates = dict(self.rate_coefficients)
+        for k, p in rates.items():
+            if k not in COEFFICIENT_NAMES:
+                raise InputError("rate_coefficients", f"rate_coefficients key {k!r} is not one "
+                                                      f"of {', '.join(COEFFICIENT_NAMES)}")
+            if not isinstance(p, Polynomial):
+                raise InputError(f"rate_coefficients.{k}",
+                                 f"rate_coefficients.{k} must be a Polynomial")
         object.__setattr__(self, "coefficients",
                            MappingProxyType({k: coefs[k] for k in COEFFICIENT_NAMES}))
+        object.__setattr__(self, "rate_coefficients", MappingProxyType(
+            {k: rates.get(k, Polynomial.zero()) for k in COEFFICIENT_NAMES}))
         object.__setattr__(self, "domain",
                            MappingProxyType({k: dom[k] for k in VARIABLES if k in dom}))
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
+    @property
+    def has_rate_terms(self) -> bool:
+        """Whether any coefficient depends on q_hat (a version-2 feature)."""
+        return any(p.n_terms for p in self.rate_coefficients.values())
+
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> AeroCoefficients:
         """The four coefficients at the given flight conditions (broadcast).
 
         Parameters
@@ -111,15 +141,37 @@ class ModelFile:
             Mach number and equivalence ratio [-].
         altitude : array_like
             Geometric altitude [m].
+        q_hat : array_like
+            Non-dimensional pitch rate q c_bar / (2 V) [-], positive nose up; default 0.
         """
-        vals = [self.coefficients[k].evaluate(alpha, delta_e, mach, phi, altitude)
-                for k in COEFFICIENT_NAMES]
+        args = (alpha, delta_e, mach, phi, altitude)
+        vals = []
+        for k in COEFFICIENT_NAMES:
+            v = self.coefficients[k].evaluate(*args)
+            rate = self.rate_coefficients[k]
+            if rate.n_terms:
+                v = v + np.asarray(q_hat) * rate.evaluate(*args)
+            vals.append(v)
         return AeroCoefficients(*vals)
 
-    def gradient(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """Exact partial derivatives, shape ``(4, ..., 5)`` (coefficient, points, variable)."""
-        return np.stack([self.coefficients[k].gradient(alpha, delta_e, mach, phi, altitude)
-                         for k in COEFFICIENT_NAMES])
+    def gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> np.ndarray:
+        """Exact partial derivatives w.r.t. the five flight variables at fixed q_hat, shape
+        ``(4, ..., 5)`` (coefficient, points, variable)."""
+        args = (alpha, delta_e, mach, phi, altitude)
+        out = []
+        for k in COEFFICIENT_NAMES:
+            g = self.coefficients[k].gradient(*args)
+            rate = self.rate_coefficients[k]
+            if rate.n_terms:
+                g = g + np.asarray(q_hat)[..., None] * rate.gradient(*args)
+            out.append(g)
+        return np.stack(np.broadcast_arrays(*out))
+
+    def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """dC/dq_hat of (CL, CD, Cm, CT), shape ``(4, ...)`` [-] (exact: C is linear in q_hat)."""
+        args = (alpha, delta_e, mach, phi, altitude)
+        return np.stack(np.broadcast_arrays(
+            *(self.rate_coefficients[k].evaluate(*args) for k in COEFFICIENT_NAMES)))
 
     def in_domain(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """Boolean mask of the points inside every range of :attr:`domain` (broadcast)."""
@@ -212,12 +264,14 @@ def _check_keys(loc: _Locator, table: Mapping, allowed, where: str, section: str
                             loc.line_of(key, section, occurrence))
 
 
-def _read_terms(loc: _Locator, name: str, entries) -> Polynomial:
+def _read_terms(loc: _Locator, name: str, entries, rates_allowed: bool
+                ) -> tuple[Polynomial, Polynomial]:
+    """The terms of one coefficient: (polynomial without q_hat, rate polynomial dC/dq_hat)."""
     section = f"coefficients.{name}"
     if not isinstance(entries, list):
         raise loc.error(section, f"{section} must be an array of tables [[{section}]]",
                         loc.line_of(name, "coefficients"))
-    coefs, rows = [], []
+    parts: tuple[tuple[list, list], tuple[list, list]] = (([], []), ([], []))
     for n, entry in enumerate(entries):
         hdr = loc.header_line(section, n)
         if not isinstance(entry, dict):
@@ -227,18 +281,22 @@ def _read_terms(loc: _Locator, name: str, entries) -> Polynomial:
             raise loc.error(f"{section}.c", f"term {n + 1} of {section} has no coefficient 'c'",
                             hdr)
         c_line = loc.line_of("c", section, n)
-        coefs.append(_number(loc, entry["c"], f"{section}.c", c_line))
+        coef = _number(loc, entry["c"], f"{section}.c", c_line)
         powers = entry.get("powers", {})
         p_line = loc.line_of("powers", section, n)
         if not isinstance(powers, dict):
             raise loc.error(f"{section}.powers", f"powers of term {n + 1} of {section} must be "
                                                  f"an inline table like {{ alpha = 1 }}", p_line)
         row = [0] * len(VARIABLES)
+        rate = 0
         for var, p in powers.items():
+            if var == RATE_VARIABLE:
+                rate = _rate_power(loc, section, n, p, rates_allowed)
+                continue
             if var not in VARIABLES:
                 raise loc.error(f"{section}.powers.{var}",
                                 f"unknown variable {var!r} in term {n + 1} of {section}; "
-                                f"allowed: {', '.join(VARIABLES)}",
+                                f"allowed: {', '.join(_allowed_variables(rates_allowed))}",
                                 loc.line_of(var, section, n))
             if isinstance(p, bool) or not isinstance(p, int):
                 raise loc.error(f"{section}.powers.{var}",
@@ -250,12 +308,33 @@ def _read_terms(loc: _Locator, name: str, entries) -> Polynomial:
                                 f"the allowed range [0, inf) (only mach may be negative)",
                                 loc.line_of(var, section, n))
             row[VARIABLES.index(var)] = p
-        rows.append(row)
-    try:
-        return Polynomial(np.asarray(coefs, dtype=float),
-                          np.asarray(rows, dtype=np.int64).reshape(-1, len(VARIABLES)))
-    except InputError as exc:
-        raise loc.error(section, f"{section}: {exc}", loc.header_line(section)) from None
+        parts[rate][0].append(coef)
+        parts[rate][1].append(row)
+    out = []
+    for coefs, rows in parts:
+        try:
+            out.append(Polynomial(np.asarray(coefs, dtype=float),
+                                  np.asarray(rows, dtype=np.int64).reshape(-1, len(VARIABLES))))
+        except InputError as exc:
+            raise loc.error(section, f"{section}: {exc}", loc.header_line(section)) from None
+    return out[0], out[1]
+
+
+def _allowed_variables(rates_allowed: bool) -> tuple[str, ...]:
+    return VARIABLES + ((RATE_VARIABLE,) if rates_allowed else ())
+
+
+def _rate_power(loc: _Locator, section: str, n: int, p, rates_allowed: bool) -> int:
+    line = loc.line_of(RATE_VARIABLE, section, n)
+    where = f"{section}.powers.{RATE_VARIABLE}"
+    if not rates_allowed:
+        raise loc.error(where, f"variable {RATE_VARIABLE!r} in term {n + 1} of {section} needs "
+                               f'format = "{FORMAT}" (format 1 has no rate variable)', line)
+    if isinstance(p, bool) or not isinstance(p, int) or p not in (0, 1):
+        raise loc.error(where, f"power of {RATE_VARIABLE} = {p!r} in term {n + 1} of {section} "
+                               f"is outside the allowed range [0, 1] (quasi-steady rate terms "
+                               f"are linear in q_hat)", line)
+    return p
 
 
 def loads_model_file(text: str, source: str = "<model file>") -> ModelFile:
@@ -269,9 +348,11 @@ def loads_model_file(text: str, source: str = "<model file>") -> ModelFile:
     fmt = data.get("format")
     if fmt is None:
         raise loc.error("format", f"missing format = \"{FORMAT}\"", None)
-    if fmt != FORMAT:
-        raise loc.error("format", f"format = {fmt!r} is not supported; expected {FORMAT!r}",
+    if fmt not in FORMATS:
+        raise loc.error("format", f"format = {fmt!r} is not supported; expected one of "
+                                  f"{', '.join(repr(f) for f in FORMATS)}",
                         loc.line_of("format"))
+    rates_allowed = fmt != FORMATS[0]
     name = data.get("name", "")
     if not isinstance(name, str):
         raise loc.error("name", f"name must be a string, got {name!r}", loc.line_of("name"))
@@ -317,18 +398,18 @@ def loads_model_file(text: str, source: str = "<model file>") -> ModelFile:
         raise loc.error("coefficients", "missing coefficient tables [[coefficients.CL]] ...",
                         None)
     _check_keys(loc, coefs_raw, COEFFICIENT_NAMES, "coefficients.", "coefficients")
-    polys = {}
+    polys, rates = {}, {}
     for key in COEFFICIENT_NAMES:
         if key not in coefs_raw:
             raise loc.error(f"coefficients.{key}", f"missing [[coefficients.{key}]] terms "
                                                    f"(write {key} = [] for an identically zero "
                                                    f"coefficient)", None)
-        polys[key] = _read_terms(loc, key, coefs_raw[key])
+        polys[key], rates[key] = _read_terms(loc, key, coefs_raw[key], rates_allowed)
     prov = data.get("provenance", {})
     if not isinstance(prov, dict):
         raise loc.error("provenance", "provenance must be a table", loc.line_of("provenance"))
     return ModelFile(name=name, vehicle=vehicle, coefficients=polys, domain=domain,
-                     provenance=prov)
+                     provenance=prov, rate_coefficients=rates)
 
 
 def read_model_file(path: str | os.PathLike) -> ModelFile:
@@ -423,17 +504,21 @@ def dumps_model_file(model: ModelFile) -> str:
     lines.append("")
     lines.append("# one table per term: coefficient c and integer powers of the variables "
                  "alpha [rad],")
-    lines.append("# delta_e [rad], mach [-], phi [-], altitude [m]; no powers = constant")
-    empty = [n for n in COEFFICIENT_NAMES if model.coefficients[n].n_terms == 0]
+    lines.append("# delta_e [rad], mach [-], phi [-], altitude [m], q_hat = q c_bar / (2 V) [-];")
+    lines.append("# no powers = constant")
+    empty = [n for n in COEFFICIENT_NAMES
+             if model.coefficients[n].n_terms == 0 and model.rate_coefficients[n].n_terms == 0]
     if empty:
         lines += ["", "[coefficients]"] + [f"{n} = []  # identically zero" for n in empty]
     for name in COEFFICIENT_NAMES:
-        poly = model.coefficients[name]
-        for term in poly.terms:
-            lines += ["", f"[[coefficients.{name}]]", f"c = {_float(term.coefficient)}"]
-            if term.powers:
-                inner = ", ".join(f"{k} = {int(p)}" for k, p in term.powers.items())
-                lines.append(f"powers = {{ {inner} }}")
+        for poly, extra in ((model.coefficients[name], {}),
+                            (model.rate_coefficients[name], {RATE_VARIABLE: 1})):
+            for term in poly.terms:
+                lines += ["", f"[[coefficients.{name}]]", f"c = {_float(term.coefficient)}"]
+                powers = {**term.powers, **extra}
+                if powers:
+                    inner = ", ".join(f"{k} = {int(p)}" for k, p in powers.items())
+                    lines.append(f"powers = {{ {inner} }}")
     if model.provenance:
         lines += ["", "[provenance]"]
         for key, v in model.provenance.items():
