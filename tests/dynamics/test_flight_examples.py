@@ -71,6 +71,12 @@ def test_example_trim_with_spherical_earth_gravity(winged_cone):
     assert tp.alpha == pytest.approx(a, abs=1e-10)
     assert tp.phi == pytest.approx(beta, abs=1e-10)
     assert np.deg2rad(1.5) < tp.alpha < trim(winged_cone, V_TRIM, H_TRIM).alpha
+    # the spherical-Earth equations with the same mu and R_E give the same level trim
+    sph = FlightModel(winged_cone.coefficients, winged_cone.vehicle, earth="spherical",
+                      earth_radius=20903500.0 * FT, gravitational_parameter=1.39e16 * FT**3)
+    tps = trim(sph, V_TRIM, H_TRIM)
+    assert tps.alpha == pytest.approx(a, abs=1e-10)
+    assert tps.delta_e == pytest.approx(de, abs=1e-10)
 
 
 def test_example_linearizes(winged_cone):
@@ -78,5 +84,6 @@ def test_example_linearizes(winged_cone):
     sys = linearize(winged_cone, tp, states=StateSet.CONTROL)
     assert sys.nstates == 5 and sys.ninputs == 2 and sys.noutputs == 2
     ma = modal_analysis(sys)
-    # pitch-unstable airframe (Cm_alpha > 0 at trim without pitch damping): one RHP pole
+    # pitch-unstable airframe (Cm_alpha > 0 at trim; the published pitch damping CM(q) does
+    # not stabilize a static instability): one RHP pole
     assert ma.rhp_poles.size == 1 and ma.short_period.unstable

@@ -2,7 +2,9 @@
 
 States x = [h, V, alpha, theta, q] (geometric altitude [m], airspeed [m/s], angle of attack [rad],
 pitch angle [rad], pitch rate [rad/s]); inputs u = [delta_e, phi] (elevon [rad], fuel
-equivalence ratio [-]); gamma = theta - alpha::
+equivalence ratio [-]); gamma = theta - alpha.
+
+Flat Earth (``EarthModel.FLAT``, the paper's equations, constant g)::
 
     h'     = V sin(gamma)
     V'     = (T cos(alpha) - D) / m - g sin(gamma)
@@ -10,14 +12,40 @@ equivalence ratio [-]); gamma = theta - alpha::
     theta' = q
     q'     = M_y / I_y
 
-with L = qbar S CL, D = qbar S CD, T = qbar S_cap CT, M_y = qbar S c Cm + z_T T,
-qbar = rho V^2 / 2, Mach = V / a(h), rho and a from US 1976 at the geometric altitude.  These are
-the flat-Earth point-mass longitudinal equations of Liu et al. (2023, Eq. 12) and of
+These are the flat-Earth point-mass longitudinal equations of Liu et al. (2023, Eq. 12) and of
 Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed., section 2.6 (wind axes,
 thrust along the body x axis).
 
+Spherical, non-rotating Earth (``EarthModel.SPHERICAL``), r = R_E + h, g(r) = mu / r^2: the
+flight-path equation of Vinh, Busemann & Culp (*Hypersonic and Planetary Entry Flight
+Mechanics*, 1980, ch. 2, planar flight over a non-rotating sphere)
+V gamma' = (L + T sin(alpha)) / m - (g - V^2 / r) cos(gamma) gives::
+
+    h'     = r' = V sin(gamma)
+    V'     = (T cos(alpha) - D) / m - g(r) sin(gamma)
+    alpha' = -(T sin(alpha) + L) / (m V) + q + (g(r) / V - V / r) cos(gamma)
+    theta' = q
+    q'     = M_y / I_y
+
+Here gamma and theta are measured from the *local horizontal* and q = theta' is the pitch rate
+relative to it, as in the winged-cone equations of Wang & Stengel (J. Guid. Control Dyn. 23(4),
+2000, eqs. 1-5: alpha' = q - gamma', q' = M_yy / I_yy).  With that choice a steady level flight
+has q = 0 (trim is the same problem as on the flat Earth).  The body's inertial pitch rate is
+q - (V / r) cos(gamma) (the local horizontal turns nose-down at V cos(gamma) / r); the exact
+q' would add d/dt[(V / r) cos(gamma)] and the pitch damping would see the inertial rate.  Both
+are neglected, as in the source: at 2 km/s and 30 km, V / r = 3.1e-4 rad/s, q_hat changes by
+c_bar / (2 r) ~ 2e-6, and d/dt[(V / r) cos(gamma)] = V' / r ~ 2e-6 rad/s^2 at 1 g of thrust
+excess.
+
+Forces: L = qbar S CL, D = qbar S CD, T = qbar S_cap CT, M_y = qbar S c Cm + z_T T,
+qbar = rho V^2 / 2, Mach = V / a(h), rho and a from US 1976 at the geometric altitude.  The
+coefficients are evaluated at q_hat = q c_bar / (2 V) (pitch damping; a rate-dependent model
+file, see :mod:`hypergap.dynamics.model`), so that e.g. Cm = Cm(alpha, delta_e, M, phi, h) +
+Cm_q q_hat.
+
 The Jacobian is assembled by the chain rule from the coefficient partials (exact for a
-polynomial model file) and the atmosphere's altitude derivatives.
+polynomial model file), dC/dq_hat (the q column: dC/dq = dC/dq_hat c_bar / (2 V); the V column
+gains -dC/dq_hat q c_bar / (2 V^2)) and the atmosphere's altitude derivatives.
 """
 
 from __future__ import annotations
@@ -26,6 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.dynamics.model import EarthModel
 from hypergap.model.constants import AeroCoefficients
 from hypergap.validation import InputError, check_range
 
@@ -96,8 +125,9 @@ def forces(model, x, u) -> Forces:
     rho, a = model.atmosphere(h)
     mach = v / a
     qbar = 0.5 * rho * v * v
-    c = model.evaluate(alpha, u[..., 0], mach, u[..., 1], h)
     veh = model.vehicle
+    q_hat = x[..., 4] * veh.reference_length / (2.0 * v)
+    c = model.evaluate(alpha, u[..., 0], mach, u[..., 1], h, q_hat=q_hat)
     lift = qbar * veh.reference_area * np.asarray(c.CL)
     drag = qbar * veh.reference_area * np.asarray(c.CD)
     thrust = qbar * veh.capture_area * np.asarray(c.CT)
@@ -128,15 +158,26 @@ def derivatives(model, x, u) -> np.ndarray:
     return _rates(model, x, f.lift, f.drag, f.thrust, f.pitching_moment)
 
 
+def _gravity_terms(model, h, v):
+    """g(h) [m/s^2], dg/dh [1/s^2] and the curvature rate 1 / r [1/m] (0 on the flat Earth)."""
+    g = model.gravity(h)
+    if model.earth is EarthModel.FLAT:
+        zero = np.zeros_like(g)
+        return g, zero, zero
+    inv_r = 1.0 / (model.earth_radius + h)
+    return g, -2.0 * g * inv_r, inv_r
+
+
 def _rates(model, x, lift, drag, thrust, moment) -> np.ndarray:
-    v, alpha, theta, q = x[..., 1], x[..., 2], x[..., 3], x[..., 4]
+    h, v, alpha, theta, q = x[..., 0], x[..., 1], x[..., 2], x[..., 3], x[..., 4]
     m = model.vehicle.mass
-    g = model.g
+    g, _, inv_r = _gravity_terms(model, h, v)
     gam = theta - alpha
     out = np.empty(np.broadcast_shapes(x.shape[:-1], np.shape(lift)) + (5,))
     out[..., 0] = v * np.sin(gam)
     out[..., 1] = (thrust * np.cos(alpha) - drag) / m - g * np.sin(gam)
-    out[..., 2] = -(thrust * np.sin(alpha) + lift) / (m * v) + q + g / v * np.cos(gam)
+    out[..., 2] = -(thrust * np.sin(alpha) + lift) / (m * v) + q \
+        + (g / v - v * inv_r) * np.cos(gam)
     out[..., 3] = q
     out[..., 4] = moment / model.vehicle.pitch_inertia
     return out
@@ -153,33 +194,39 @@ def eom_jacobian(model, x, u) -> tuple[np.ndarray, np.ndarray]:
         Shape (..., 5, 7): d f_i / d z_j with z = [h, V, alpha, theta, q, delta_e, phi].
     """
     x, u = _split(x, u)
-    h, v, alpha, theta = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
+    h, v, alpha, theta, q = x[..., 0], x[..., 1], x[..., 2], x[..., 3], x[..., 4]
     de, phi = u[..., 0], u[..., 1]
     veh = model.vehicle
-    m, iy, g = veh.mass, veh.pitch_inertia, model.g
+    m, iy = veh.mass, veh.pitch_inertia
+    g, dg_dh, inv_r = _gravity_terms(model, h, v)
     rho, a, drho, da = model.atmosphere_derivatives(h)
     mach = v / a
     qbar = 0.5 * rho * v * v
-    c = model.evaluate(alpha, de, mach, phi, h)
+    cbar2v = veh.reference_length / (2.0 * v)
+    q_hat = q * cbar2v
+    c = model.evaluate(alpha, de, mach, phi, h, q_hat=q_hat)
     shape = x.shape[:-1]
     cv = np.stack([np.broadcast_to(np.asarray(getattr(c, n), dtype=float), shape)
                    for n in ("CL", "CD", "Cm", "CT")])          # (4, ...)
-    gr = model.coefficient_gradient(alpha, de, mach, phi, h)   # (4, ..., 5)
-    # partials of the coefficients w.r.t. (h, V, alpha, delta_e, phi)
+    gr = model.coefficient_gradient(alpha, de, mach, phi, h, q_hat=q_hat)  # (4, ..., 5)
+    rd = np.broadcast_to(model.rate_derivatives(alpha, de, mach, phi, h), (4,) + shape)
+    # partials of the coefficients w.r.t. (h, V, alpha, delta_e, phi, q)
     dmach_dh = -v / (a * a) * da
     dc = np.stack([
         gr[..., 2] * dmach_dh + gr[..., 4],   # h
-        gr[..., 2] / a,                       # V
+        gr[..., 2] / a - rd * q_hat / v,      # V (Mach and q_hat = q c / (2 V))
         gr[..., 0],                           # alpha
         gr[..., 1],                           # delta_e
         gr[..., 3],                           # phi
-    ], axis=-1)                                # (4, ..., 5)
-    dq = np.stack([0.5 * v * v * drho, rho * v, 0 * v, 0 * v, 0 * v], axis=-1)  # (..., 5)
+        rd * cbar2v,                          # q
+    ], axis=-1)                                # (4, ..., 6)
+    zero = np.zeros_like(v)
+    dq = np.stack([0.5 * v * v * drho, rho * v, zero, zero, zero, zero], axis=-1)  # (..., 6)
     area = np.array([veh.reference_area, veh.reference_area,
                      veh.reference_area * veh.reference_length, veh.capture_area])
     area = area.reshape((4,) + (1,) * len(shape))
     fk = qbar * area * cv                                           # (4, ...) L, D, Ma, T
-    dfk = area[..., None] * (cv[..., None] * dq + qbar[..., None] * dc)  # (4, ..., 5)
+    dfk = area[..., None] * (cv[..., None] * dq + qbar[..., None] * dc)  # (4, ..., 6)
     lift, drag, maero, thrust = fk
     d_l, d_d, d_ma, d_t = dfk
     moment = maero + veh.thrust_offset * thrust
@@ -191,23 +238,26 @@ def eom_jacobian(model, x, u) -> tuple[np.ndarray, np.ndarray]:
     sa, ca = np.sin(alpha), np.cos(alpha)
     jac = np.zeros(shape + (5, 7))
     H, V, A, TH, Q, DE, PHI = range(7)
-    z_of = {H: 0, V: 1, A: 2, DE: 3, PHI: 4}   # column -> index in the force partials
+    z_of = {H: 0, V: 1, A: 2, DE: 3, PHI: 4, Q: 5}  # column -> index in the force partials
     # h' = V sin(gamma)
     jac[..., 0, V] = sg
     jac[..., 0, A] = -v * cg
     jac[..., 0, TH] = v * cg
-    # V' = (T cos a - D)/m - g sin(gamma)
+    # V' = (T cos a - D)/m - g(h) sin(gamma)
     for col, k in z_of.items():
         jac[..., 1, col] = (d_t[..., k] * ca - d_d[..., k]) / m
+    jac[..., 1, H] += -dg_dh * sg
     jac[..., 1, A] += -thrust * sa / m + g * cg
     jac[..., 1, TH] = -g * cg
-    # alpha' = -(T sin a + L)/(m V) + q + g cos(gamma)/V
+    # alpha' = -(T sin a + L)/(m V) + q + (g(h)/V - V/r) cos(gamma), r = R_E + h
+    grav = g / v - v * inv_r
     for col, k in z_of.items():
         jac[..., 2, col] = -(d_t[..., k] * sa + d_l[..., k]) / (m * v)
-    jac[..., 2, V] += (thrust * sa + lift) / (m * v * v) - g * cg / (v * v)
-    jac[..., 2, A] += -thrust * ca / (m * v) + g * sg / v
-    jac[..., 2, TH] = -g * sg / v
-    jac[..., 2, Q] = 1.0
+    jac[..., 2, H] += (dg_dh / v + v * inv_r * inv_r) * cg
+    jac[..., 2, V] += (thrust * sa + lift) / (m * v * v) + (-g / (v * v) - inv_r) * cg
+    jac[..., 2, A] += -thrust * ca / (m * v) + grav * sg
+    jac[..., 2, TH] = -grav * sg
+    jac[..., 2, Q] += 1.0
     # theta' = q
     jac[..., 3, Q] = 1.0
     # q' = M_y / I_y

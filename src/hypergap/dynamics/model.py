@@ -17,10 +17,23 @@ Derivatives of the coefficients (needed by trim and linearization) are taken
   never leaves phi, Mach, altitude >= 0 nor an optional ``coefficients.hard_limits`` mapping
   ``variable -> (low, high)`` (the full model's accepted input ranges): second-order one-sided
   formulas are used at those limits.
+
+Rate dependence: a coefficient object that has ``rate_derivatives(alpha, delta_e, mach, phi,
+altitude) -> ndarray (4, ...)`` (dC/dq_hat) also accepts ``q_hat=`` in ``evaluate`` (and in
+``gradient``); q_hat = q c_bar / (2 V) (DESIGN.md section 3).  A model file of format 2 is such an
+object.  Others are rate-independent (dC/dq_hat = 0).
+
+Earth model (:class:`EarthModel`): ``FLAT`` is the paper's constant-g flat Earth; ``SPHERICAL`` is
+a non-rotating sphere of radius R_E with inverse-square gravity g(h) = mu / (R_E + h)^2
+(see :mod:`hypergap.dynamics.eom` for the equations).  The defaults R_E = 6,356,766 m and
+mu = g0 R_E^2 are those of the US Standard Atmosphere 1976 (NOAA-S/T 76-1562, eq. 17:
+g = g0 (r0 / (r0 + Z))^2), so both Earth models have the same gravity at sea level and the
+spherical gravity is the one the atmosphere's geopotential altitude is built on.
 """
 
 from __future__ import annotations
 
+import enum
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -30,9 +43,22 @@ import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.model.constants import VARIABLES, AeroCoefficients, VehicleConstants
-from hypergap.validation import InputError, check_range
+from hypergap.validation import InputError, as_enum, check_range
 
-__all__ = ["DerivativeMethod", "FlightModel", "load_model"]
+__all__ = ["DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0", "load_model"]
+
+#: Standard gravity g0 [m/s^2] (US 1976).
+G0 = 9.80665
+#: Effective Earth radius r0 of US 1976 [m] (the radius of its geopotential altitude).
+EARTH_RADIUS = 6356766.0
+
+
+class EarthModel(enum.Enum):
+    """Shape of the Earth in the equations of motion (see :mod:`hypergap.dynamics.eom`)."""
+
+    FLAT = "flat"
+    SPHERICAL = "spherical"
+
 
 #: Typical magnitudes of (alpha [rad], delta_e [rad], mach [-], phi [-], altitude [m]) for the
 #: central-difference step sizes.
@@ -116,21 +142,32 @@ class FlightModel:
         Validity ranges of the coefficient model per variable (see :func:`normalize_domain`);
         taken from ``coefficients.domain`` when not given.
     g : float
-        Gravitational acceleration [m/s^2], constant (flat Earth), default 9.80665.
+        Gravitational acceleration [m/s^2] of the flat Earth (constant), default g0 = 9.80665;
+        with the spherical Earth, the sea-level gravity (see ``gravitational_parameter``).
     name : str
         A label.
     complex_safe : bool
         Declare ``coefficients.evaluate`` safe for complex input (enables the complex step
         when there is no ``gradient``).
+    earth : EarthModel or str
+        ``"flat"`` (default, the paper's equations) or ``"spherical"`` (non-rotating).
+    earth_radius : float
+        R_E of the spherical Earth [m], default 6,356,766 (US 1976 r0).
+    gravitational_parameter : float or None
+        mu [m^3/s^2] of the spherical Earth; ``None`` gives g R_E^2 (US 1976: g0 r0^2).
     """
 
     coefficients: Any
     vehicle: VehicleConstants
     domain: Any = None
-    g: float = 9.80665
+    g: float = G0
     name: str = ""
     complex_safe: bool = False
+    earth: EarthModel = EarthModel.FLAT
+    earth_radius: float = EARTH_RADIUS
+    gravitational_parameter: float | None = None
     derivative_method: str = field(init=False)
+    rate_dependent: bool = field(init=False)
 
     def __post_init__(self) -> None:
         if not callable(getattr(self.coefficients, "evaluate", None)):
@@ -145,6 +182,15 @@ class FlightModel:
         object.__setattr__(self, "domain", normalize_domain(dom))
         object.__setattr__(self, "g", check_range("g", self.g, 0.0, 100.0, lo_open=True,
                                                   unit="m/s^2"))
+        object.__setattr__(self, "earth", as_enum("earth", self.earth, EarthModel))
+        object.__setattr__(self, "earth_radius", check_range(
+            "earth_radius", self.earth_radius, 1.0, 1e12, unit="m"))
+        mu = self.g * self.earth_radius**2 if self.gravitational_parameter is None \
+            else self.gravitational_parameter
+        object.__setattr__(self, "gravitational_parameter", check_range(
+            "gravitational_parameter", mu, 0.0, None, lo_open=True, unit="m^3/s^2"))
+        object.__setattr__(self, "rate_dependent",
+                           callable(getattr(self.coefficients, "rate_derivatives", None)))
         if callable(getattr(self.coefficients, "gradient", None)):
             method = DerivativeMethod.ANALYTIC
         elif self.complex_safe:
@@ -155,22 +201,34 @@ class FlightModel:
 
     # ------------------------------------------------------------------ constructors
     @classmethod
-    def from_model_file(cls, model_file, *, g: float = 9.80665) -> FlightModel:
-        """Wrap a :class:`hypergap.surrogate.modelfile.ModelFile` (exact polynomial gradient)."""
+    def from_model_file(cls, model_file, *, g: float = G0, earth=EarthModel.FLAT,
+                        **kw) -> FlightModel:
+        """Wrap a :class:`hypergap.surrogate.modelfile.ModelFile` (exact polynomial gradient;
+        its q_hat terms, if any, give the pitch damping).  ``kw``: ``earth_radius``,
+        ``gravitational_parameter``."""
         return cls(model_file, model_file.vehicle, domain=getattr(model_file, "domain", None),
-                   g=g, name=str(getattr(model_file, "name", "")))
+                   g=g, name=str(getattr(model_file, "name", "")), earth=earth, **kw)
 
     @classmethod
-    def from_full_model(cls, full_model, *, g: float = 9.80665, name: str = "full model"
-                        ) -> FlightModel:
+    def from_full_model(cls, full_model, *, g: float = G0, name: str = "full model",
+                        earth=EarthModel.FLAT, **kw) -> FlightModel:
         """Wrap the full aero-propulsive model (:class:`hypergap.model.FullModel`).
 
         Its ``evaluate`` returns a result with ``.coefficients`` and ``.vehicle_constants``;
-        partials are taken by central differences (the full model is not complex-safe).
+        partials are taken by central differences (the full model is not complex-safe).  When
+        the result also has ``CL_q`` and ``Cm_q`` (dC/dq_hat), they are the rate derivatives.
         """
         adapter = _FullModelAdapter(full_model)
         return cls(adapter, adapter.vehicle, domain=getattr(full_model, "domain", None), g=g,
-                   name=name)
+                   name=name, earth=earth, **kw)
+
+    def gravity(self, altitude):
+        """Gravitational acceleration [m/s^2] at geometric altitude [m]: g (flat Earth) or
+        mu / (R_E + h)^2 (spherical)."""
+        h = np.asarray(altitude, dtype=float)
+        if self.earth is EarthModel.FLAT:
+            return np.full(h.shape, self.g)
+        return self.gravitational_parameter / (self.earth_radius + h) ** 2
 
     # ------------------------------------------------------------------ evaluation
     def bounds(self, variable: str) -> tuple[float, float] | None:
@@ -196,15 +254,35 @@ class FlightModel:
         rm, am = self.atmosphere(hm)
         return rho, a, (rp - rm) / (hp - hm), (ap - am) / (hp - hm)
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
-        """Coefficients (CL, CD, Cm, CT) at broadcast flight conditions."""
-        c = self.coefficients.evaluate(alpha, delta_e, mach, phi, altitude)
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=None) -> AeroCoefficients:
+        """Coefficients (CL, CD, Cm, CT) at broadcast flight conditions.
+
+        ``q_hat`` = q c_bar / (2 V) [-] is passed on to a rate-dependent coefficient object
+        (ignored by the others, whose dC/dq_hat is zero).
+        """
+        if q_hat is not None and self.rate_dependent:
+            c = self.coefficients.evaluate(alpha, delta_e, mach, phi, altitude, q_hat=q_hat)
+        else:
+            c = self.coefficients.evaluate(alpha, delta_e, mach, phi, altitude)
         if not isinstance(c, AeroCoefficients):
             c = getattr(c, "coefficients", c)
         return c
 
-    def coefficient_gradient(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """Partials of (CL, CD, Cm, CT) w.r.t. (alpha, delta_e, mach, phi, altitude).
+    def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """dC/dq_hat of (CL, CD, Cm, CT), shape (4, ...) [-]; zero for a rate-independent
+        coefficient object."""
+        args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                     (alpha, delta_e, mach, phi, altitude)))
+        shape = (4,) + args[0].shape
+        if not self.rate_dependent:
+            return np.zeros(shape)
+        return np.broadcast_to(np.asarray(self.coefficients.rate_derivatives(*args),
+                                          dtype=float), shape)
+
+    def coefficient_gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=None
+                             ) -> np.ndarray:
+        """Partials of (CL, CD, Cm, CT) w.r.t. (alpha, delta_e, mach, phi, altitude) at fixed
+        ``q_hat`` [-] (see :meth:`evaluate`).
 
         Returns
         -------
@@ -214,15 +292,17 @@ class FlightModel:
         args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
                                      (alpha, delta_e, mach, phi, altitude)))
         shape = args[0].shape
+        with_rate = q_hat is not None and self.rate_dependent
+        kw = {"q_hat": q_hat} if with_rate else {}
         if self.derivative_method == DerivativeMethod.ANALYTIC:
-            grad = np.asarray(self.coefficients.gradient(*args), dtype=float)
+            grad = np.asarray(self.coefficients.gradient(*args, **kw), dtype=float)
             return np.broadcast_to(grad, (4,) + shape + (5,))
         out = np.empty((4,) + shape + (5,))
         if self.derivative_method == DerivativeMethod.COMPLEX_STEP:
             for k in range(5):
                 z = [a.astype(complex) for a in args]
                 z[k] = z[k] + 1j * _CS_STEP
-                c = self.coefficients.evaluate(*z)
+                c = self.coefficients.evaluate(*z, **kw)
                 out[..., k] = np.imag(_as_stack(c, shape)) / _CS_STEP
             return out
         c0 = None
@@ -238,12 +318,12 @@ class FlightModel:
             zb = list(args)
             za[k] = np.where(bwd, x - step, x + step)
             zb[k] = np.where(fwd, x + 2.0 * step, np.where(bwd, x - 2.0 * step, x - step))
-            fa = _as_stack(self.evaluate(*za), shape)
-            fb = _as_stack(self.evaluate(*zb), shape)
+            fa = _as_stack(self.evaluate(*za, q_hat=q_hat), shape)
+            fb = _as_stack(self.evaluate(*zb, q_hat=q_hat), shape)
             d = (fa - fb) / (2.0 * step)
             if np.any(fwd | bwd):
                 if c0 is None:
-                    c0 = _as_stack(self.evaluate(*args), shape)
+                    c0 = _as_stack(self.evaluate(*args, q_hat=q_hat), shape)
                 d = np.where(fwd, (-3.0 * c0 + 4.0 * fa - fb) / (2.0 * step), d)
                 d = np.where(bwd, (3.0 * c0 - 4.0 * fa + fb) / (2.0 * step), d)
             out[..., k] = d
@@ -295,8 +375,35 @@ class _FullModelAdapter:
         self.domain = getattr(full_model, "domain", None)
         self.hard_limits = _full_model_limits()
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
-        return self.full_model.evaluate(alpha, delta_e, mach, phi, altitude).coefficients
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> AeroCoefficients:
+        r = self.full_model.evaluate(alpha, delta_e, mach, phi, altitude)
+        c = r.coefficients
+        rates = _full_model_rates(r)
+        if rates is None or not np.any(np.asarray(q_hat) != 0.0):
+            return c
+        qh = np.asarray(q_hat, dtype=float)
+        return AeroCoefficients(CL=np.asarray(c.CL) + qh * rates[0], CD=c.CD,
+                                Cm=np.asarray(c.Cm) + qh * rates[1], CT=c.CT)
+
+    def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """(CL_q, 0, Cm_q, 0) of the full model's result, zero when it has none."""
+        r = self.full_model.evaluate(alpha, delta_e, mach, phi, altitude)
+        shape = np.shape(np.asarray(r.coefficients.CL))
+        rates = _full_model_rates(r)
+        if rates is None:
+            return np.zeros((4,) + shape)
+        z = np.zeros(shape)
+        return np.stack([np.broadcast_to(rates[0], shape), z, np.broadcast_to(rates[1], shape),
+                         z])
+
+
+def _full_model_rates(result):
+    """(CL_q, Cm_q) of a full-model result (the ``FullModelResult.CL_q`` / ``.Cm_q`` fields of
+    the viscous/rate full model), or ``None`` when the result has no rate derivatives."""
+    cl_q, cm_q = getattr(result, "CL_q", None), getattr(result, "Cm_q", None)
+    if cl_q is None or cm_q is None:
+        return None
+    return np.asarray(cl_q, dtype=float), np.asarray(cm_q, dtype=float)
 
 
 def _full_model_limits() -> dict:
@@ -313,7 +420,7 @@ def _full_model_limits() -> dict:
     return out
 
 
-def load_model(path, *, g: float = 9.80665) -> FlightModel:
+def load_model(path, *, g: float = G0, earth=EarthModel.FLAT, **kw) -> FlightModel:
     """Read a model file (``docs/model-file.md``) into a :class:`FlightModel`.
 
     Parameters
@@ -322,7 +429,9 @@ def load_model(path, *, g: float = 9.80665) -> FlightModel:
         The TOML model file.
     g : float
         Gravitational acceleration [m/s^2].
+    earth : EarthModel or str
+        ``"flat"`` or ``"spherical"``; ``kw`` as for :class:`FlightModel`.
     """
     from hypergap.surrogate.modelfile import read_model_file
 
-    return FlightModel.from_model_file(read_model_file(path), g=g)
+    return FlightModel.from_model_file(read_model_file(path), g=g, earth=earth, **kw)
