@@ -31,7 +31,7 @@ class Kind(Enum):
     INT_PAIR = "pair of integers"
 
 
-_EDGE_SUFFIXES = ("_deg", "_km", "_kpa")
+_EDGE_SUFFIXES = ("_deg", "_km", "_kpa", "_kw_m2")
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,8 @@ class Option:
     @property
     def field(self) -> str:
         """Name of the SI value: the key without an edge-unit suffix (``_deg``, ``_km``,
-        ``_kpa``), since the value is converted to radians, metres or pascals."""
+        ``_kpa``, ``_kw_m2``), since the value is converted to radians, metres, pascals or
+        W/m^2."""
         for suffix in _EDGE_SUFFIXES:
             if self.key.endswith(suffix):
                 return self.key[: -len(suffix)]

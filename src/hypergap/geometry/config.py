@@ -59,6 +59,9 @@ _FUSELAGE_CURVES: dict[str, tuple[float | None, float | None, float | None]] = {
 SECTIONS: dict[str, tuple[Option, ...]] = {
     "fuselage": (
         Option("length", Kind.FLOAT, 30.0, 1.0, 300.0, "body length L [m]"),
+        Option("nose_radius", Kind.FLOAT, 0.08, 1e-4, 10.0,
+               "stagnation-point nose radius R_n for the heating estimate [m]; the default is "
+               "the plan-view nose radius A0^2 / (2 L) = 2.2^2 / 60 of the default vehicle"),
     ),
     "engine": (
         Option("width", Kind.FLOAT, 2.4, 0.05, 50.0, "engine (flowpath) width W [m]"),
@@ -142,6 +145,8 @@ class FuselageConfig:
     keel line (lower centre line) is the scramjet forebody/aft-body line of :class:`EngineConfig`.
     ``upper_section`` / ``lower_section`` are the front-view CST section families,
     normalized to 1 on the centre line (N1 = N2 = 0.5: ellipse, N -> 0: rectangle).
+    ``nose_radius`` [m] is the stagnation-point radius used by the heating estimate
+    (:mod:`hypergap.guidance.heating`); it does not change the mesh.
     """
 
     length: float
@@ -150,6 +155,7 @@ class FuselageConfig:
     upper_profile: CSTCurve
     upper_section: CSTCurve
     lower_section: CSTCurve
+    nose_radius: float = 0.08
 
 
 @dataclass(frozen=True)
@@ -275,7 +281,7 @@ def _parse_fuselage(table, path: str, text: str | None) -> FuselageConfig:
                           text=text)
         curves[key] = CSTCurve(v["n1"], v["n2"], tuple(v["coefficients"]), name=dotted,
                                normalize_at=norm)
-    return FuselageConfig(length=values["length"], **curves)
+    return FuselageConfig(length=values["length"], nose_radius=values["nose_radius"], **curves)
 
 
 def parse_vehicle_config(data: Mapping, *, path: str = "", text: str | None = None

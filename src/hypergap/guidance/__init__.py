@@ -9,6 +9,7 @@ from hypergap.guidance.dynamic_pressure import (
     altitude_for_dynamic_pressure,
     dynamic_pressure,
 )
+from hypergap.guidance.heating import HeatingHistory, stagnation_heating, sutton_graves_heat_flux
 from hypergap.guidance.phases import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
@@ -22,10 +23,13 @@ __all__ = [
     "ConstantDynamicPressurePhase",
     "ConstantMachPhase",
     "CruisePhase",
+    "HeatingHistory",
     "PhaseSummary",
     "altitude_for_density",
     "altitude_for_dynamic_pressure",
     "default_phases",
     "dynamic_pressure",
     "plan_ascent",
+    "stagnation_heating",
+    "sutton_graves_heat_flux",
 ]
