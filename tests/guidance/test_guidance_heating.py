@@ -14,11 +14,11 @@ def test_sutton_graves_hand_computation_with_us1976_state():
     # q = k sqrt(rho / R_n) V^3 with k = 1.7415e-4 kg^0.5/m (Sutton & Graves 1971) and the
     # US 1976 table density at 25 km geometric, rho = 0.040084 kg/m^3 (NOAA-S/T 76-1562,
     # Table I); V = 2000 m/s, R_n = 0.1 m:
-    # sqrt(0.40084) = 0.633119..., q = 1.7415e-4 * 0.633119 * 8e9 = 8.82066e5 W/m^2
+    # sqrt(0.40084) = 0.6331193, q = 1.7415e-4 * 0.6331193 * 8e9 = 8.820618e5 W/m^2
     q = sutton_graves_heat_flux(0.040084, 2000.0, 0.1)
-    assert q == pytest.approx(8.82066e5, rel=1e-5)  # the table density's 5 digits
+    assert q == pytest.approx(8.820618e5, rel=1e-6)  # 7 digits of the hand computation
     rho = standard_atmosphere(25000.0).density
-    assert sutton_graves_heat_flux(rho, 2000.0, 0.1) == pytest.approx(8.82066e5, rel=1e-4)
+    assert sutton_graves_heat_flux(rho, 2000.0, 0.1) == pytest.approx(8.820618e5, rel=1e-4)
 
 
 @settings(max_examples=40, deadline=None)

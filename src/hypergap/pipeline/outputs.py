@@ -50,6 +50,7 @@ class Outputs:
     curve_condition: tuple
     curve_alphas_deg: np.ndarray
     curve_deltas_deg: np.ndarray
+    heating: object = None
 
 
 def rebuild_map(stage) -> RobustnessMap:
@@ -223,6 +224,17 @@ def _robustness_results(stages_, maps, envelope) -> dict:
     }
 
 
+def _heating_results(heating) -> dict | None:
+    """Stagnation-point heating along the plan (hypergap.guidance.heating), or None."""
+    if heating is None:
+        return None
+    return {"method": "Sutton-Graves (NASA TR R-376, 1971)",
+            "nose_radius_m": heating.nose_radius,
+            "peak_heat_flux_w_m2": heating.peak_heat_flux,
+            "time_of_peak_s": heating.time_of_peak, "heat_load_j_m2": heating.heat_load,
+            "limit_w_m2": heating.limit, "met": heating.met}
+
+
 def _ascent_results(plan, sim) -> dict:
     if plan is None:
         return {"phases": [], "max_altitude_error_m": None, "max_velocity_error_mps": None}
@@ -296,6 +308,7 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
                 "max_neighbour_gap": _num(o.lpv.max_neighbour_gap),
                 "converged": bool(o.lpv.converged)},
         "ascent": _ascent_results(o.plan, o.simulation),
+        "heating": _heating_results(o.heating),
         "robustness": _robustness_results(o.robustness, maps, o.lpv.envelope),
         "failures": list(o.failures),
         "timings": {r.name: round(r.seconds, 4) for r in runner.records},

@@ -35,6 +35,7 @@ from hypergap.control import AscentSimulation, TrackingMetrics
 from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
 from hypergap.geometry import build_vehicle, parse_vehicle_config
+from hypergap.guidance import stagnation_heating
 from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
 from hypergap.model import FullModel
@@ -151,10 +152,11 @@ def _surrogate_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_ha
 
 def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_hash: str):
     """Table 2 trimmed on the full (panel + scramjet) model itself: the surrogate's check."""
-    settings = {"envelope": cfg.section_settings("envelope")}
+    settings = {"envelope": cfg.section_settings("envelope"), "earth": cfg.run.earth}
 
     def compute():
-        rows = stages.table2(FlightModel.from_full_model(full), cfg, modes=False)
+        rows = stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth), cfg,
+                             modes=False)
         meta = {"rows": [{"mach": r.mach, "altitude": r.altitude, "alpha": r.point.alpha,
                           "delta_e": r.point.delta_e, "phi": r.point.phi,
                           "status": r.point.status.name, "message": r.point.message}
@@ -264,7 +266,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     key_s, sur = _required("surrogate", lambda: _surrogate_stage(runner, cfg, full,
                                                                  vehicle_hash, cache))
     model_file = loads_model_file(sur.meta["model_toml"], source="surrogate stage")
-    model = FlightModel.from_model_file(model_file)
+    model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
@@ -279,8 +281,19 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
 
     design_start = design_end = sim = None
     robust = []
+<<<<<<< HEAD
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
+=======
+    try:
+        plan = runner.timed("ascent plan", lambda: stages.make_plan(model, cfg))
+    except InputError as exc:  # AscentInfeasible is an InputError: the reason is reported
+        failures.append(f"ascent plan: {exc}")
+    heating = None
+    if plan is not None:
+        heating = stagnation_heating(plan, vehicle_cfg.fuselage.nose_radius,
+                                     limit=cfg.ascent.max_heat_flux or None)
+>>>>>>> eec6346 (pipeline: Earth model from [run] earth; heating in results.json and the report)
     if plan is not None:
         def design_at(name: str, i: int):
             return stages.design_controller(
@@ -293,6 +306,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
                               lambda: design_at("terminal point", -1))
     upstream = content_hash(key_s, cfg.section_settings("ascent"))
     if design_start is not None:
+<<<<<<< HEAD
         sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
             runner, cfg, model, plan, design_start, upstream))
     for design in (d for d in (design_start, design_end) if d is not None):
@@ -300,6 +314,19 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
                          _robustness_stage(runner, cfg, model, d, plan, upstream))
         if stage is not None:
             robust.append(stage[1])
+=======
+        upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
+        try:
+            sim = _simulation_stage(runner, cfg, model, plan, design_start, upstream)
+        except InputError as exc:
+            failures.append(f"closed-loop ascent: {exc}")
+        for design in (d for d in (design_start, design_end) if d is not None):
+            try:
+                robust.append(_robustness_stage(runner, cfg, model, design, plan,
+                                                upstream)[1])
+            except InputError as exc:
+                failures.append(f"robustness ({design.name}): {exc}")
+>>>>>>> eec6346 (pipeline: Earth model from [run] earth; heating in results.json and the report)
 
     outputs = Outputs(
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,
@@ -308,6 +335,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         simulation=sim, robustness=tuple(robust), failures=tuple(failures),
         curve_condition=(CURVE_MACH, CURVE_ALTITUDE, CURVE_PHI),
         curve_alphas_deg=CURVE_ALPHAS_DEG, curve_deltas_deg=CURVE_DELTAS_DEG,
+        heating=heating,
     )
     staging = out / ".staging"
     if staging.exists():  # left by an interrupted run (the folder lock excludes a live one)

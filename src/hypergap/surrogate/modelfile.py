@@ -1,8 +1,8 @@
 """The model file: a TOML description of a polynomial aero-propulsive model.
 
 The surrogate stage writes it, the flight-model stage reads it, and a user can write one by hand
-for a published curve fit.  The format (``format = "hypergap-model/2"``; version 1 files, which
-have no rate variable, still load) is documented with a full example in ``docs/model-file.md``.
+for a published curve fit.  The format (``format = "hypergap-model/2"``; version 1 files,
+which have no rate variable, still load) is documented with a full example in ``docs/model-file.md``.
 
 Version 2 adds the rate variable ``q_hat = q c_bar / (2 V)`` (DESIGN.md section 3): a term may
 carry ``q_hat = 1`` in its powers (quasi-steady rate derivatives are linear in q_hat, so the
@@ -36,8 +36,8 @@ from hypergap.model.constants import (
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
 
-__all__ = ["FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file", "write_model_file", "dumps_model_file",
-           "loads_model_file"]
+__all__ = ["FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file",
+           "write_model_file", "dumps_model_file", "loads_model_file"]
 
 #: The format tag this module writes.
 FORMAT = "hypergap-model/2"
