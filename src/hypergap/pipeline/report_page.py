@@ -271,7 +271,8 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
         lim = "none" if heat["limit_w_m2"] is None else f"{heat['limit_w_m2'] / 1e3:.4g}"
         peak_kw = heat["peak_heat_flux_w_m2"] / 1e3
         sec.paragraph(f"Stagnation-point heating ({heat['method']}, nose radius "
-                      f"{heat['nose_radius_m']:.3g} m): peak {peak_kw:.4g} kW/m^2 at t = {heat['time_of_peak_s']:.1f} s, heat load "
+                      f"{heat['nose_radius_m']:.3g} m): peak {peak_kw:.4g} kW/m^2 at t = "
+                      f"{heat['time_of_peak_s']:.1f} s, heat load "
                       f"{heat['heat_load_j_m2'] / 1e6:.4g} MJ/m^2; limit {lim} kW/m^2 "
                       f"(met: {heat['met']}).")
     for name in ("ascent_plan", "ascent_tracking"):
