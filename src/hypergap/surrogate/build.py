@@ -28,7 +28,7 @@ from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, PAPER_EQ20, CandidateSet
-from hypergap.surrogate.database import SampleDatabase, build_database
+from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_database
 from hypergap.surrogate.fitting import FitMethod, PolynomialFit, Selection, fit_polynomial
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.sampling import latin_hypercube
@@ -163,6 +163,10 @@ class SurrogateResult:
         The Table 1 analogue.
     cache_key : str
         Hash of the caller's key and the settings.
+    rate_fits : Mapping[str, PolynomialFit]
+        Fits of the rate derivatives ``CL_q``, ``Cm_q`` (dC/dq_hat) when the function returns
+        them (the full model's ``FullModelResult.CL_q`` / ``.Cm_q``); empty otherwise.  They
+        become the q_hat terms of the model file (format 2).
     """
 
     bounds: Mapping[str, tuple[float, float]]
@@ -175,6 +179,7 @@ class SurrogateResult:
     table: tuple[TableRow, ...]
     cache_key: str
     n_screening_failed: int = field(default=0)
+    rate_fits: Mapping[str, PolynomialFit] = field(default_factory=dict)
 
     def model_file(self, vehicle: VehicleConstants, name: str = "hypergap surrogate",
                    config_hash: str = "") -> ModelFile:
@@ -195,9 +200,18 @@ class SurrogateResult:
             "hypergap_version": __version__,
             "metrics": metrics,
         }
+        if self.rate_fits:
+            prov["rate_metrics"] = {k: {"vaf": f.metrics.vaf, "rmse": f.metrics.rmse,
+                                        "n_terms": f.polynomial.n_terms}
+                                    for k, f in self.rate_fits.items()}
+        rates = {_RATE_BASE[k]: f.polynomial for k, f in self.rate_fits.items()}
         return ModelFile(name=name, vehicle=vehicle,
                          coefficients={k: self.fits[k].polynomial for k in COEFFICIENT_NAMES},
-                         domain=dict(self.bounds), provenance=prov)
+                         domain=dict(self.bounds), provenance=prov, rate_coefficients=rates)
+
+
+#: Coefficient each rate derivative belongs to (CL_q = dCL/dq_hat, Cm_q = dCm/dq_hat).
+_RATE_BASE = {"CL_q": "CL", "Cm_q": "Cm"}
 
 
 def bounds_array(bounds) -> np.ndarray:
@@ -315,12 +329,25 @@ def build_surrogate(
             done += 1
             if progress:
                 progress("fitting", done, n_steps)
+    rate_fits = {}
+    if train.rates is not None and val.rates is not None:
+        # the rate derivatives are fitted like their coefficient: same candidates and the
+        # coefficient's IFFD variable ranking (screening the rates would need the IFFD points'
+        # rates too; the coefficient's ranking is the natural proxy)
+        for name in RATE_NAMES:
+            base = _RATE_BASE[name]
+            rate_fits[name] = fit_polynomial(
+                Xt, train.rate(name)[train.valid], candidates=cands[base],
+                ranking=screening[base].ranking, target_vaf=s.target_vaf,
+                validation=(Xv, val.rate(name)[val.valid]), method=s.method,
+                selection=s.selection, max_terms=s.max_terms,
+                min_improvement=s.min_improvement, bounds=b)
     return SurrogateResult(
         bounds=MappingProxyType({v: (float(lo), float(hi)) for v, (lo, hi) in zip(VARIABLES, b)}),
         settings=s, training=train, validation=val,
         screening=MappingProxyType(screening), fits=MappingProxyType(fits),
         paper_fits=MappingProxyType(paper), table=tuple(rows), cache_key=key,
-        n_screening_failed=scr_db.n_failed)
+        n_screening_failed=scr_db.n_failed, rate_fits=MappingProxyType(rate_fits))
 
 
 def _row(name: str, structure: str, fit: PolynomialFit) -> TableRow:

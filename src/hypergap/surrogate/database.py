@@ -28,7 +28,12 @@ from hypergap.hashing import content_hash
 from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES
 from hypergap.validation import InputError, check_array
 
-__all__ = ["SampleDatabase", "atomic_write_bytes", "build_database", "evaluate_function"]
+__all__ = ["RATE_NAMES", "SampleDatabase", "atomic_write_bytes", "build_database",
+           "evaluate_function"]
+
+#: Rate derivatives dC/dq_hat a function result may carry beside CL, CD, Cm, CT (the full
+#: model's ``FullModelResult.CL_q`` and ``.Cm_q``), in this order.
+RATE_NAMES: tuple[str, ...] = ("CL_q", "Cm_q")
 
 #: Progress callback: ``progress(done, total)`` after every chunk.
 ProgressCallback = Callable[[int, int], None]
@@ -50,6 +55,9 @@ class SampleDatabase:
         Content hash of the database (cache key).
     from_cache : bool
         Whether it was loaded from the cache.
+    rates : numpy.ndarray or None
+        Shape (n, 2), the rate derivatives CL_q, Cm_q (dC/dq_hat, q_hat = q c / (2V)) when the
+        function returns them (:data:`RATE_NAMES`), else ``None``.
     """
 
     points: np.ndarray
@@ -57,6 +65,16 @@ class SampleDatabase:
     valid: np.ndarray
     key: str
     from_cache: bool = False
+    rates: np.ndarray | None = None
+
+    def rate(self, name: str) -> np.ndarray:
+        """Column of one rate derivative (``CL_q`` or ``Cm_q``)."""
+        if self.rates is None:
+            raise InputError("rate", "the database has no rate derivatives (the function "
+                                     "returned no CL_q, Cm_q)")
+        if name not in RATE_NAMES:
+            raise InputError("rate", f"rate {name!r} is not one of {', '.join(RATE_NAMES)}")
+        return self.rates[:, RATE_NAMES.index(name)]
 
     @property
     def n_points(self) -> int:
@@ -74,6 +92,21 @@ class SampleDatabase:
             raise InputError("coefficient", f"coefficient {name!r} is not one of "
                                             f"{', '.join(COEFFICIENT_NAMES)}")
         return self.values[:, COEFFICIENT_NAMES.index(name)]
+
+
+def _as_rates(result, n: int) -> np.ndarray | None:
+    """(n, 2) rate derivatives CL_q, Cm_q of a function result, or None when it has none."""
+    if any(getattr(result, k, None) is None for k in RATE_NAMES):
+        return None
+    return np.stack([np.broadcast_to(np.asarray(getattr(result, k), dtype=float), (n,))
+                     for k in RATE_NAMES], axis=1)
+
+
+def _as_values_rates(result, n: int):
+    """(n, 4) values, (n,) flags and (n, 2) rates or None from a function result."""
+    rates = _as_rates(result, n)
+    vals, flags = _as_values(result, n)
+    return vals, flags, rates
 
 
 def _as_values(result, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -120,6 +153,11 @@ def evaluate_function(func: Callable, points, *, chunk_size: int = 256,
     valid : numpy.ndarray of bool
         Shape (n,).
     """
+    return _evaluate(func, points, chunk_size, progress)[:2]
+
+
+def _evaluate(func, points, chunk_size, progress):
+    """:func:`evaluate_function` plus the (n, 2) rate derivatives (or None)."""
     X = check_array("points", points, ndim=2)
     if X.shape[1] != len(VARIABLES):
         raise InputError("points", f"points must have {len(VARIABLES)} columns "
@@ -129,26 +167,35 @@ def evaluate_function(func: Callable, points, *, chunk_size: int = 256,
     n = X.shape[0]
     values = np.full((n, 4), np.nan)
     valid = np.zeros(n, dtype=bool)
+    rates = None  # allocated at the first result that carries CL_q, Cm_q
     for start in range(0, n, chunk_size):
         stop = min(n, start + chunk_size)
         chunk = X[start:stop]
         try:
-            vals, flags = _as_values(func(chunk), stop - start)
+            vals, flags, rts = _as_values_rates(func(chunk), stop - start)
         except (ArithmeticError, np.linalg.LinAlgError):
             vals = np.full((stop - start, 4), np.nan)
             flags = np.zeros(stop - start, dtype=bool)
+            rts = None
             for i in range(stop - start):          # isolate the failing points only
                 try:
-                    v, f = _as_values(func(chunk[i:i + 1]), 1)
+                    v, f, r = _as_values_rates(func(chunk[i:i + 1]), 1)
                     vals[i], flags[i] = v[0], f[0]
+                    if r is not None:
+                        rts = np.full((stop - start, 2), np.nan) if rts is None else rts
+                        rts[i] = r[0]
                 except (ArithmeticError, np.linalg.LinAlgError):
                     pass
         ok = flags & np.all(np.isfinite(vals), axis=1)
+        if rts is not None:
+            ok &= np.all(np.isfinite(rts), axis=1)
+            rates = np.full((n, 2), np.nan) if rates is None else rates
+            rates[start:stop][ok] = rts[ok]
         values[start:stop][ok] = vals[ok]
         valid[start:stop] = ok
         if progress is not None:
             progress(stop, n)
-    return values, valid
+    return values, valid, rates
 
 
 def build_database(func: Callable, points, *, chunk_size: int = 256,
@@ -177,22 +224,31 @@ def build_database(func: Callable, points, *, chunk_size: int = 256,
         try:
             with np.load(path, allow_pickle=False) as data:
                 P, V, ok = data["points"], data["values"], data["valid"].astype(bool)
+                R = data["rates"] if "rates" in data.files else None
             if P.shape == X.shape and np.array_equal(P, X) and V.shape == (X.shape[0], 4):
                 if progress is not None:
                     progress(X.shape[0], X.shape[0])
-                return _frozen(X, V, ok, key, True)
+                return _frozen(X, V, ok, key, True, R)
         except (OSError, ValueError, KeyError):
             pass                                     # unreadable cache: recompute
-    V, ok = evaluate_function(func, X, chunk_size=chunk_size, progress=progress)
+    V, ok, R = _evaluate(func, X, chunk_size, progress)
     if path is not None:
         buf = io.BytesIO()
-        np.savez(buf, points=X, values=V, valid=ok)
+        arrays = {"points": X, "values": V, "valid": ok}
+        if R is not None:
+            arrays["rates"] = R
+        np.savez(buf, **arrays)
         atomic_write_bytes(path, buf.getvalue())
-    return _frozen(X, V, ok, key, False)
+    return _frozen(X, V, ok, key, False, R)
 
 
-def _frozen(X, V, ok, key, from_cache) -> SampleDatabase:
+def _frozen(X, V, ok, key, from_cache, rates=None) -> SampleDatabase:
     X, V, ok = np.array(X, dtype=float), np.array(V, dtype=float), np.array(ok, dtype=bool)
-    for a in (X, V, ok):
+    arrays = [X, V, ok]
+    if rates is not None:
+        rates = np.array(rates, dtype=float)
+        arrays.append(rates)
+    for a in arrays:
         a.flags.writeable = False
-    return SampleDatabase(points=X, values=V, valid=ok, key=key, from_cache=from_cache)
+    return SampleDatabase(points=X, values=V, valid=ok, key=key, from_cache=from_cache,
+                          rates=rates)
