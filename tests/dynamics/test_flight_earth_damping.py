@@ -212,3 +212,17 @@ def test_earth_model_options_refused_by_name():
     assert m.earth is EarthModel.SPHERICAL
     assert float(m.gravity(0.0)) == pytest.approx(G0, rel=1e-15)
     assert float(m.gravity(EARTH_RADIUS)) == pytest.approx(G0 / 4, rel=1e-15)
+
+
+def test_perturbed_model_keeps_the_earth_and_the_damping():
+    # control.Perturbation wraps the coefficients; the Earth model and CM(q) must survive
+    from hypergap.control import Perturbation
+
+    model = load_model(EXAMPLES / "winged_cone.toml", earth="spherical")
+    pm = Perturbation(CL=1.1, CD=0.9).apply(model)
+    assert pm.earth is EarthModel.SPHERICAL and pm.rate_dependent
+    assert pm.gravitational_parameter == model.gravitational_parameter
+    tp = trim(model, V_CONE, H_CONE)
+    a0 = linearize(model, tp).A
+    a1 = linearize(pm, tp).A
+    assert a1[4, 4] == pytest.approx(a0[4, 4], rel=1e-12)  # Cm (and Cm_q) are not scaled

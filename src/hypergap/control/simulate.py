@@ -106,8 +106,9 @@ class Perturbation:
         """The perturbed flight model."""
         veh = replace(model.vehicle, mass=model.vehicle.mass * self.mass,
                       pitch_inertia=model.vehicle.pitch_inertia * self.pitch_inertia)
-        return FlightModel(_Perturbed(model, self), veh, domain=dict(model.domain), g=model.g,
-                           name=f"{model.name} (perturbed)", complex_safe=model.complex_safe)
+        # replace() keeps g, the Earth model and its constants
+        return replace(model, coefficients=_Perturbed(model, self), vehicle=veh,
+                       domain=dict(model.domain), name=f"{model.name} (perturbed)")
 
 
 class _Perturbed:
@@ -115,11 +116,17 @@ class _Perturbed:
         self.model = model
         self.p = p
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
-        c = self.model.evaluate(alpha, delta_e, mach, phi, altitude)
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=None) -> AeroCoefficients:
+        c = self.model.evaluate(alpha, delta_e, mach, phi, altitude, q_hat=q_hat)
         return AeroCoefficients(CL=self.p.CL * np.asarray(c.CL), CD=self.p.CD * np.asarray(c.CD),
                                 Cm=np.asarray(c.Cm) + self.p.Cm_offset,
                                 CT=self.p.CT * np.asarray(c.CT))
+
+    def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """dC/dq_hat of the perturbed coefficients (the pitch damping is kept)."""
+        rd = self.model.rate_derivatives(alpha, delta_e, mach, phi, altitude)
+        scale = np.array([self.p.CL, self.p.CD, 1.0, self.p.CT])
+        return rd * scale.reshape((4,) + (1,) * (rd.ndim - 1))
 
 
 @dataclass(frozen=True, eq=False)
