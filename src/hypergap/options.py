@@ -106,7 +106,8 @@ def _check_number(dotted: str, value, opt: Option, where: str, integer: bool) ->
     if isinstance(value, bool) or not ok_type:
         want = "an integer" if integer else "a number"
         raise InputError(dotted, f"{dotted} = {value!r} must be {want}{where}")
-    if (opt.lo is not None and value < opt.lo) or (opt.hi is not None and value > opt.hi):
+    if value != value or (opt.lo is not None and value < opt.lo) or (  # NaN != NaN
+            opt.hi is not None and value > opt.hi):
         raise InputError(
             dotted, f"{dotted} = {value!r} is outside the allowed range {_range_text(opt)}{where}"
         )
