@@ -19,6 +19,15 @@ def winged_cone():
     return load_model(EXAMPLES / "winged_cone.toml")
 
 
+@pytest.fixture(scope="session")
+def winged_cone_undamped(winged_cone):
+    """The winged cone without its published CM(q) (the q_hat terms dropped): for the hand
+    derivations that assume no pitch damping."""
+    mf = winged_cone.coefficients
+    return FlightModel.from_model_file(ModelFile(mf.name, mf.vehicle, mf.coefficients,
+                                                 mf.domain, mf.provenance))
+
+
 def rich_model_file() -> ModelFile:
     """A made-up but physically shaped polynomial model (Mach^-1, phi, altitude terms)."""
     P = Polynomial.from_terms

@@ -52,8 +52,8 @@ def test_named_modes_of_unstable_airframe(winged_cone, states):
 def test_short_period_matches_two_state_approximation(winged_cone):
     # classic two-state short-period approximation (Etkin & Reid, Dynamics of Flight:
     # Stability and Control, 3rd ed., the short-period approximation):
-    # eigenvalues of [[Z_a, 1], [M_a, M_q]] with the alpha and q rows of A; for this model with
-    # no pitch damping they are the roots of s^2 - Z_a s - M_a = 0
+    # eigenvalues of [[Z_a, 1], [M_a, M_q]] with the alpha and q rows of A (M_q from the
+    # published CM(q); without it they would be the roots of s^2 - Z_a s - M_a = 0)
     tp = trim(winged_cone, 4590.288, 33528.0)
     sys = linearize(winged_cone, tp)
     a = np.asarray(sys.A)
@@ -67,7 +67,9 @@ def test_modal_analysis_needs_statespace():
         modal_analysis(np.eye(2))
 
 
-def test_phugoid_frequency_with_density_gradient(winged_cone):
+def test_phugoid_frequency_with_density_gradient(winged_cone_undamped):
+    # (on the winged cone without its CM(q): the hand reduction below has no pitch damping)
+    winged_cone = winged_cone_undamped
     # Reduced (V, gamma, h) phugoid with alpha quasi-steady, derived by hand for this model
     # (T and D both scale with qbar, CL = CL(alpha), L = W at trim):
     #   V' = -g gamma,  gamma' = (2 g / V^2) V + (g / V)(rho'/rho) h,  h' = V gamma
