@@ -281,19 +281,12 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
 
     design_start = design_end = sim = None
     robust = []
-<<<<<<< HEAD
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
-=======
-    try:
-        plan = runner.timed("ascent plan", lambda: stages.make_plan(model, cfg))
-    except InputError as exc:  # AscentInfeasible is an InputError: the reason is reported
-        failures.append(f"ascent plan: {exc}")
     heating = None
     if plan is not None:
         heating = stagnation_heating(plan, vehicle_cfg.fuselage.nose_radius,
                                      limit=cfg.ascent.max_heat_flux or None)
->>>>>>> eec6346 (pipeline: Earth model from [run] earth; heating in results.json and the report)
     if plan is not None:
         def design_at(name: str, i: int):
             return stages.design_controller(
@@ -304,9 +297,8 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
             "controller", lambda: design_at("ascent start", 0)))
         design_end = _attempt(failures, "controller (terminal point)",
                               lambda: design_at("terminal point", -1))
-    upstream = content_hash(key_s, cfg.section_settings("ascent"))
+    upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
     if design_start is not None:
-<<<<<<< HEAD
         sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
             runner, cfg, model, plan, design_start, upstream))
     for design in (d for d in (design_start, design_end) if d is not None):
@@ -314,19 +306,6 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
                          _robustness_stage(runner, cfg, model, d, plan, upstream))
         if stage is not None:
             robust.append(stage[1])
-=======
-        upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
-        try:
-            sim = _simulation_stage(runner, cfg, model, plan, design_start, upstream)
-        except InputError as exc:
-            failures.append(f"closed-loop ascent: {exc}")
-        for design in (d for d in (design_start, design_end) if d is not None):
-            try:
-                robust.append(_robustness_stage(runner, cfg, model, design, plan,
-                                                upstream)[1])
-            except InputError as exc:
-                failures.append(f"robustness ({design.name}): {exc}")
->>>>>>> eec6346 (pipeline: Earth model from [run] earth; heating in results.json and the report)
 
     outputs = Outputs(
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,
