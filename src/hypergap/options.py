@@ -31,7 +31,7 @@ class Kind(Enum):
     INT_PAIR = "pair of integers"
 
 
-_EDGE_SUFFIXES = ("_deg", "_km", "_kpa")
+_EDGE_SUFFIXES = ("_deg", "_km", "_kpa", "_kw_m2")
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,8 @@ class Option:
     @property
     def field(self) -> str:
         """Name of the SI value: the key without an edge-unit suffix (``_deg``, ``_km``,
-        ``_kpa``), since the value is converted to radians, metres or pascals."""
+        ``_kpa``, ``_kw_m2``), since the value is converted to radians, metres, pascals or
+        W/m^2."""
         for suffix in _EDGE_SUFFIXES:
             if self.key.endswith(suffix):
                 return self.key[: -len(suffix)]
@@ -105,7 +106,8 @@ def _check_number(dotted: str, value, opt: Option, where: str, integer: bool) ->
     if isinstance(value, bool) or not ok_type:
         want = "an integer" if integer else "a number"
         raise InputError(dotted, f"{dotted} = {value!r} must be {want}{where}")
-    if (opt.lo is not None and value < opt.lo) or (opt.hi is not None and value > opt.hi):
+    if value != value or (opt.lo is not None and value < opt.lo) or (  # NaN != NaN
+            opt.hi is not None and value > opt.hi):
         raise InputError(
             dotted, f"{dotted} = {value!r} is outside the allowed range {_range_text(opt)}{where}"
         )

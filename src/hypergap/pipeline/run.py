@@ -35,6 +35,7 @@ from hypergap.control import AscentSimulation, TrackingMetrics
 from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
 from hypergap.geometry import build_vehicle, parse_vehicle_config
+from hypergap.guidance import stagnation_heating
 from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
 from hypergap.model import FullModel
@@ -151,10 +152,11 @@ def _surrogate_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_ha
 
 def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_hash: str):
     """Table 2 trimmed on the full (panel + scramjet) model itself: the surrogate's check."""
-    settings = {"envelope": cfg.section_settings("envelope")}
+    settings = {"envelope": cfg.section_settings("envelope"), "earth": cfg.run.earth}
 
     def compute():
-        rows = stages.table2(FlightModel.from_full_model(full), cfg, modes=False)
+        rows = stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth), cfg,
+                             modes=False)
         meta = {"rows": [{"mach": r.mach, "altitude": r.altitude, "alpha": r.point.alpha,
                           "delta_e": r.point.delta_e, "phi": r.point.phi,
                           "status": r.point.status.name, "message": r.point.message}
@@ -264,7 +266,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     key_s, sur = _required("surrogate", lambda: _surrogate_stage(runner, cfg, full,
                                                                  vehicle_hash, cache))
     model_file = loads_model_file(sur.meta["model_toml"], source="surrogate stage")
-    model = FlightModel.from_model_file(model_file)
+    model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
@@ -281,6 +283,10 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     robust = []
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
+    heating = None
+    if plan is not None:
+        heating = stagnation_heating(plan, vehicle_cfg.fuselage.nose_radius,
+                                     limit=cfg.ascent.max_heat_flux or None)
     if plan is not None:
         def design_at(name: str, i: int):
             return stages.design_controller(
@@ -291,7 +297,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
             "controller", lambda: design_at("ascent start", 0)))
         design_end = _attempt(failures, "controller (terminal point)",
                               lambda: design_at("terminal point", -1))
-    upstream = content_hash(key_s, cfg.section_settings("ascent"))
+    upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
     if design_start is not None:
         sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
             runner, cfg, model, plan, design_start, upstream))
@@ -308,6 +314,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         simulation=sim, robustness=tuple(robust), failures=tuple(failures),
         curve_condition=(CURVE_MACH, CURVE_ALTITUDE, CURVE_PHI),
         curve_alphas_deg=CURVE_ALPHAS_DEG, curve_deltas_deg=CURVE_DELTAS_DEG,
+        heating=heating,
     )
     staging = out / ".staging"
     if staging.exists():  # left by an interrupted run (the folder lock excludes a live one)
