@@ -4,6 +4,8 @@ import control
 import numpy as np
 import pytest
 from _robust_helpers import random_plant
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import hypergap.robust as R
 
@@ -144,3 +146,34 @@ def test_bopt_equals_hankel_norm_formula_with_feedthrough(seed):
     b = R.optimal_ncf_margin(P)
     assert float(b) == pytest.approx(np.sqrt(1 - h2), rel=1e-9)
     assert b.hankel_norm == pytest.approx(np.sqrt(h2), rel=1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(2, 9), st.data())
+def test_single_input_staircase_keeps_exactly_the_controllable_part(seed, n, data):
+    # Kalman decomposition (Zhou, Doyle & Glover 1996, Thm 3.3): in coordinates
+    # [[A11, A12], [0, A22]], B = [B1; 0] with (A11, B1) controllable, the controllable part
+    # has order k and transfer function C1 (sI - A11)^-1 B1.  Hidden in a random orthogonal
+    # basis, the single-input staircase (controller-Hessenberg form) must find order k and the
+    # same frequency response (to rounding of an O(1) well-conditioned system).
+    from hypergap.robust._ss import _controllable_part, freqresp
+
+    k = data.draw(st.integers(1, n))
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, n))
+    A[k:, :k] = 0.0
+    B = np.zeros((n, 1))
+    B[:k, 0] = rng.standard_normal(k) + 0.5 * np.sign(rng.standard_normal(k))
+    C = rng.standard_normal((1, n))
+    T = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    At, Bt, Ct = T @ A @ T.T, T @ B, C @ T.T
+    tol = 1e-9 * n * max(1.0, np.linalg.norm(At, 1))
+    ctrb = np.hstack([np.linalg.matrix_power(A[:k, :k], i) @ B[:k] for i in range(k)])
+    assume(np.linalg.svd(ctrb, compute_uv=False)[-1] > 1e-6)  # (A11, B1) clearly controllable
+    a, b, c = _controllable_part(At, Bt, Ct, tol)
+    assert a.shape == (k, k)
+    w = np.array([0.1, 1.0, 10.0])
+    d = np.zeros((1, 1))
+    assert np.allclose(
+        freqresp(a, b, c, d, w), freqresp(A[:k, :k], B[:k], C[:, :k], d, w), rtol=1e-7, atol=1e-9
+    )

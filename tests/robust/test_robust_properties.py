@@ -165,7 +165,11 @@ def test_siso_margin_matches_pointwise_formula(s1, s2, kd, un):
     poles = closed_loop_poles(P, control.ss(K))
     assert b.stable == bool(np.all(np.real(poles) < 0))
     assume(b.stable)
+    # the grid also holds the reported peak frequency: a lightly damped loop can dip between
+    # grid points (seen: a 0.1 % deep dip at 1.0043 rad/s between two of the 6001 points)
     w = np.concatenate([[0.0], np.logspace(-3, 3, 6001)])
+    if np.isfinite(b.peak_frequency):
+        w = np.append(w, b.peak_frequency)
     T = control.tf(P)
     p = np.polyval(T.num[0][0], 1j * w) / np.polyval(T.den[0][0], 1j * w)
     k = np.polyval(K.num[0][0], 1j * w) / np.polyval(K.den[0][0], 1j * w)

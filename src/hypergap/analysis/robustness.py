@@ -24,6 +24,7 @@ from enum import Enum
 import numpy as np
 from scipy.optimize import brentq
 
+from hypergap._blas import single_blas_threaded
 from hypergap.analysis.closed_loop import is_internally_stable
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
 from hypergap.units import to_db
@@ -189,6 +190,7 @@ class PlantMargins:
         return self.ncsm - self.nu_gap
 
 
+@single_blas_threaded
 def plant_margins(design, controller, plants, *, sign: int = -1,
                   tol: float = 1e-6) -> PlantMargins:
     """NCSM, nu-gap to the design plant and loop stability for each plant of a list.
@@ -220,6 +222,7 @@ def plant_margins(design, controller, plants, *, sign: int = -1,
     return PlantMargins(have, ncsm, gaps, gaps_upper, stable)
 
 
+@single_blas_threaded
 def robustness_map(
     plant_at: PlantFamily,
     controller,
@@ -339,6 +342,7 @@ class MarginBoundary:
         return min(self.increase, self.decrease)
 
 
+@single_blas_threaded
 def margin_boundary(
     plant_at: PlantFamily,
     controller,

@@ -23,24 +23,16 @@ Every command that writes into ``--out`` holds an exclusive lock on that folder
 
 from __future__ import annotations
 
-import os
+import argparse
+import contextlib
+import enum
+import importlib
+import sys
+import warnings
 
-# hypergap's linear algebra is on small matrices (5-state plants, 10x10 Hamiltonians), where a
-# multi-threaded BLAS spends more time waking threads than computing (measured: a 5x5 LU solve
-# 4 ms with threads on a busy 2-core machine, microseconds without).  Set before numpy loads;
-# an explicit setting in the environment wins.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
-import argparse  # noqa: E402
-import contextlib  # noqa: E402
-import enum  # noqa: E402
-import importlib  # noqa: E402
-import sys  # noqa: E402
-import warnings  # noqa: E402
-
-from hypergap import __version__  # noqa: E402
-from hypergap.fileio import output_folder  # noqa: E402
-from hypergap.validation import InputError, StageFailure  # noqa: E402
+from hypergap import __version__
+from hypergap.fileio import output_folder
+from hypergap.validation import InputError, StageFailure
 
 #: Subcommand modules, in the order they appear in ``--help``.
 COMMANDS: tuple[str, ...] = ("geometry", "aero", "surrogate", "export", "run")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import control
 
+from hypergap._blas import single_blas_threaded
 from hypergap.control.lqi import LQIController, design_lqi
 from hypergap.dynamics.linearize import StateSet, linearize, linearize_arrays, make_statespace
 from hypergap.dynamics.trim import trim
@@ -37,6 +38,7 @@ def trimmed_plant(model, velocity: float, altitude: float) -> control.StateSpace
     return linearize(model, tp, states=StateSet.CONTROL, outputs=("V", "h"))
 
 
+@single_blas_threaded
 def design_lqi_on_plan(model, plan, Q=None, R=None, *, t: float = 0.0) -> LQIController:
     """:func:`design_lqi` on :func:`plan_plant` at time ``t`` of the plan (default the start)."""
     x = plan.state_at(t)

@@ -36,6 +36,7 @@ import control
 import numpy as np
 import scipy.linalg
 
+from hypergap._blas import single_blas_threaded
 from hypergap.units import DEG
 from hypergap.validation import InputError, StageFailure
 
@@ -254,6 +255,7 @@ def lqi_gains(a_p, b_p, c_p, q, r):
     return a, b, g, h, mm, p, k_x, k_z, poles
 
 
+@single_blas_threaded
 def design_lqi(plant, Q=None, R=None, *, design_velocity: float | None = None,
                design_altitude: float | None = None) -> LQIController:
     """Design the LQI tracking controller at one operating point.

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.control.lqi import CONTROL_STATES, LQIController, design_lqi
 from hypergap.dynamics.linearize import StateSet, output_matrix, state_transform
 from hypergap.validation import InputError, check_array
@@ -98,6 +99,7 @@ class ScheduledLQI:
                           outputs=["delta_e", "phi"])
 
 
+@single_blas_threaded
 def design_lqi_schedule(plants: Sequence[Sequence] | Callable, velocities: Sequence[float],
                         altitudes: Sequence[float], Q=None, R=None) -> ScheduledLQI:
     """LQI designs over a (V, h) grid.
@@ -127,6 +129,7 @@ def design_lqi_schedule(plants: Sequence[Sequence] | Callable, velocities: Seque
                         K_z_grid=kz)
 
 
+@single_blas_threaded
 def schedule_from_lpv_grid(grid, Q=None, R=None) -> ScheduledLQI:
     """LQI designs at the nodes of a gap-metric LPV grid (:class:`hypergap.lpv.grid.LPVGrid`).
 

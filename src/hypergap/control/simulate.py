@@ -29,6 +29,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
+from hypergap._blas import single_blas_threaded
 from hypergap.control.metrics import TrackingMetrics, tracking_metrics
 from hypergap.dynamics.eom import derivatives
 from hypergap.dynamics.model import FlightModel
@@ -203,6 +204,7 @@ def _law(ref, controller, offset, t, x, xe):
     return ur + du, xp, r, xr
 
 
+@single_blas_threaded
 def simulate_ascent(model: FlightModel, plan, controller, *,
                     actuator: ActuatorLimits | None = None,
                     disturbances: Callable[[float], np.ndarray] | None = None,

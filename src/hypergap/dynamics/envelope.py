@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.linearize import StateSet, linearize_arrays, make_statespace
 from hypergap.dynamics.trim import TrimBounds, TrimPoint, TrimSolution, TrimStatus, solve_trim
 from hypergap.validation import InputError, check_array, check_range, readonly
@@ -183,6 +184,7 @@ def trim_envelope(model, machs, altitudes, *, bounds: TrimBounds | None = None,
         status=readonly(sol.status.reshape(shape)), message=readonly(sol.message.reshape(shape)))
 
 
+@single_blas_threaded
 def trim_sequence(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_rate=0.0,
                   phi=None, bounds: TrimBounds | None = None, guess=None, max_passes: int = 8,
                   restart: bool = True) -> TrimSolution:

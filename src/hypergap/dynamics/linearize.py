@@ -21,6 +21,7 @@ import enum
 import control
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.eom import INPUT_NAMES, eom_jacobian
 from hypergap.validation import InputError, as_enum
 
@@ -66,6 +67,7 @@ def output_matrix(outputs, states: StateSet = StateSet.FLIGHT) -> np.ndarray:
     return c_f @ np.linalg.inv(t)
 
 
+@single_blas_threaded
 def linearize_arrays(model, x, u, *, states: StateSet = StateSet.FLIGHT, outputs=("V", "h")):
     """A, B, C, D over many operating points (vectorized).
 
@@ -98,6 +100,7 @@ def linearize_arrays(model, x, u, *, states: StateSet = StateSet.FLIGHT, outputs
     return a, b, c, d
 
 
+@single_blas_threaded
 def linearize(model, trim_point, *, states: StateSet = StateSet.FLIGHT, outputs=("V", "h")
               ) -> control.StateSpace:
     """Linear model about a trim point, with named states, inputs and outputs.

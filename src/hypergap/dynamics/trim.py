@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.eom import forces
 from hypergap.dynamics.trim_solver import (
     LATTICE_POINTS,
@@ -216,6 +217,7 @@ def _start_guess(guess, n: int) -> np.ndarray:
     return np.broadcast_to(z0, (n, 3))
 
 
+@single_blas_threaded
 def solve_trim(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_rate=0.0,
                phi=None, bounds: TrimBounds | None = None, guess=None, max_iter: int = 60,
                tol: float = TOLERANCE, starts: int = LATTICE_STARTS) -> TrimSolution:
@@ -352,6 +354,7 @@ def _classify(model, p: TrimProblem, mach, qbar, z, r, iters, tol) -> TrimSoluti
                         phi_fixed=p.phi_fixed)
 
 
+@single_blas_threaded
 def trim(model, velocity: float, altitude: float, gamma: float = 0.0, *,
          acceleration: float = 0.0, gamma_rate: float = 0.0,
          bounds: TrimBounds | None = None, guess=None) -> TrimPoint:

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.atmosphere import geopotential_altitude, standard_atmosphere
 from hypergap.dynamics.envelope import trim_sequence
 from hypergap.dynamics.trim import TOLERANCE, TrimBounds, TrimSolution, trim
@@ -411,6 +412,7 @@ def _check_start(phase, index, state):
                              f"differs from the previous phase's end altitude {h:.1f} m")
 
 
+@single_blas_threaded
 def plan_ascent(model, phases: Sequence[Phase] | None = None, *, thrust_margin: float = 0.8,
                 phi_max: float = 1.0, gamma_rate_limits: tuple[float, float] = (-0.04, 0.02),
                 normal_acceleration_limit: float = 2.0, ramp_fraction: float = 0.8,

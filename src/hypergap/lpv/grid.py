@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.linearize import StateSet, linearize_arrays, make_statespace
 from hypergap.dynamics.trim import TrimBounds, TrimStatus, solve_trim
 from hypergap.lpv.interpolate import LPVModel
@@ -40,6 +41,7 @@ class GapKind(enum.Enum):
     GAP = "gap"   #: gap metric (max of the directed gaps)
 
 
+@single_blas_threaded
 def plant_distance(p1: control.StateSpace, p2: control.StateSpace, metric=GapKind.NU) -> float:
     """nu-gap or gap metric between two plants."""
     kind = as_enum("metric", metric, GapKind)
@@ -170,6 +172,7 @@ def _good(status) -> bool:
     return status in (TrimStatus.OK, TrimStatus.BOUND_ACTIVE)
 
 
+@single_blas_threaded
 def build_lpv_grid(model, envelope: Envelope, eps_max: float, metric="nu", *,
                    states: StateSet = StateSet.CONTROL, outputs=("V", "h"),
                    bounds: TrimBounds | None = None, gamma: float = 0.0,

@@ -264,9 +264,39 @@ def warp_from_continuous(nu, dt: float):
 # --------------------------------------------------------------------------------------------
 
 
+def _controllable_part_siso(A, B, C, tol):
+    """Single-input staircase: the controller-Hessenberg form.
+
+    A Householder reflection ``H0`` maps ``b`` to ``-+||b|| e1``; the Hessenberg reduction
+    ``Q^T (H0 A H0) Q`` (LAPACK ``gehrd``, whose ``Q`` fixes ``e1``) is then exactly the
+    column-by-column staircase of the multi-input case, with block ranks ``|h[k+1, k]| > tol``
+    (Van Dooren, IEEE TAC 26, 1981; Golub & Van Loan, *Matrix Computations*, 4th ed., 5.1.2
+    and 7.4.3), in two LAPACK calls instead of ``n`` Python steps.
+    """
+    x = B[:, 0]
+    nx = float(np.sqrt(x @ x))
+    if nx <= tol:
+        return A[:0, :0], B[:0, :], C[:, :0]
+    v = x.copy()
+    v[0] += nx if x[0] >= 0.0 else -nx
+    v *= np.sqrt(2.0 / (v @ v))  # H0 = I - v v^T
+    A1 = A - np.outer(v, v @ A)
+    A1 -= np.outer(A1 @ v, v)
+    Hs, Q = sla.hessenberg(A1, calc_q=True, check_finite=False)
+    sub = np.abs(np.diagonal(Hs, -1))
+    small = np.flatnonzero(sub <= tol)
+    k = int(small[0]) + 1 if small.size else A.shape[0]
+    b = np.zeros((A.shape[0], 1))
+    b[0, 0] = -nx if x[0] >= 0.0 else nx
+    c = (C - np.outer(C @ v, v)) @ Q
+    return Hs[:k, :k], b[:k], c[:, :k]
+
+
 def _controllable_part(A, B, C, tol):
     """Orthogonal controllability staircase; returns the controllable subsystem."""
     n = A.shape[0]
+    if B.shape[1] == 1 and n > 1:
+        return _controllable_part_siso(A, B, C, tol)
     k = 0
     blk = B
     A = A.copy()

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.validation import InputError, check_range
 
 from ._plant import PlantData, check_compatible, plant_data
@@ -142,6 +143,7 @@ def _prepare(plants: Sequence, name: str):
     return data, msgs
 
 
+@single_blas_threaded
 def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     """nu-gap of every plant in ``plants`` to ``reference``, reference factors cached.
 
@@ -184,6 +186,7 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     return NuGapSweep(vals, peaks, wok, upper, status, tuple(msgs), tol)
 
 
+@single_blas_threaded
 def gap_matrix(plants: Sequence, *, tol: float = 1e-4) -> GapMatrix:
     """Symmetric matrix of pairwise nu-gaps (each plant factorized once).
 
@@ -221,6 +224,7 @@ def gap_matrix(plants: Sequence, *, tol: float = 1e-4) -> GapMatrix:
     return GapMatrix(vals, wok, status, tol)
 
 
+@single_blas_threaded
 def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> MarginSweep:
     """``b(P_i, K)`` for every plant of a sweep with one controller.
 

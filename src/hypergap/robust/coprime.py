@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from hypergap._blas import single_blas_threaded
 from hypergap.validation import check_choice
 
 from ._riccati import care_stabilizing
@@ -179,6 +180,7 @@ class CoprimeFactors:
     dt: float
 
 
+@single_blas_threaded
 def normalized_coprime_factors(P, side: str = "right") -> CoprimeFactors:
     """Normalized right or left coprime factors of a plant.
 

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from hypergap._blas import single_blas_threaded
 from hypergap.validation import check_range
 
 from ._plant import PlantData, check_compatible, plant_data
@@ -158,6 +159,7 @@ def _nu_result(Pa, Pb, tol) -> NuGapResult:
     return NuGapResult(1.0, w, False, wno, float(lo), 1.0, tol)
 
 
+@single_blas_threaded
 def nu_gap(P1, P2, *, tol: float = 1e-6) -> NuGapResult:
     """Vinnicombe nu-gap ``delta_nu(P1, P2)``.
 
@@ -185,6 +187,7 @@ def nu_gap(P1, P2, *, tol: float = 1e-6) -> NuGapResult:
     return _nu_result(a, b, tol)
 
 
+@single_blas_threaded
 def chordal_distance(P1, P2, omega) -> np.ndarray:
     """Pointwise chordal distance ``kappa(P1(jw), P2(jw))`` (vectorized over ``omega``).
 
@@ -342,6 +345,7 @@ class GapMetricResult:
         return float(self.value)
 
 
+@single_blas_threaded
 def gap_metric(P1, P2, *, tol: float = 1e-5) -> GapMetricResult:
     """Gap metric ``delta_g(P1, P2)`` with both directed gaps, by bisection.
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.validation import InputError, check_choice, check_range
 
 from ._ss import (
@@ -154,6 +155,7 @@ def ncf_margin_arrays(rp: Realization, rk: Realization, dt: float, tol: float) -
     )
 
 
+@single_blas_threaded
 def ncf_margin(P, K, sign: int = -1, *, tol: float = 1e-6) -> NcfMargin:
     """Normalized coprime factor stability margin ``b(P, K)``.
 
@@ -182,6 +184,7 @@ def ncf_margin(P, K, sign: int = -1, *, tol: float = 1e-6) -> NcfMargin:
     return ncf_margin_arrays(rp, rk, dt, tol)
 
 
+@single_blas_threaded
 def optimal_ncf_margin(P) -> OptimalNcfMargin:
     """Optimal stability margin ``b_opt(P) = (1 + lambda_max(X Z))^-1/2``.
 

@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
+
 from ._ss import as_realization, freqresp, to_continuous, warp_from_continuous
 
 __all__ = ["HinfNorm", "hinf_norm"]
@@ -140,6 +142,7 @@ class HinfNorm:
         return float(self.value)
 
 
+@single_blas_threaded
 def hinf_norm(sys, *, tol: float = 1e-6) -> HinfNorm:
     """H-infinity norm of a python-control system by Hamiltonian bisection.
 
