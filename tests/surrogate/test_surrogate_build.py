@@ -170,3 +170,57 @@ def test_cli_handler_on_the_default_vehicle(tmp_path):
         assert m.vaf == pytest.approx(row["vaf"], rel=1e-12)
         assert m.rmse == pytest.approx(row["rmse"], rel=1e-9)
     assert mf.provenance["n_samples"] == 80
+
+
+def test_cli_cache_key_is_the_vehicle_content_hash():
+    """The key follows the vehicle text, the packaged default included (issue 12)."""
+    import dataclasses
+    from importlib import resources
+
+    import hypergap
+    from hypergap.cli.surrogate import surrogate_cache_key
+    from hypergap.config import load_run_config
+    from hypergap.hashing import content_hash
+    from hypergap.pipeline.run import vehicle_text_hash
+
+    cfg = load_run_config(None)
+    default_text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
+    assert cfg.vehicle_text == default_text
+    key = surrogate_cache_key(cfg)
+    assert key["vehicle"] == vehicle_text_hash(cfg)
+    assert key["vehicle"] == content_hash("vehicle", default_text, hypergap.__version__)
+    edited = dataclasses.replace(cfg, vehicle_text=default_text.replace("length = 30.0",
+                                                                       "length = 30.5"))
+    assert edited.vehicle_text != default_text
+    assert surrogate_cache_key(edited) != key
+
+
+def test_cli_edited_vehicle_recomputes_the_database(tmp_path):
+    """Integration: same cache folder, edited vehicle file -> new databases, new model file."""
+    from importlib import resources
+
+    text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
+    vehicle = tmp_path / "vehicle.toml"
+    vehicle.write_text(text)
+    cfg = tmp_path / "run.toml"
+    cfg.write_text(f"[run]\nvehicle = '{vehicle}'\n[database]\nsamples = 60\n"
+                   "validation_samples = 20\n[surrogate]\nscreening_iterations = 8\n")
+    cache = tmp_path / "cache"
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers(dest="command"))
+
+    def run(out):
+        args = parser.parse_args(["surrogate", str(cfg), "--out", str(tmp_path / out),
+                                  "--cache", str(cache), "--quiet", "--no-plots"])
+        assert args.handler(args) == 0
+        return sorted(p.name for p in cache.glob("*.npz")), read_model_file(tmp_path / out /
+                                                                            "model.toml")
+
+    first, mf1 = run("a")
+    again, _ = run("b")
+    assert again == first  # unchanged vehicle: the cached databases are reused
+    assert text.count("length = 30.0") == 1
+    vehicle.write_text(text.replace("length = 30.0", "length = 31.0"))
+    edited, mf2 = run("c")
+    assert set(first) < set(edited)  # new databases beside the old ones
+    assert mf2.vehicle != mf1.vehicle

@@ -24,7 +24,6 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap import __version__
 from hypergap.config import load_run_config
 from hypergap.fileio import atomic_write_bytes
 from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
@@ -101,6 +100,18 @@ def _bounds(config) -> dict:
     return {v: tuple(float(x) for x in getattr(db, v)) for v in VARIABLES}
 
 
+def surrogate_cache_key(config) -> dict:
+    """Database cache key: the full model and the content hash of the vehicle text.
+
+    Keyed as ``hypergap run`` keys its databases
+    (:func:`hypergap.pipeline.run.vehicle_text_hash`), so an edited vehicle, the packaged
+    default included, is recomputed.
+    """
+    from hypergap.pipeline.run import vehicle_text_hash
+
+    return {"model": "FullModel", "vehicle": vehicle_text_hash(config)}
+
+
 def handler(args) -> int:
     """Run the subcommand; returns the exit status."""
     from hypergap.model.full import FullModel
@@ -109,8 +120,7 @@ def handler(args) -> int:
     settings = _settings(config, args)
     bounds = _bounds(config)
     model = FullModel.from_config(config.vehicle_path)
-    vehicle_text = config.vehicle_path.read_text() if config.vehicle_path else "default vehicle"
-    cache_key = {"model": "FullModel", "version": __version__, "vehicle": vehicle_text}
+    cache_key = surrogate_cache_key(config)
     out = Path(args.out)
     cache_dir = None if args.no_cache else Path(args.cache) if args.cache else out / "cache"
 

@@ -213,6 +213,15 @@ def _robustness_stage(runner: Runner, cfg: RunConfig, model, design, plan, upstr
     return runner.stage(f"robustness ({design.name})", settings, (upstream,), compute)
 
 
+
+def vehicle_text_hash(cfg: RunConfig) -> str:
+    """Content hash of the vehicle text the configuration read (file or packaged default).
+
+    The key of every database and stage that depends on the vehicle: an edited vehicle, the
+    built-in default included, never reuses a stale result.
+    """
+    return content_hash("vehicle", cfg.vehicle_text, __version__)
+
 def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
                  verbosity: int = Verbosity.NORMAL) -> RunSummary:
     """Run every stage of the method on the configured vehicle and write the outputs.
@@ -258,7 +267,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     vehicle_cfg = parse_vehicle_config(vehicle_data, path=source, text=cfg.vehicle_text)
     vehicle = _required("geometry", lambda: runner.timed(
         "geometry", lambda: build_vehicle(vehicle_cfg)))
-    vehicle_hash = content_hash("vehicle", cfg.vehicle_text, __version__)
+    vehicle_hash = vehicle_text_hash(cfg)
     full = _required("full model", lambda: runner.timed("full model", lambda: FullModel(vehicle)))
 
     key_s, sur = _required("surrogate", lambda: _surrogate_stage(runner, cfg, full,
