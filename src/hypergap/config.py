@@ -101,6 +101,19 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
         Option("input_scale", Kind.FLOAT_LIST, [5.0, 0.2], 1e-9, 1e9,
                "input scaling D_u of [delta_e deg, phi]"),
     ),
+    # requirements checked on the results (met or missed in the report, results.json and the
+    # CLI summary); no stage depends on them, so changing one recomputes nothing
+    "requirements": (
+        Option("max_altitude_error_m", Kind.FLOAT, 50.0, 1e-6, 1e7,
+               "closed-loop ascent: largest acceptable |h - h_ref| [m]"),
+        Option("max_velocity_error_mps", Kind.FLOAT, 5.0, 1e-6, 1e6,
+               "closed-loop ascent: largest acceptable |V - V_ref| [m/s]"),
+        Option("trim_coverage", Kind.FLOAT, 0.9, 0.0, 1.0,
+               "smallest acceptable fraction of trim-envelope grid points trimmed [-]"),
+        Option("gap_margin_coverage", Kind.FLOAT, 1.0, 0.0, 1.0,
+               "smallest acceptable fraction of ascent points with a positive gap margin "
+               "b(P, K) - delta_nu, at each design point [-]"),
+    ),
 }
 
 
@@ -117,6 +130,7 @@ LPVSection = _section_class("LPVSection", SECTIONS["lpv"])
 AscentSection = _section_class("AscentSection", SECTIONS["ascent"])
 ControlSection = _section_class("ControlSection", SECTIONS["control"])
 RobustnessSection = _section_class("RobustnessSection", SECTIONS["robustness"])
+RequirementsSection = _section_class("RequirementsSection", SECTIONS["requirements"])
 
 
 @dataclass(frozen=True)
@@ -125,7 +139,7 @@ class RunConfig:
 
     Attributes
     ----------
-    run, database, surrogate, envelope, lpv, ascent, control, robustness
+    run, database, surrogate, envelope, lpv, ascent, control, robustness, requirements
         One frozen section each; field names are the TOML keys (values converted to SI).
     vehicle_path : pathlib.Path or None
         Resolved vehicle TOML (None: the packaged default vehicle).
@@ -146,6 +160,7 @@ class RunConfig:
     ascent: AscentSection
     control: ControlSection
     robustness: RobustnessSection
+    requirements: RequirementsSection
     vehicle_path: Path | None
     source: str
     text: str
@@ -171,6 +186,7 @@ _CLASSES = {
     "ascent": AscentSection,
     "control": ControlSection,
     "robustness": RobustnessSection,
+    "requirements": RequirementsSection,
 }
 
 

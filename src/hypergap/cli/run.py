@@ -36,8 +36,27 @@ def _handle(args: argparse.Namespace) -> int:
     level = Verbosity.QUIET if args.quiet else (Verbosity.VERBOSE if args.verbose
                                                  else Verbosity.NORMAL)
     summary = run_pipeline(cfg, args.out, verbosity=level)
+    if level is not Verbosity.QUIET:
+        print_requirements(summary.results.get("requirements", ()))
     if summary.ok:
         return ExitStatus.OK
     for f in summary.failures:
         print(f"hypergap: {f['stage']} could not complete: {f['reason']}", file=sys.stderr)
     return ExitStatus.STAGE_FAILURE
+
+
+def print_requirements(reqs, file=None) -> None:
+    """CLI summary of the targets and requirements: counts, then each one not met."""
+    from hypergap.pipeline.report_page import requirement_text
+
+    reqs = list(reqs)
+    if not reqs:
+        return
+    met = sum(1 for r in reqs if r["met"] is True)
+    print(f"requirements: {met} of {len(reqs)} met", file=file)
+    for r in reqs:
+        if r["met"] is not True:
+            value = "n/a" if r["value"] is None else f"{r['value']:.6g}"
+            unit = f" {r['unit']}" if r["unit"] else ""
+            print(f"  {requirement_text(r)}: {r['name']} = {value}{unit} "
+                  f"(required {r['op']} {r['required']:g}{unit})", file=file)

@@ -24,7 +24,7 @@ from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1, trim_trends
 from hypergap.pipeline.store import to_json
 
-__all__ = ["Outputs", "finalize", "rebuild_map", "write_outputs"]
+__all__ = ["Outputs", "finalize", "rebuild_map", "requirement_checks", "write_outputs"]
 
 RAD2DEG = 180.0 / np.pi
 
@@ -253,6 +253,42 @@ def _ascent_results(plan, sim) -> dict:
     return out
 
 
+def _check(name: str, value, op: str, required: float, unit: str = "") -> dict:
+    """One requirement: ``value op required``; ``met`` is None when there is no value."""
+    ok = None
+    if value is not None and np.isfinite(value):
+        ok = bool(value <= required) if op == "<=" else bool(value >= required)
+    return {"name": name, "value": None if value is None else _num(value), "op": op,
+            "required": float(required), "unit": unit, "met": ok}
+
+
+def requirement_checks(cfg, results: dict) -> list[dict]:
+    """Every target and requirement of the run, met or missed, from the configured values.
+
+    Surrogate held-out VAF of each coefficient (``surrogate.target_vaf``), closed-loop
+    tracking (``requirements.max_altitude_error_m``, ``max_velocity_error_mps``), trim
+    coverage of the envelope grid (``requirements.trim_coverage``) and, at each design point,
+    the fraction of the ascent with a positive gap margin (``requirements.gap_margin_coverage``).
+    A requirement whose stage did not complete has ``value`` None and ``met`` None (not met).
+    """
+    req = cfg.requirements
+    out = [_check(f"surrogate {k} held-out VAF", results["surrogate"][k].get("vaf"), ">=",
+                  cfg.surrogate.target_vaf, "%") for k in results["surrogate"]]
+    asc = results["ascent"]
+    out.append(_check("ascent max |h error|", asc.get("max_altitude_error_m"), "<=",
+                      req.max_altitude_error_m, "m"))
+    out.append(_check("ascent max |V error|", asc.get("max_velocity_error_mps"), "<=",
+                      req.max_velocity_error_mps, "m/s"))
+    env = results["trim_envelope"]
+    cover = env["trimmed"] / env["points"] if env["points"] else None
+    out.append(_check("trim coverage of the envelope grid", cover, ">=", req.trim_coverage))
+    for d in results["robustness"]["design_points"]:
+        out.append(_check(f"positive gap margin along the ascent ({d['name']})",
+                          d["along_ascent"]["positive_margin_fraction"], ">=",
+                          req.gap_margin_coverage))
+    return out
+
+
 def write_outputs(o: Outputs, staging: Path, runner) -> dict:
     """Write every output file into ``staging``; return the results dictionary."""
     figs = staging / "figures"
@@ -300,6 +336,7 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
         "failures": list(o.failures),
         "timings": {r.name: round(r.seconds, 4) for r in runner.records},
     }
+    results["requirements"] = requirement_checks(o.cfg, results)
     html = report_page.render(o, results, figures, maps, cp_condition)
     atomic_write_text(staging / "report.html", html)
     atomic_write_text(staging / "results.json", to_json(results))

@@ -124,6 +124,28 @@ def _f(x, fmt="{:.4g}"):
     return "n/a" if x is None or (isinstance(x, float) and not np.isfinite(x)) else fmt.format(x)
 
 
+def requirement_text(r: dict) -> str:
+    """``"met"``, ``"MISSED"`` or ``"not evaluated"`` for one entry of results' requirements."""
+    return "not evaluated" if r["met"] is None else ("met" if r["met"] else "MISSED")
+
+
+def _requirements(sec, reqs) -> None:
+    """Every target and requirement with its configured value, met or missed."""
+    if not reqs:
+        return
+    missed = [r for r in reqs if r["met"] is not True]
+    if missed:
+        sec.paragraph("Missed or not evaluated: " + "; ".join(
+            f"{r['name']} = {_f(r['value'])} (required {r['op']} {r['required']:g}"
+            f"{(' ' + r['unit']) if r['unit'] else ''})" for r in missed), css="warn")
+    rows = tuple((r["name"], _f(r["value"]), f"{r['op']} {r['required']:g} {r['unit']}".strip(),
+                  requirement_text(r)) for r in reqs)
+    sec.table(Table("Targets and requirements (configured values)",
+                    ("quantity", "value", "required", "status"), rows,
+                    note="From the run configuration: [surrogate] target_vaf and the "
+                         "[requirements] section."))
+
+
 def _summary(sec, results: dict) -> None:
     """Headline figures beside the paper's."""
     rb, asc = results["robustness"], results["ascent"]
@@ -136,10 +158,8 @@ def _summary(sec, results: dict) -> None:
         rows.append(("trim delta_e at Mach 6 / 25 km [deg]", t2[0]["delta_e_deg"],
                      t2[0]["paper"]["delta_e_deg"]))
     if asc.get("max_altitude_error_m") is not None:
-        rows.append(("ascent max |h error| [m] (requirement < 50)",
-                     asc["max_altitude_error_m"], "n/a"))
-        rows.append(("ascent max |V error| [m/s] (requirement < 5)",
-                     asc["max_velocity_error_mps"], "n/a"))
+        rows.append(("ascent max |h error| [m]", asc["max_altitude_error_m"], "n/a"))
+        rows.append(("ascent max |V error| [m/s]", asc["max_velocity_error_mps"], "n/a"))
     if rb["design_points"]:
         rows += [("NCSM at the ascent start", rb["ncsm_design_point"],
                   PAPER_ROBUSTNESS["ncsm_design_point"]),
@@ -148,6 +168,8 @@ def _summary(sec, results: dict) -> None:
                  ("velocity deviation where the gap margin vanishes [m/s]",
                   _f(rb["velocity_boundary_mps"]), PAPER_ROBUSTNESS["velocity_boundary_mps"])]
     sec.table(Table("Headline figures", ("quantity", "ours", "paper"), tuple(rows)))
+    _requirements(sec, results.get("requirements", ()))
+
     if rb["design_points"] and rb["more_sensitive_to"]:
         which = rb["more_sensitive_to"]
         agree = "as the paper finds" if which == "altitude" else "unlike the paper's vehicle"
@@ -258,13 +280,20 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
                     ("phase", "h0 [m]", "h1 [m]", "Ma0", "Ma1", "paper h0", "paper h1",
                      "paper Ma0", "paper Ma1"), rows))
     if "max_altitude_error_m" in asc and asc["max_altitude_error_m"] is not None:
+        req, env = o.cfg.requirements, o.cfg.envelope
+        a_lo, a_hi = (x * RAD2DEG for x in env.alpha_limit)
+        d_lo, d_hi = (x * RAD2DEG for x in env.delta_e_limit)
         sec.table(Table("Closed-loop tracking", ("quantity", "value", "requirement"), (
-            ("max |h error| [m]", asc["max_altitude_error_m"], "< 50"),
-            ("max |V error| [m/s]", asc["max_velocity_error_mps"], "< 5"),
+            ("max |h error| [m]", asc["max_altitude_error_m"],
+             f"<= {req.max_altitude_error_m:g}"),
+            ("max |V error| [m/s]", asc["max_velocity_error_mps"],
+             f"<= {req.max_velocity_error_mps:g}"),
             ("alpha range [deg]", f"{asc['min_alpha_deg']:.3g} .. {asc['max_alpha_deg']:.3g}",
-             "inside trim bounds"),
-            ("max |delta_e| [deg]", asc["max_abs_delta_e_deg"], "<= 20"),
-            ("phi range", f"{asc['min_phi']:.3g} .. {asc['max_phi']:.3g}", "0 .. 1"),
+             f"trim bounds {a_lo:g} .. {a_hi:g}"),
+            ("max |delta_e| [deg]", asc["max_abs_delta_e_deg"],
+             f"trim bounds {d_lo:g} .. {d_hi:g}"),
+            ("phi range", f"{asc['min_phi']:.3g} .. {asc['max_phi']:.3g}",
+             f"{env.phi_limit[0]:g} .. {env.phi_limit[1]:g}"),
             ("completed", str(asc["completed"]), "True"))))
     for name in ("ascent_plan", "ascent_tracking"):
         if name in figures:
