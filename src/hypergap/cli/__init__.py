@@ -43,7 +43,7 @@ from hypergap.fileio import output_folder  # noqa: E402
 from hypergap.validation import InputError, StageFailure  # noqa: E402
 
 #: Subcommand modules, in the order they appear in ``--help``.
-COMMANDS: tuple[str, ...] = ("geometry", "aero", "surrogate", "export", "run")
+COMMANDS: tuple[str, ...] = ("geometry", "aero", "surrogate", "export", "run", "study")
 
 
 class ExitStatus(enum.IntEnum):

@@ -44,7 +44,7 @@ from hypergap.guidance import (
     CruisePhase,
     plan_ascent,
 )
-from hypergap.robust import scale_controller, scale_plant
+from hypergap.robust import ncf_margin, scale_controller, scale_plant
 from hypergap.surrogate.build import SurrogateSettings, build_surrogate
 from hypergap.validation import TrimInfeasible
 
@@ -54,7 +54,9 @@ __all__ = [
     "TrimRow",
     "bryson_weights",
     "design_controller",
+    "design_ncsm",
     "make_plan",
+    "margin_boundaries",
     "robustness_study",
     "run_surrogate",
     "table2",
@@ -355,10 +357,30 @@ def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
     plants = grid_plants(model, cfg, velocities, altitudes)
     rmap = robustness_map(plant_at, k, v0, h0, velocities, altitudes, plants=plants,
                           name=design.name)
+    alt_b, vel_b = margin_boundaries(model, cfg, design, plant_at=plant_at)
+    return RobustnessStudy(rmap, alt_b, vel_b)
+
+
+def design_ncsm(model: FlightModel, cfg: RunConfig, design: DesignPoint) -> float:
+    """b(P_i, K_i) of ``design``'s controller on its own scaled plant [-] (the map's
+    ``ncsm_design``, without the map)."""
+    plant = plant_family(model, cfg, design)(design.trim.velocity, design.trim.altitude)
+    if plant is None:
+        raise InputError("design_point", f"no level trim at the {design.name}")
+    return float(ncf_margin(plant, scaled_controller(design, cfg)).value)
+
+
+def margin_boundaries(model: FlightModel, cfg: RunConfig, design: DesignPoint, *,
+                      plant_at=None) -> tuple[MarginBoundary, MarginBoundary]:
+    """Altitude and velocity deviations where ``design``'s gap margin vanishes (section 5.3)."""
+    rb = cfg.robustness
+    v0, h0 = design.trim.velocity, design.trim.altitude
+    plant_at = plant_family(model, cfg, design) if plant_at is None else plant_at
+    k = scaled_controller(design, cfg)
     alt_b = margin_boundary(plant_at, k, v0, h0, Axis.ALTITUDE,
                             max_deviation=2 * rb.altitude_span_m,
                             step=rb.altitude_span_m / 20, precision=rb.altitude_precision_m)
     vel_b = margin_boundary(plant_at, k, v0, h0, Axis.VELOCITY,
                             max_deviation=2 * rb.velocity_span_mps,
                             step=rb.velocity_span_mps / 20, precision=rb.velocity_precision_mps)
-    return RobustnessStudy(rmap, alt_b, vel_b)
+    return alt_b, vel_b

@@ -1,0 +1,147 @@
+"""``study.html`` of ``hypergap study``: scatter matrix, sensitivity bars, feasible region,
+best designs.  Takes plain rows and the ``study.json`` summary (no study objects), so that the
+report layer stays below the study package."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hypergap.report.figures import plt, png_bytes
+from hypergap.report.html import Figure, HtmlReport, Table
+
+__all__ = ["study_html"]
+
+
+def _values(rows, key) -> np.ndarray:
+    return np.array([math.nan if r.get(key) is None else float(r[key]) for r in rows])
+
+
+def _scatter_matrix(rows, params, metrics) -> bytes:
+    n_m, n_p = len(metrics), len(params)
+    fig, axes = plt.subplots(n_m, n_p, figsize=(2.6 * n_p + 0.6, 2.1 * n_m + 0.6),
+                             squeeze=False)
+    ok = np.array([r["status"] == "ok" for r in rows])
+    for i, m in enumerate(metrics):
+        y = _values(rows, m)
+        for j, p in enumerate(params):
+            ax = axes[i, j]
+            x = _values(rows, p)
+            ax.scatter(x[ok], y[ok], s=9, c="#2a6")
+            bad = ~ok
+            if bad.any():
+                lo = np.nanmin(y) if np.isfinite(y).any() else 0.0
+                ax.scatter(x[bad], np.full(bad.sum(), lo), s=12, marker="x", c="#c22")
+            if i == n_m - 1:
+                ax.set_xlabel(p, fontsize=8)
+            if j == 0:
+                ax.set_ylabel(m, fontsize=8)
+            ax.tick_params(labelsize=7)
+    fig.suptitle("parameters (columns) against metrics (rows); red x: failed samples",
+                 fontsize=9)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def _sensitivity_bars(sens: dict, params, method: str) -> bytes | None:
+    usable = {m: v for m, v in sens.items() if "skipped" not in v}
+    if not usable:
+        return None
+    keys = ("S1", "ST") if method == "sobol" else ("mu_star", "sigma")
+    fig, axes = plt.subplots(1, len(usable), figsize=(3.2 * len(usable) + 0.5, 2.8),
+                             squeeze=False)
+    x = np.arange(len(params))
+    for ax, (metric, by_param) in zip(axes[0], usable.items()):
+        for k, key in enumerate(keys):
+            vals = [by_param[p][key] for p in params]
+            ax.bar(x + (k - 0.5) * 0.38, vals, width=0.38, label=key)
+        ax.set_xticks(x, [p.split(".")[-1] for p in params], rotation=30, ha="right",
+                      fontsize=7)
+        ax.set_title(metric, fontsize=8)
+        ax.legend(fontsize=7)
+        ax.tick_params(labelsize=7)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def _feasible(rows, params, metric) -> bytes | None:
+    if len(params) < 2:
+        return None
+    x, y = _values(rows, params[0]), _values(rows, params[1])
+    z = _values(rows, metric)
+    ok = np.array([r["status"] == "ok" for r in rows]) & np.isfinite(z)
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    sc = ax.scatter(x[ok], y[ok], c=z[ok], s=28, cmap="viridis")
+    if ok.any():
+        fig.colorbar(sc, ax=ax, label=metric)
+    ax.scatter(x[~ok], y[~ok], marker="x", c="#c22", s=30, label="failed (no trim, ...)")
+    ax.set_xlabel(params[0])
+    ax.set_ylabel(params[1])
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def study_html(rows: list[dict], summary: dict, params: list[str], metrics: list[str],
+               variants: list[dict]) -> str:
+    """The self-contained HTML page of a study.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Table rows (parameter values, status, message, metrics).
+    summary : dict
+        ``study.json``.
+    params, metrics : list of str
+        Parameter keys and metric columns.
+    variants : list of dict
+        Best designs with their ``command`` (``hypergap run`` of the variant's files).
+    """
+    counts = summary["status_counts"]
+    rep = HtmlReport(
+        "hypergap study",
+        f"{summary['samples']} samples ({summary['method']}, seed {summary['seed']}, "
+        f"{'surrogate' if summary['surrogate'] else 'full'} model): "
+        + ", ".join(f"{v} {k}" for k, v in counts.items()) + f"; {summary['feasible']} "
+        "feasible (ok with a positive NCSM at the ascent start).")
+    sec = rep.section("Parameters")
+    sec.table(Table("varied vehicle keys", ("key", "low", "high"),
+                    tuple((p["key"], p["low"], p["high"]) for p in summary["parameters"])))
+    shown = [m for m in metrics if np.isfinite(_values(rows, m)).any()]
+    sec = rep.section("Scatter matrix")
+    if shown:
+        sec.figure(Figure("every sample: parameter against metric",
+                          _scatter_matrix(rows, params, shown)))
+    else:
+        sec.paragraph("no metric has a finite value", css="warn")
+    sec = rep.section("Sensitivity")
+    png = _sensitivity_bars(summary["sensitivity"], params, summary["method"])
+    if png is not None:
+        label = ("Sobol first-order S1 and total-order ST" if summary["method"] == "sobol"
+                 else "Morris mu* and sigma")
+        sec.figure(Figure(f"{label} of each metric", png))
+    else:
+        sec.paragraph("no sensitivity indices: they need method = sobol or morris and finite "
+                      "metrics in every sample")
+    sec = rep.section("Feasible region")
+    metric = "ncsm_ascent_start"
+    png = _feasible(rows, params, metric)
+    if png is not None:
+        sec.figure(Figure(f"{metric} over the first two parameters; crosses: failed samples",
+                          png))
+    else:
+        sec.paragraph("one parameter: see the scatter matrix")
+    sec = rep.section("Best designs")
+    sec.table(Table("largest NCSM at the ascent start",
+                    ("sample", *params, "NCSM", "command"),
+                    tuple((v["index"], *(v["values"][p] for p in params),
+                           next(float(r[metric]) for r in rows if r["index"] == v["index"]),
+                           v["command"]) for v in variants)))
+    failures = summary["failures"]
+    if failures:
+        sec = rep.section("Failed samples")
+        sec.table(Table("status and reason", ("sample", "status", "message"),
+                        tuple((f["index"], f["status"], f["message"]) for f in failures[:50]),
+                        note=f"{len(failures)} in all (the first 50 shown; all in study.csv)"))
+    return rep.render()

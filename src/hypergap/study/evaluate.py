@@ -1,0 +1,167 @@
+"""One sample of a study: a vehicle variant through the pipeline's stage functions.
+
+geometry -> full model -> (surrogate) -> ascent-start trim -> linearization -> LQI -> NCSM,
+gap-margin boundaries, trim coverage, L/D and phi, the unstable short-period pole, mass and
+volume.  Every stage is a :mod:`hypergap.pipeline.stages` function (or the geometry/model
+constructors); nothing here re-implements one.
+
+Failure policy (``docs/study.md``): a stage that refuses its input (an
+:class:`~hypergap.validation.InputError`, e.g. no trim, an infeasible ascent, a vehicle that
+cannot be built) ends the sample with status ``failed`` and ``"stage: reason"``; any other
+exception is recorded with its type and status ``error`` (a bug to report, but one bad variant
+must not stop a study of thousands).  Either way the sample is a row of the table.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from enum import Enum
+
+import numpy as np
+
+from hypergap.atmosphere import standard_atmosphere
+from hypergap.dynamics import FlightModel, StateSet, linearize, modal_analysis
+from hypergap.geometry import build_vehicle
+from hypergap.guidance.dynamic_pressure import altitude_for_dynamic_pressure
+from hypergap.model import FullModel
+from hypergap.pipeline import stages
+from hypergap.study.config import METRIC_COLUMNS, NEEDS_DESIGN, Metric, StudyConfig
+from hypergap.study.design import variant_config
+from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
+from hypergap.validation import InputError
+
+__all__ = ["Status", "evaluate_sample", "metric_columns"]
+
+
+class Status(Enum):
+    """Outcome of one sample."""
+
+    OK = "ok"          #: every requested metric computed
+    FAILED = "failed"  #: a stage refused the variant (InputError): the reason is recorded
+    ERROR = "error"    #: an unexpected exception (a bug): its type and text are recorded
+
+
+def metric_columns(study: StudyConfig) -> tuple[str, ...]:
+    """Metric columns of the table: the required ones always, then those of the metrics."""
+    cols = ["ncsm_ascent_start", "altitude_boundary_m", "velocity_boundary_mps"]
+    for m in study.metrics:
+        cols += [c for c in METRIC_COLUMNS[m] if c not in cols]
+    return tuple(cols)
+
+
+def _ascent_start(cfg) -> tuple[float, float]:
+    """(V [m/s], h [m]) where the constant-q climb starts: Mach ``ascent.mach_start`` at
+    ``ascent.dynamic_pressure`` (paper Table 3; the point the ascent plan starts from)."""
+    h = float(altitude_for_dynamic_pressure(cfg.ascent.dynamic_pressure, cfg.ascent.mach_start))
+    return cfg.ascent.mach_start * float(standard_atmosphere(h).speed_of_sound), h
+
+
+def evaluate_sample(study: StudyConfig, index: int, values: dict[str, float]) -> dict:
+    """Evaluate one variant; never raises for a bad variant (see the module docstring).
+
+    Parameters
+    ----------
+    study : StudyConfig
+    index : int
+        Sample number.
+    values : dict
+        Parameter key -> value in the key's edge units.
+
+    Returns
+    -------
+    dict
+        ``index``, the parameter values, ``status``, ``message``, the metric columns (NaN
+        where not computed), ``seconds`` (wall) and ``cpu_seconds`` (this process's CPU
+        time, the figure that does not depend on the machine's load) [s] and ``timings``
+        (stage -> wall seconds).
+    """
+    t0, c0 = time.perf_counter(), time.process_time()
+    row: dict = {"index": int(index), **{k: float(v) for k, v in values.items()}}
+    row.update({c: math.nan for c in metric_columns(study)})
+    timings: dict[str, float] = {}
+    stage = "setup"
+
+    def timed(name, fn):
+        nonlocal stage
+        stage = name
+        t = time.perf_counter()
+        out = fn()
+        timings[name] = round(time.perf_counter() - t, 4)
+        return out
+
+    try:
+        _compute(study, values, row, timed)
+        status, message = Status.OK, ""
+    except InputError as exc:
+        status, message = Status.FAILED, f"{stage}: {exc}"
+    except Exception as exc:  # noqa: BLE001 -- recorded per row as 'error' (docs/study.md)
+        status, message = Status.ERROR, f"{stage}: {type(exc).__name__}: {exc}"
+    row["status"] = status.value
+    row["message"] = message
+    row["seconds"] = round(time.perf_counter() - t0, 4)
+    row["cpu_seconds"] = round(time.process_time() - c0, 4)
+    row["timings"] = timings
+    return row
+
+
+def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> None:
+    cfg = study.run
+    metrics = set(study.metrics)
+    _, vcfg = timed("vehicle file", lambda: variant_config(study.vehicle_text, values))
+    vehicle = timed("geometry", lambda: build_vehicle(vcfg))
+    if Metric.MASS in metrics:
+        s = vehicle.summary()
+        row["mass_kg"], row["volume_m3"] = float(s.mass), float(s.volume)
+    if not metrics - {Metric.MASS}:
+        return
+    full = timed("full model", lambda: FullModel(vehicle))
+    if study.surrogate:
+        def fit():
+            res = stages.run_surrogate(cfg, full)
+            mf = res.model_file(full.vehicle_constants, name=f"study variant of {vcfg.name}",
+                                config_hash=cfg.hash)
+            # the run reads its model back from the model file's text: do the same
+            return FlightModel.from_model_file(loads_model_file(dumps_model_file(mf),
+                                                                source="study sample"))
+
+        model = timed("surrogate", fit)
+        plan = timed("ascent plan", lambda: stages.make_plan(model, cfg))
+        v0, h0 = float(plan.velocity[0]), float(plan.altitude[0])
+        guess = (plan.alpha[0], plan.delta_e[0], plan.phi[0])
+    else:
+        model = FlightModel.from_full_model(full)
+        v0, h0 = _ascent_start(cfg)
+        guess = None
+    if metrics & {Metric.DESIGN, *NEEDS_DESIGN}:
+        design = timed("controller", lambda: stages.design_controller(
+            model, cfg, "ascent start", v0, h0, guess=guess))
+        tp = design.trim
+        if Metric.DESIGN in metrics:
+            c = model.evaluate(tp.alpha, tp.delta_e, tp.velocity / float(
+                standard_atmosphere(tp.altitude).speed_of_sound), tp.phi, tp.altitude)
+            row.update(design_velocity_mps=tp.velocity, design_altitude_m=tp.altitude,
+                       trim_alpha_deg=math.degrees(tp.alpha),
+                       trim_delta_e_deg=math.degrees(tp.delta_e), trim_phi=tp.phi,
+                       lift_to_drag=float(np.asarray(c.CL) / np.asarray(c.CD)))
+        if Metric.MODES in metrics:
+            modes = timed("modes", lambda: modal_analysis(
+                linearize(model, tp, states=StateSet.FLIGHT)))
+            sp = modes.short_period
+            lam = np.asarray(sp.eigenvalues) if sp is not None else np.array([])
+            unstable = lam[lam.real > 0]
+            row["short_period_pole_1ps"] = float(unstable.real.max()) if unstable.size else 0.0
+        if Metric.NCSM in metrics:
+            row["ncsm_ascent_start"] = timed("ncsm", lambda: stages.design_ncsm(
+                model, cfg, design))
+        if Metric.BOUNDARIES in metrics:
+            alt_b, vel_b = timed("boundaries", lambda: stages.margin_boundaries(
+                model, cfg, design))
+            row["altitude_boundary_m"] = float(alt_b.nearest)
+            row["velocity_boundary_mps"] = float(vel_b.nearest)
+    if Metric.COVERAGE in metrics:
+        small = dataclasses.replace(cfg, envelope=dataclasses.replace(
+            cfg.envelope, grid=tuple(study.coverage_grid)))
+        table = timed("coverage", lambda: stages.envelope_table(model, small))
+        row["trim_coverage"] = float(np.mean(table.ok))
