@@ -347,7 +347,6 @@ def map_grid(cfg: RunConfig, design: DesignPoint, plan=None) -> tuple[np.ndarray
 def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
                      plan=None) -> RobustnessStudy:
     """Gap-margin map over the ascent region and the two boundaries where it vanishes."""
-    rb = cfg.robustness
     v0, h0 = design.trim.velocity, design.trim.altitude
     plant_at = plant_family(model, cfg, design)
     k = scaled_controller(design, cfg)
@@ -363,10 +362,14 @@ def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
 
 def design_ncsm(model: FlightModel, cfg: RunConfig, design: DesignPoint) -> float:
     """b(P_i, K_i) of ``design``'s controller on its own scaled plant [-] (the map's
-    ``ncsm_design``, without the map)."""
-    plant = plant_family(model, cfg, design)(design.trim.velocity, design.trim.altitude)
-    if plant is None:
-        raise InputError("design_point", f"no level trim at the {design.name}")
+    ``ncsm_design``, without the map).
+
+    The plant is linearized at the design's own trim (the map re-trims there from that trim
+    and converges to the same point, so the two agree to the trim tolerance).
+    """
+    lin = linearize(model, design.trim, states=StateSet.CONTROL, outputs=("V", "h"))
+    plant = scale_plant(design.controller.loop_plant(lin), np.asarray(cfg.robustness.input_scale),
+                        np.asarray(cfg.robustness.output_scale))
     return float(ncf_margin(plant, scaled_controller(design, cfg)).value)
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
 from hypergap.study.config import Method, StudyConfig
-from hypergap.study.design import salib_problem, set_toml_value, variant_text
+from hypergap.study.design import MORRIS_LEVELS, salib_problem, set_toml_value, variant_text
 from hypergap.study.evaluate import Status, metric_columns
 
 __all__ = ["best_designs", "sensitivity", "summary", "table_columns", "write_table",
@@ -106,7 +106,6 @@ def sensitivity(study: StudyConfig, rows: list[dict]) -> dict:
             res = sobol.analyze(problem, y, calc_second_order=False, seed=study.seed)
             keys = ("S1", "S1_conf", "ST", "ST_conf")
         else:
-            from hypergap.study.design import MORRIS_LEVELS
             from SALib.analyze import morris
 
             res = morris.analyze(problem, x, y, num_levels=MORRIS_LEVELS, seed=study.seed)

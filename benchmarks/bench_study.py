@@ -1,0 +1,77 @@
+"""``hypergap study``: one sample's CPU cost, Dask scheduler overhead, 1- vs 2-worker throughput.
+
+* ``study sample cpu``: CPU seconds of one full-model sample of the default vehicle at its own
+  parameter values with the default metrics (issue #17 target: <= 10 s on one core); the
+  per-stage wall breakdown is printed.
+* ``study scheduler overhead``: wall time per no-op task through a 1-worker LocalCluster
+  (submit + run + gather as completed), which bounds a central scheduler's throughput.
+* ``study 2-worker speed-up``: throughput of 2 workers over 1 on 4 CPU-bound samples
+  (``design`` metric, full model; target >= 1.8).  Only meaningful on an otherwise idle machine.
+
+``HYPERGAP_BENCH_STUDY=quick`` runs only the overhead.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+from benchmarks._harness import Measurement
+from hypergap.study.config import parse_study_config
+from hypergap.study.evaluate import evaluate_sample
+
+ONE = """
+[study]
+method = "grid"
+{extra}
+[[parameter]]
+key = "wing.leading_edge_sweep_deg"
+values = {values}
+"""
+
+
+def _noop(i):
+    return i
+
+
+def _overhead(n: int = 400) -> float:
+    from distributed import Client, LocalCluster, as_completed
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=":0", silence_logs=40) as cluster, Client(cluster) as c:
+        c.submit(_noop, -1).result()  # warm
+        t = time.perf_counter()
+        for _ in as_completed([c.submit(_noop, i, pure=False) for i in range(n)]):
+            pass
+        return (time.perf_counter() - t) / n
+
+
+def _throughput(workers: int, n: int) -> float:
+    import tempfile
+
+    from hypergap.study import run_study
+
+    study = parse_study_config(ONE.format(extra='metrics = ["design"]',
+                                          values=[55.0 - 0.5 * k for k in range(n)]))
+    with tempfile.TemporaryDirectory() as out:
+        res = run_study(study, out, workers=workers)
+    return n / res.summary["wall_seconds"]
+
+
+def run() -> list[Measurement]:
+    out = []
+    dt = _overhead()
+    out.append(Measurement("study scheduler overhead", dt * 1e3, "ms/task", ""))
+    for cores in (100, 1000):
+        out.append(Measurement(f"study scheduler limit ({cores} cores busy)",
+                               min(cores, 1 / dt), "tasks/s", "1/overhead caps it"))
+    if os.environ.get("HYPERGAP_BENCH_STUDY") == "quick":
+        return out
+    study = parse_study_config(ONE.format(extra="", values=[55.0]))
+    row = evaluate_sample(study, 0, {"wing.leading_edge_sweep_deg": 55.0})
+    print("sample stages [s wall]:", row["timings"], "status:", row["status"], row["message"])
+    out.append(Measurement("study sample cpu (default metrics, full model)",
+                           row["cpu_seconds"], "s", "<= 10", row["cpu_seconds"] <= 10.0))
+    t1, t2 = _throughput(1, 4), _throughput(2, 4)
+    out.append(Measurement("study 2-worker speed-up", t2 / t1, "x", ">= 1.8", t2 / t1 >= 1.8))
+    return out
