@@ -15,10 +15,10 @@ from filelock import FileLock
 
 from hypergap.cli import main
 from hypergap.config import load_run_config
+from hypergap.fileio import LOCK_NAME
 from hypergap.geometry import load_vehicle_config
 from hypergap.study import run_study
 from hypergap.study.config import parse_study_config
-from hypergap.fileio import LOCK_NAME
 from hypergap.validation import InputError, OutputError
 
 STUDY = """

@@ -5,11 +5,12 @@ gap-margin boundaries, trim coverage, L/D and phi, the unstable short-period pol
 volume.  Every stage is a :mod:`hypergap.pipeline.stages` function (or the geometry/model
 constructors); nothing here re-implements one.
 
-Failure policy (``docs/study.md``): a stage that refuses its input (an
-:class:`~hypergap.validation.InputError`, e.g. no trim, an infeasible ascent, a vehicle that
-cannot be built) ends the sample with status ``failed`` and ``"stage: reason"``; any other
-exception is recorded with its type and status ``error`` (a bug to report, but one bad variant
-must not stop a study of thousands).  Either way the sample is a row of the table.
+Failure policy (``docs/study.md``): a stage that refuses its input or cannot complete (an
+:class:`~hypergap.validation.InputError` or :class:`~hypergap.validation.StageFailure`, e.g. no
+trim, an infeasible ascent, a vehicle that cannot be built) ends the sample with status
+``failed`` and ``"stage: reason"``; any other exception is recorded with its type and status
+``error`` (a bug to report, but one bad variant must not stop a study of thousands).  Either
+way the sample is a row of the table.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from hypergap.pipeline import stages
 from hypergap.study.config import METRIC_COLUMNS, NEEDS_DESIGN, Metric, StudyConfig
 from hypergap.study.design import variant_config
 from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
-from hypergap.validation import InputError
+from hypergap.validation import InputError, StageFailure
 
 __all__ = ["Status", "evaluate_sample", "metric_columns"]
 
@@ -94,7 +95,7 @@ def evaluate_sample(study: StudyConfig, index: int, values: dict[str, float]) ->
     try:
         _compute(study, values, row, timed)
         status, message = Status.OK, ""
-    except InputError as exc:
+    except (InputError, StageFailure) as exc:
         status, message = Status.FAILED, f"{stage}: {exc}"
     except Exception as exc:  # noqa: BLE001 -- recorded per row as 'error' (docs/study.md)
         status, message = Status.ERROR, f"{stage}: {type(exc).__name__}: {exc}"
