@@ -35,7 +35,7 @@ from hypergap.fileio import output_folder
 from hypergap.validation import InputError, StageFailure
 
 #: Subcommand modules, in the order they appear in ``--help``.
-COMMANDS: tuple[str, ...] = ("geometry", "aero", "surrogate", "export", "run")
+COMMANDS: tuple[str, ...] = ("geometry", "aero", "surrogate", "export", "run", "study")
 
 
 class ExitStatus(enum.IntEnum):
