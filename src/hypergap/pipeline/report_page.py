@@ -12,7 +12,7 @@ from hypergap.fileio import atomic_write_bytes
 from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
 from hypergap.report.cp_field import cp_field_png
-from hypergap.report.figures import png_bytes
+from hypergap.report.figures import figure_bytes, image_format
 from hypergap.report.flight_plots import plot_neighbour_gap_field, plot_pole_zero_map
 from hypergap.report.html import Figure, HtmlReport, Table
 from hypergap.report.model_curves import plot_model_curves
@@ -26,13 +26,14 @@ RAD2DEG = 180.0 / np.pi
 COEFFS = ("CL", "CD", "Cm", "CT")
 
 
-def _save(figs: Path, name: str, png: bytes, caption: str, out: dict) -> None:
-    atomic_write_bytes(figs / f"{name}.png", png)
-    out[name] = Figure(caption, png)
+def _save(figs: Path, name: str, data: bytes, caption: str, out: dict) -> None:
+    """Write ``figs/name.png`` or ``.svg`` (whichever format the figure came in)."""
+    atomic_write_bytes(figs / f"{name}{image_format(data).suffix}", data)
+    out[name] = Figure(caption, data)
 
 
 def _figure_bytes(obj) -> bytes:
-    return obj if isinstance(obj, bytes) else png_bytes(obj)
+    return obj if isinstance(obj, bytes) else figure_bytes(obj)
 
 
 def _ascent_path(o):
@@ -48,7 +49,7 @@ def _ascent_path(o):
 
 
 def make_figures(o, figs: Path, mesh, cp, cp_condition, maps) -> dict:
-    """Render every figure to ``figs/*.png``; return {name: Figure} for the page."""
+    """Render every figure to ``figs/*.png`` or ``*.svg``; return {name: Figure} for the page."""
     out: dict[str, Figure] = {}
     three = plot_three_view(mesh, figs / "vehicle_three_view.png", title=o.vehicle.config.name
                             if hasattr(o.vehicle.config, "name") else "")

@@ -1,21 +1,199 @@
-"""Shared matplotlib setup: the Agg backend and PNG rendering to bytes."""
+"""Shared matplotlib setup of the report figures: Agg backend, style, image formats, helpers.
+
+Conventions of every report figure (issue 14):
+
+* raster output at :data:`DPI` (150) and, where the vector file is lighter, SVG
+  (:func:`figure_bytes` renders both and keeps the smaller unless a format is forced);
+* fonts of at least 8.5 pt on figures at most 10.5 in wide, so that text stays >= 10 px on a
+  1024 px page (the report's column is ~1000 px; a figure W in wide is drawn at ~1000/W px per
+  inch, so a p-pt font appears ~p * 1000 / (72 W) px high);
+* legends outside the axes (:func:`legend_below`) or at the best free spot;
+* colour levels and colour-bar ticks at "nice" values (:func:`nice_levels`, the 1-2-2.5-5
+  steps of :class:`matplotlib.ticker.MaxNLocator`).
+"""
 
 from __future__ import annotations
 
+import functools
 import io
+from enum import Enum
 
 import matplotlib
 
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-__all__ = ["plt", "png_bytes"]
+__all__ = ["DPI", "STYLE", "ImageFormat", "figure_bytes", "image_format", "legend_below",
+           "nice_levels", "nice_ticks", "plt", "png_bytes", "styled"]
+
+DPI = 150
+"""Raster resolution of every report figure [dots per inch]."""
+
+STYLE = {
+    "font.size": 10.0,
+    "axes.titlesize": 10.0,
+    "axes.labelsize": 10.0,
+    "xtick.labelsize": 9.0,
+    "ytick.labelsize": 9.0,
+    "legend.fontsize": 8.5,
+    "figure.titlesize": 11.0,
+    "svg.fonttype": "path",  # glyphs as shared paths: identical in every browser
+    "svg.hashsalt": "hypergap",  # deterministic ids: same inputs, same bytes
+    "axes.formatter.limits": (-3, 4),  # 1e-3 .. 1e4 plain, outside an offset factor
+    "axes.formatter.use_mathtext": True,
+}
+"""matplotlib rcParams applied while a report figure is drawn and saved."""
 
 
-def png_bytes(fig, dpi: int = 110) -> bytes:
-    """Render a figure to PNG bytes and close it."""
+class ImageFormat(Enum):
+    """File format of a rendered figure."""
+
+    PNG = "png"
+    SVG = "svg"
+
+    @property
+    def mime(self) -> str:
+        """MIME type for a data URI."""
+        return "image/png" if self is ImageFormat.PNG else "image/svg+xml"
+
+    @property
+    def suffix(self) -> str:
+        """File name suffix, with the dot."""
+        return f".{self.value}"
+
+
+def styled(func):
+    """Decorator: draw (and save) a figure under :data:`STYLE`."""
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        with matplotlib.rc_context(STYLE):
+            return func(*args, **kwargs)
+
+    return wrapper
+
+
+def _render(fig, fmt: ImageFormat, dpi: int) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    with matplotlib.rc_context(STYLE):
+        if fmt is ImageFormat.SVG:
+            fig.savefig(buf, format="svg", bbox_inches="tight", metadata={"Date": None})
+        else:
+            fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     return buf.getvalue()
+
+
+def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI) -> bytes:
+    """Render a figure to PNG or SVG bytes and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    fmt : ImageFormat, optional
+        Forced format; by default both are rendered and the smaller file is kept (SVG where
+        the vector file is lighter, as issue 14 asks).
+    dpi : int
+        Raster resolution [1/in].
+
+    Returns
+    -------
+    bytes
+        The file; :func:`image_format` tells which format it is.
+    """
+    try:
+        if fmt is not None:
+            return _render(fig, fmt, dpi)
+        png = _render(fig, ImageFormat.PNG, dpi)
+        svg = _render(fig, ImageFormat.SVG, dpi)
+        return svg if len(svg) < len(png) else png
+    finally:
+        plt.close(fig)
+
+
+def png_bytes(fig, dpi: int = DPI) -> bytes:
+    """Render a figure to PNG bytes at ``dpi`` [1/in] and close it."""
+    return figure_bytes(fig, ImageFormat.PNG, dpi=dpi)
+
+
+def image_format(data: bytes) -> ImageFormat:
+    """Format of rendered figure bytes, from the file signature.
+
+    Raises
+    ------
+    ValueError
+        If the bytes are neither PNG nor SVG.
+    """
+    if data[:8] == b"\x89PNG\r\n\x1a\n":
+        return ImageFormat.PNG
+    head = data[:512].lstrip()
+    if head.startswith(b"<?xml") or head.startswith(b"<svg"):
+        if b"<svg" in data[:4096]:
+            return ImageFormat.SVG
+    raise ValueError(f"figure bytes are neither PNG nor SVG (start {data[:16]!r})")
+
+
+def nice_levels(lo: float, hi: float, n: int = 14, *, symmetric: bool = False) -> np.ndarray:
+    """Contour levels at round values covering [lo, hi].
+
+    Parameters
+    ----------
+    lo, hi : float
+        Data range to cover (finite).
+    n : int
+        Upper bound on the number of intervals.
+    symmetric : bool
+        Levels symmetric about 0 (for a diverging colour map of a signed quantity).
+
+    Returns
+    -------
+    numpy.ndarray
+        Increasing levels with a 1, 2, 2.5 or 5 x 10^k step (MaxNLocator's steps); the first
+        is <= lo and the last >= hi.
+    """
+    lo, hi = float(lo), float(hi)
+    if symmetric:
+        b = max(abs(lo), abs(hi))
+        lo, hi = -b, b
+    if not hi > lo:
+        pad = 0.5 * (abs(lo) if lo else 1.0)
+        lo, hi = lo - pad, hi + pad
+    return MaxNLocator(nbins=n, steps=[1, 2, 2.5, 5, 10], symmetric=symmetric).tick_values(lo, hi)
+
+
+def nice_ticks(n: int = 6) -> MaxNLocator:
+    """Tick locator at round values (1, 2, 2.5, 5 x 10^k steps), at most ``n`` intervals;
+    used for colour bars, whose default ticks follow the contour levels."""
+    return MaxNLocator(nbins=n, steps=[1, 2, 2.5, 5, 10])
+
+
+def legend_below(fig, axes=None, *, ncol: int | None = None, handles=None, labels=None):
+    """One legend for the figure, centred below the axes (it never covers data).
+
+    The figure must use the constrained layout (which makes room for an ``"outside"``
+    legend).  Duplicate labels are merged.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    axes : sequence of Axes, optional
+        Where to collect the handles (default: all axes of the figure).
+    ncol : int, optional
+        Columns (default: all entries on one row, at most 4).
+    handles, labels : list, optional
+        Explicit entries instead of collected ones.
+    """
+    if handles is None:
+        seen: dict[str, object] = {}
+        for ax in (fig.axes if axes is None else axes):
+            for h, lab in zip(*ax.get_legend_handles_labels()):
+                if not lab.startswith("_") and lab not in seen:
+                    seen[lab] = h
+        labels, handles = list(seen), list(seen.values())
+    if not handles:
+        return None
+    ncol = ncol or min(4, len(handles))
+    return fig.legend(handles, labels, loc="outside lower center", ncol=ncol, frameon=False)

@@ -2,7 +2,8 @@
 neighbour-gap field.
 
 Figures are drawn on :class:`matplotlib.figure.Figure` with the Agg canvas (no pyplot state, no
-display needed) and returned; ``path`` writes a PNG as well.
+display needed) under the report style (:mod:`hypergap.report.figures`) and returned; ``path``
+writes a PNG at :data:`~hypergap.report.figures.DPI` as well.
 """
 
 from __future__ import annotations
@@ -10,11 +11,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from hypergap.report.figures import DPI, STYLE, nice_ticks, styled
 
 __all__ = ["plot_neighbour_gap_field", "plot_pole_zero_map"]
 
@@ -22,10 +27,12 @@ __all__ = ["plot_neighbour_gap_field", "plot_pole_zero_map"]
 def _finish(fig: Figure, path) -> Figure:
     FigureCanvasAgg(fig)
     if path is not None:
-        fig.savefig(Path(path), format="png", dpi=110, bbox_inches="tight")
+        with matplotlib.rc_context(STYLE):
+            fig.savefig(Path(path), format="png", dpi=DPI, bbox_inches="tight")
     return fig
 
 
+@styled
 def plot_pole_zero_map(analyses: Sequence, labels: Sequence[str] | None = None, *,
                        path=None, title: str = "Poles and zeros") -> Figure:
     """Poles (x) and transmission zeros (o) of several linear models, right half plane shaded.
@@ -47,16 +54,16 @@ def plot_pole_zero_map(analyses: Sequence, labels: Sequence[str] | None = None, 
     analyses = list(analyses)
     labels = list(labels) if labels is not None else [f"point {k + 1}" for k in
                                                       range(len(analyses))]
-    fig = Figure(figsize=(8.5, 4.5))
+    fig = Figure(figsize=(9.0, 4.6), layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
     colors = [f"C{k % 10}" for k in range(len(analyses))]
     pts = []
     for ma, lab, col in zip(analyses, labels, colors):
         p = np.asarray(ma.poles)
         z = np.asarray(ma.zeros)
-        ax.plot(p.real, p.imag, "x", color=col, ms=8, mew=1.6, label=f"{lab} poles")
+        ax.plot(p.real, p.imag, "x", color=col, ms=8, mew=1.6, ls="none", label=lab)
         if z.size:
-            ax.plot(z.real, z.imag, "o", mfc="none", color=col, ms=7, label=f"{lab} zeros")
+            ax.plot(z.real, z.imag, "o", mfc="none", color=col, ms=7, ls="none")
         pts.append(np.concatenate([p, z]))
     allp = np.concatenate(pts) if pts else np.zeros(1)
     r = float(np.max(np.abs(allp.real))) if allp.size else 1.0
@@ -71,10 +78,15 @@ def plot_pole_zero_map(analyses: Sequence, labels: Sequence[str] | None = None, 
     ims = allp.imag if allp.size else np.zeros(1)
     top = 1.25 * max(float(np.max(np.abs(ims))), 1e-3)
     ax.set_ylim(-top, top)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    handles, names = ax.get_legend_handles_labels()
+    handles += [Line2D([], [], marker="x", color="0.2", ls="none", ms=8, mew=1.6),
+                Line2D([], [], marker="o", mfc="none", color="0.2", ls="none", ms=7)]
+    names += ["× pole", "○ transmission zero"]
+    fig.legend(handles, names, loc="outside right upper")
     return _finish(fig, path)
 
 
+@styled
 def plot_neighbour_gap_field(grid, *, path=None, title: str | None = None) -> Figure:
     """Neighbour gaps of an LPV grid drawn as coloured edges in the (dV, dh) plane.
 
@@ -101,7 +113,7 @@ def plot_neighbour_gap_field(grid, *, path=None, title: str | None = None) -> Fi
             segs.append([(nv[i], nh[j]), (nv[i], nh[j + 1])])
             vals.append(grid.gaps_h[i, j])
     vals = np.asarray(vals, dtype=float)
-    fig = Figure(figsize=(6.5, 5.0))
+    fig = Figure(figsize=(7.0, 5.4), layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
     finite = np.isfinite(vals)
     norm = Normalize(vmin=0.0, vmax=max(float(grid.eps_max), float(np.max(vals[finite]))
@@ -117,11 +129,12 @@ def plot_neighbour_gap_field(grid, *, path=None, title: str | None = None) -> Fi
         np.asarray(grid.trim_status))
     ax.plot(vv[~bad], hh[~bad], "k.", ms=4)
     if bad.any():
-        ax.plot(vv[bad], hh[bad], "rx", ms=7, label="trim failed")
-        ax.legend(fontsize=8)
-    cb = fig.colorbar(lc, ax=ax)
+        ax.plot(vv[bad], hh[bad], "rx", ms=7, ls="none", clip_on=False,
+                label=f"no trim ({int(bad.sum())} points)")
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center")
+    cb = fig.colorbar(lc, ax=ax, ticks=nice_ticks())
     metric = "nu-gap" if grid.metric.value == "nu" else "gap metric"
-    cb.set_label(f"{metric} between neighbours (eps_max = {grid.eps_max:g})")
+    cb.set_label(f"{metric} between neighbours (ε_max = {grid.eps_max:g}) [-]")
     ax.set_xlim(-1.05, 1.05)
     ax.set_ylim(-1.05, 1.05)
     ax.set_xlabel("scheduling variable dV [-]")

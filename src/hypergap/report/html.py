@@ -1,4 +1,4 @@
-"""A self-contained HTML report: inline CSS, figures embedded as base64 PNG, no network.
+"""A self-contained HTML report: inline CSS, figures embedded as base64 PNG or SVG, no network.
 
 The report is assembled from sections of paragraphs, tables and figures and written atomically
 by the caller.  Every table can carry the paper's value beside ours.
@@ -9,6 +9,8 @@ from __future__ import annotations
 import base64
 import html
 from dataclasses import dataclass, field
+
+from hypergap.report.figures import image_format
 
 __all__ = ["Figure", "HtmlReport", "Section", "Table"]
 
@@ -21,7 +23,8 @@ table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
 th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}
 th{background:#eef2f6} td.l,th.l{text-align:left}
 caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}
-figure{margin:1em 0} figure img{max-width:100%;border:1px solid #ddd}
+figure{margin:1.2em 0} figure img{display:block;max-width:100%;height:auto;
+border:1px solid #ddd;background:#fff}
 figcaption{font-size:.9em;color:#444}
 .note{font-size:.9em;color:#444} .warn{color:#a40000;font-weight:600}
 nav a{margin-right:1em} code{background:#f3f3f3;padding:0 .2em}
@@ -40,7 +43,8 @@ class Table:
 
 @dataclass(frozen=True)
 class Figure:
-    """A PNG figure embedded in the page."""
+    """A figure embedded in the page; ``png`` holds PNG or SVG bytes (the field keeps its
+    historical name; :func:`hypergap.report.figures.image_format` tells the format)."""
 
     caption: str
     png: bytes
@@ -98,8 +102,9 @@ def _table_html(t: Table) -> str:
 
 def _figure_html(f: Figure) -> str:
     data = base64.b64encode(f.png).decode("ascii")
+    mime = image_format(f.png).mime
     return (
-        f'<figure><img alt="{html.escape(f.caption)}" src="data:image/png;base64,{data}">'
+        f'<figure><img alt="{html.escape(f.caption)}" src="data:{mime};base64,{data}">'
         f"<figcaption>{html.escape(f.caption)}</figcaption></figure>"
     )
 

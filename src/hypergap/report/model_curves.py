@@ -1,7 +1,8 @@
 """Coefficients of the full model versus angle of attack for several elevon deflections
 (the analogue of Liu et al. 2023, Figures 2-3, at Mach 4 and 25.9 km).
 
-Drawn on a :class:`matplotlib.figure.Figure` with the Agg canvas; ``path`` writes a PNG.
+Drawn on a :class:`matplotlib.figure.Figure` with the Agg canvas under the report style
+(:mod:`hypergap.report.figures`); ``path`` writes a PNG at :data:`~hypergap.report.figures.DPI`.
 Optionally overlays a fitted model (e.g. the polynomial surrogate) evaluated on the same grid.
 """
 
@@ -9,17 +10,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from hypergap.model import ModelCurves
+from hypergap.report.figures import DPI, STYLE, legend_below, styled
 
 __all__ = ["plot_model_curves"]
 
 _DEG = 180.0 / np.pi
 
 
+@styled
 def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None, path=None,
                       title: str | None = None) -> Figure:
     """Four panels, CL, CD, Cm and CT versus alpha [deg], one line per delta_e.
@@ -39,7 +43,7 @@ def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None,
     -------
     matplotlib.figure.Figure
     """
-    fig = Figure(figsize=(9.0, 6.5))
+    fig = Figure(figsize=(9.0, 7.0), layout="constrained")
     a = curves.alphas * _DEG
     names = ("CL", "CD", "Cm", "CT")
     for k, name in enumerate(names):
@@ -48,19 +52,20 @@ def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None,
             col = f"C{j % 10}"
             y = np.asarray(getattr(curves, name))[j]
             style = "o" if fitted is not None else "o-"
-            ax.plot(a, y, style, color=col, ms=3.5, label=f"δe = {de * _DEG:+.0f}°")
+            deg = de * _DEG
+            ax.plot(a, y, style, color=col, ms=3.5,
+                    label=f"δe = {deg:+.0f}°" if round(deg) else "δe = 0°")
             if fitted is not None:
                 ax.plot(fitted.alphas * _DEG, np.asarray(getattr(fitted, name))[j], "-",
                         color=col, lw=1.2)
         ax.set_xlabel("α [deg]")
         ax.set_ylabel(name)
         ax.grid(True, alpha=0.3)
-        if k == 0:
-            ax.legend(fontsize=7)
+    legend_below(fig, fig.axes[:1], ncol=len(curves.delta_es))
     fig.suptitle(title or (f"Full model at Ma {curves.mach:g}, h = {curves.altitude / 1e3:g} km,"
                            f" φ = {curves.phi:g}"))
-    fig.tight_layout()
     FigureCanvasAgg(fig)
     if path is not None:
-        fig.savefig(Path(path), format="png", dpi=110, bbox_inches="tight")
+        with matplotlib.rc_context(STYLE):
+            fig.savefig(Path(path), format="png", dpi=DPI, bbox_inches="tight")
     return fig

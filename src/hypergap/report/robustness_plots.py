@@ -1,22 +1,49 @@
-"""Robustness maps: NCSM and nu-gap (paper Figures 7-8) and the gap margin (Figure 9)."""
+"""Robustness maps: NCSM and nu-gap (paper Figures 7-8) and the gap margin (Figure 9).
+
+Map points where the vehicle did not trim (:attr:`PointStatus.NO_TRIM`) carry no plant; they are
+marked with a grey cross and counted in the legend ("no trim (N points)") instead of being left
+as white notches in the filled contours.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from hypergap.analysis.robustness import RobustnessMap
-from hypergap.report.figures import plt, png_bytes
+from hypergap.analysis.robustness import PointStatus, RobustnessMap
+from hypergap.report.figures import (
+    figure_bytes,
+    legend_below,
+    nice_levels,
+    nice_ticks,
+    plt,
+    png_bytes,
+    styled,
+)
 
-__all__ = ["gap_margin_figure", "ncsm_nu_figure"]
+__all__ = ["gap_margin_figure", "gap_margin_plot", "ncsm_nu_figure", "ncsm_nu_plot",
+           "path_margin_figure"]
+
+NO_TRIM_LABEL = "no trim ({n} points)"
+"""Legend entry of the untrimmed map points (issue 14)."""
+
+
+def _mark_no_trim(ax, rmap: RobustnessMap, vv, hh) -> int:
+    """Cross every untrimmed point; return how many there are."""
+    bad = np.asarray(rmap.status) == PointStatus.NO_TRIM.value
+    n = int(bad.sum())
+    if n:
+        ax.plot(vv[bad], hh[bad], "X", mfc="k", mec="w", mew=0.8, ms=8, ls="none",
+                clip_on=False, zorder=5, label=NO_TRIM_LABEL.format(n=n))
+    return n
 
 
 def _overlay(ax, rmap: RobustnessMap, path=None, terminal=None, start=None) -> None:
     """Ascent start (circle), terminal point (square) and the ascent path, as the paper's
     Figure 9; the map's own design point is the start unless ``start`` is given."""
     v0, h0 = (rmap.design_velocity, rmap.design_altitude) if start is None else start
-    ax.plot(v0, h0 / 1e3, "o", mfc="none", mec="k", ms=10, label="ascent start")
+    ax.plot(v0, h0 / 1e3, "o", mfc="none", mec="k", mew=1.5, ms=10, label="ascent start")
     if terminal is not None:
-        ax.plot(terminal[0], terminal[1] / 1e3, "s", mfc="none", mec="k", ms=10,
+        ax.plot(terminal[0], terminal[1] / 1e3, "s", mfc="none", mec="k", mew=1.5, ms=10,
                 label="terminal point")
     if path is not None:
         for label, (v, h), color in path:
@@ -25,53 +52,110 @@ def _overlay(ax, rmap: RobustnessMap, path=None, terminal=None, start=None) -> N
     ax.set_ylabel("altitude h [km]")
 
 
+def _grid(rmap: RobustnessMap):
+    return np.meshgrid(rmap.velocities, rmap.altitudes / 1e3)
+
+
 def ncsm_nu_figure(rmap: RobustnessMap, *, path=None, terminal=None, start=None) -> bytes:
-    """NCSM b(P_j, K_i) and nu(P_i, P_j) in dB over the grid (the paper's Figures 7-8)."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
-    vv, hh = np.meshgrid(rmap.velocities, rmap.altitudes / 1e3)
+    """PNG of :func:`ncsm_nu_plot` (filled contours are lighter as a raster)."""
+    return png_bytes(ncsm_nu_plot(rmap, path=path, terminal=terminal, start=start))
+
+
+@styled
+def ncsm_nu_plot(rmap: RobustnessMap, *, path=None, terminal=None, start=None):
+    """NCSM b(P_j, K_i) and nu(P_i, P_j) in dB over the grid (the paper's Figures 7-8).
+
+    Parameters
+    ----------
+    rmap : RobustnessMap
+        The map of one controller.
+    path : sequence of (label, (V [m/s], h [m]), colour), optional
+        Ascent path segments drawn over the maps.
+    terminal, start : (V [m/s], h [m]), optional
+        Terminal point (square) and ascent start (circle; default: the design point).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.6), layout="constrained")
+    vv, hh = _grid(rmap)
     for ax, data, title in (
-        (axes[0], rmap.ncsm_db, "NCSM 20 log10 b(P_j, K_i) [dB]"),
-        (axes[1], rmap.nu_gap_db, "nu-gap 20 log10 nu(P_i, P_j) [dB]"),
+        (axes[0], rmap.ncsm_db, r"NCSM $20\log_{10} b(P_j, K_i)$ [dB]"),
+        (axes[1], rmap.nu_gap_db, r"$\nu$-gap $20\log_{10} \delta_\nu(P_i, P_j)$ [dB]"),
     ):
         finite = np.isfinite(data)
         if finite.any():
-            lo, hi = np.nanpercentile(np.where(finite, data, np.nan), [1, 99])
-            levels = np.linspace(lo, hi if hi > lo else lo + 1.0, 16)
-            cs = ax.contourf(vv, hh, np.where(finite, data, np.nan), levels=levels,
-                             cmap="viridis", extend="both")
-            fig.colorbar(cs, ax=ax)
-        ax.set_title(title, fontsize=10)
+            lo, hi = np.percentile(data[finite], [1, 99])
+            cs = ax.contourf(vv, hh, np.where(finite, data, np.nan),
+                             levels=nice_levels(lo, hi, 12), cmap="viridis", extend="both")
+            fig.colorbar(cs, ax=ax, label="[dB]", ticks=nice_ticks())
+        ax.set_title(title)
+        _mark_no_trim(ax, rmap, vv, hh)
         _overlay(ax, rmap, path, terminal, start)
-    axes[0].legend(fontsize=8, loc="best")
-    fig.suptitle(f"Controller designed at {rmap.name}", fontsize=11)
-    return png_bytes(fig)
+    legend_below(fig, axes, ncol=5)
+    fig.suptitle(f"Controller designed at {rmap.name}")
+    return fig
 
 
 def gap_margin_figure(maps: list[RobustnessMap], *, path=None, terminal=None,
                       start=None) -> bytes:
-    """Gap margin nu_m = mu - nu over the grid with its zero contour (the paper's Figure 9)."""
-    fig, axes = plt.subplots(1, len(maps), figsize=(5.6 * len(maps), 4.2),
-                             constrained_layout=True, squeeze=False)
-    for ax, rmap in zip(axes[0], maps):
-        vv, hh = np.meshgrid(rmap.velocities, rmap.altitudes / 1e3)
-        gm = rmap.gap_margin
+    """PNG of :func:`gap_margin_plot`."""
+    return png_bytes(gap_margin_plot(maps, path=path, terminal=terminal, start=start))
+
+
+@styled
+def gap_margin_plot(maps: list[RobustnessMap], *, path=None, terminal=None, start=None):
+    """Gap margin nu_m = mu - nu over the grid with its zero contour (the paper's Figure 9).
+
+    Parameters
+    ----------
+    maps : list of RobustnessMap
+        One panel per controller; all panels share the symmetric colour levels.
+    path, terminal, start
+        As :func:`ncsm_nu_figure`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    n = len(maps)
+    fig, axes = plt.subplots(1, n, figsize=(min(5.0 * n, 10.5), 4.6), layout="constrained",
+                             squeeze=False)
+    margins = [m.gap_margin for m in maps]
+    finite = [g[np.isfinite(g)] for g in margins]
+    bound = max((float(np.max(np.abs(f))) for f in finite if f.size), default=1.0) or 1.0
+    levels = nice_levels(-bound, bound, 16, symmetric=True)
+    cs = None
+    for ax, rmap, gm in zip(axes[0], maps, margins):
+        vv, hh = _grid(rmap)
         if np.isfinite(gm).any():
-            bound = float(np.nanmax(np.abs(gm))) or 1.0
-            cs = ax.contourf(vv, hh, gm, levels=np.linspace(-bound, bound, 21), cmap="RdBu",
-                             extend="both")
-            fig.colorbar(cs, ax=ax, label="gap margin mu - nu [-]")
+            cs = ax.contourf(vv, hh, gm, levels=levels, cmap="RdBu", extend="both")
             if np.nanmin(gm) < 0 < np.nanmax(gm):
                 ax.contour(vv, hh, gm, levels=[0.0], colors="k", linewidths=1.5)
-        unstable = rmap.status == 0
-        unstable &= ~rmap.stable
+        unstable = (np.asarray(rmap.status) == PointStatus.OK.value) & ~np.asarray(rmap.stable)
         if unstable.any():
-            ax.plot(vv[unstable], hh[unstable], "x", color="0.3", ms=3, label="unstable loop")
-        ax.set_title(f"Gap margin, controller at {rmap.name}", fontsize=10)
+            ax.plot(vv[unstable], hh[unstable], ".", color="m", ms=4, ls="none",
+                    label=f"unstable loop ({int(unstable.sum())} points)")
+        ax.set_title(f"Gap margin, controller at {rmap.name}")
+        _mark_no_trim(ax, rmap, vv, hh)
         _overlay(ax, rmap, path, terminal, start)
-        ax.legend(fontsize=7, loc="best")
-    return png_bytes(fig)
+    if cs is not None:
+        fig.colorbar(cs, ax=axes[0].tolist(), label=r"gap margin $\mu - \nu$ [-]",
+                     ticks=nice_ticks())
+    handles, labels = [], []
+    for ax in axes[0]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    handles.append(plt.Line2D([], [], color="k", lw=1.5))
+    labels.append("zero gap margin")
+    legend_below(fig, handles=handles, labels=labels, ncol=min(len(handles), 4))
+    return fig
 
 
+@styled
 def path_margin_figure(paths) -> bytes:
     """NCSM, nu-gap and gap margin of each design point's controller along the ascent.
 
@@ -79,18 +163,24 @@ def path_margin_figure(paths) -> bytes:
     ----------
     paths : sequence of (name, t [s], ncsm, nu_gap)
         One entry per design point.
+
+    Returns
+    -------
+    bytes
+        PNG or SVG, whichever is lighter (:func:`~hypergap.report.figures.figure_bytes`).
     """
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.0), constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained")
     for k, (name, t, ncsm, nu) in enumerate(paths):
         color = f"C{k}"
-        axes[0].plot(t, ncsm, color=color, label=f"NCSM, K at {name}")
-        axes[0].plot(t, nu, color=color, ls="--", label=f"nu-gap to {name}")
-        axes[1].plot(t, np.asarray(ncsm) - np.asarray(nu), color=color, label=name)
-    axes[0].set_ylabel("b(P_j, K_i), nu(P_i, P_j) [-]")
+        axes[0].plot(t, ncsm, color=color, label=f"NCSM b, K at {name}")
+        axes[0].plot(t, nu, color=color, ls="--", label=rf"$\nu$-gap to {name}")
+        axes[1].plot(t, np.asarray(ncsm) - np.asarray(nu), color=color,
+                     label=f"gap margin, K at {name}")
+    axes[0].set_ylabel(r"$b(P_j, K_i)$, $\delta_\nu(P_i, P_j)$ [-]")
     axes[1].axhline(0.0, color="k", lw=0.8)
-    axes[1].set_ylabel("gap margin mu - nu [-]")
+    axes[1].set_ylabel(r"gap margin $\mu - \nu$ [-]")
     for ax in axes:
         ax.set_xlabel("ascent time [s]")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    return png_bytes(fig)
+    legend_below(fig, ncol=3)
+    return figure_bytes(fig)

@@ -5,14 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib.collections import PolyCollection
+from matplotlib.patches import Patch
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import PolyCollection  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+from hypergap.report.figures import plt, png_bytes, styled
 
-__all__ = ["plot_three_view", "plot_isometric"]
+__all__ = ["plot_isometric", "plot_three_view", "three_view_plot"]
 
 _COLORS = {
     "fuselage": "#b0b8c8",
@@ -44,10 +44,14 @@ def _shade(mesh, colors: np.ndarray, light) -> np.ndarray:
 
 
 def _view(ax, mesh, i: int, j: int, depth: int, sign: float, title: str) -> None:
+    """Project the mesh on axes (i, j), painting far faces first along ``depth``.
+
+    ``sign`` = +1 when the viewer looks along -depth (sits on the + side), -1 otherwise.
+    """
     tri = mesh.vertices[mesh.faces]
     order = np.argsort(sign * tri[:, :, depth].mean(axis=1))  # far faces first
     light = np.zeros(3)
-    light[depth] = -sign
+    light[depth] = sign
     light += 0.3
     cols = _shade(mesh, _face_colors(mesh), light)[order]
     pc = PolyCollection(tri[order][:, :, [i, j]], facecolors=cols, edgecolors="none")
@@ -56,12 +60,66 @@ def _view(ax, mesh, i: int, j: int, depth: int, sign: float, title: str) -> None
     ax.set_xlim(pts[:, 0].min() - 0.5, pts[:, 0].max() + 0.5)
     ax.set_ylim(pts[:, 1].min() - 0.5, pts[:, 1].max() + 0.5)
     ax.set_aspect("equal")
-    ax.set_title(title, fontsize=9)
-    ax.tick_params(labelsize=7)
+    ax.set_title(title)
+
+
+def _tag_legend(ax, mesh) -> None:
+    """Colour key of the surface tags present in the mesh."""
+    present = np.unique(mesh.tags)
+    handles = [Patch(facecolor=_COLORS.get(mesh.tag_names[k], "#cccccc"), edgecolor="0.3",
+                     label=mesh.tag_names[k].replace("_", " ")) for k in present]
+    ax.legend(handles=handles, loc="center", title="surface tags", frameon=False,
+              ncol=1 if len(handles) <= 6 else 2)
+    ax.set_axis_off()
+
+
+@styled
+def three_view_plot(mesh, title: str = ""):
+    """Top, side and front views of a :class:`~hypergap.aero.PanelMesh` at one scale.
+
+    Third-angle layout: the top view (seen from above: x aft to the right, y starboard up, so
+    that x, y, z form the right-handed body frame with z towards the viewer) above the side
+    view (seen from port: x aft to the right, z up); the front view (seen from ahead: y
+    starboard to the left, z up) right of the side view; the tag colour key right of the top
+    view.
+
+    Parameters
+    ----------
+    mesh : PanelMesh
+        Vehicle mesh (body frame: x aft, y starboard, z up) [m].
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    lo, hi = mesh.vertices.min(axis=0) - 0.5, mesh.vertices.max(axis=0) + 0.5
+    dx, dy, dz = np.maximum(hi - lo, 1e-9)
+    fig = plt.figure(figsize=(10.0, 10.0 * (dy + dz) / (dx + dy) + 1.6), layout="constrained")
+    gs = fig.add_gridspec(2, 2, width_ratios=[dx, dy], height_ratios=[dy, dz])
+    top = fig.add_subplot(gs[0, 0])
+    side = fig.add_subplot(gs[1, 0], sharex=top)
+    front = fig.add_subplot(gs[1, 1], sharey=side)
+    _view(top, mesh, 0, 1, 2, 1.0, "top view, from above")
+    top.set_xlabel("x aft [m]")
+    top.set_ylabel("y starboard (up) [m]")
+    _view(side, mesh, 0, 2, 1, -1.0, "side view, from port")
+    side.set_xlabel("x aft [m]")
+    side.set_ylabel("z up [m]")
+    _view(front, mesh, 1, 2, 0, -1.0, "front view, from ahead")
+    front.invert_xaxis()
+    front.set_xlabel("y starboard (left) [m]")
+    front.tick_params(labelleft=False)
+    _tag_legend(fig.add_subplot(gs[0, 1]), mesh)
+    if title:
+        fig.suptitle(title)
+    return fig
 
 
 def plot_three_view(mesh, path: str | Path, title: str = "") -> Path:
-    """Top, side and front views of a :class:`~hypergap.aero.PanelMesh`, coloured by tag.
+    """Write :func:`three_view_plot` as a PNG (thousands of shaded panels: a raster is
+    lighter than SVG).
 
     Parameters
     ----------
@@ -77,25 +135,12 @@ def plot_three_view(mesh, path: str | Path, title: str = "") -> Path:
     Path
         The written file.
     """
-    fig = plt.figure(figsize=(11, 7.5))
-    gs = fig.add_gridspec(2, 2, width_ratios=[3, 1], height_ratios=[1.6, 1])
-    top = fig.add_subplot(gs[0, 0])
-    side = fig.add_subplot(gs[1, 0])
-    front = fig.add_subplot(gs[:, 1])
-    _view(top, mesh, 0, 1, 2, 1.0, "top view (x aft, y starboard) [m]")
-    top.invert_yaxis()
-    _view(side, mesh, 0, 2, 1, -1.0, "side view from port (x aft, z up) [m]")
-    _view(front, mesh, 1, 2, 0, -1.0, "front view (seen from ahead; y starboard) [m]")
-    front.invert_xaxis()
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
     p = Path(path)
-    fig.savefig(p, dpi=130)
-    plt.close(fig)
+    p.write_bytes(png_bytes(three_view_plot(mesh, title)))
     return p
 
 
+@styled
 def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
     """Shaded isometric views of a mesh from above and from below, coloured by tag (PNG).
 
@@ -108,7 +153,7 @@ def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
     title : str
         Figure title.
     """
-    fig = plt.figure(figsize=(12, 5.5))
+    fig = plt.figure(figsize=(10.0, 4.6))
     tri = mesh.vertices[mesh.faces]
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     for k, (elev, azim, name) in enumerate(((25.0, -125.0, "from above"),
@@ -122,12 +167,11 @@ def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
         ax.set_zlim(lo[2], hi[2])
         ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
         ax.view_init(elev=elev, azim=azim)
-        ax.set_title(name, fontsize=9)
+        ax.set_title(name)
         ax.set_axis_off()
     if title:
         fig.suptitle(title)
     fig.tight_layout()
     p = Path(path)
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
+    p.write_bytes(png_bytes(fig))
     return p
