@@ -139,9 +139,8 @@ def test_raster_figures_kind_and_size(render):
 
 def test_fit_figure_is_the_lighter_of_png_and_svg():
     data = fit_figure_png(**_fit_args())
-    fig = fit_plot(**_fit_args())
     sizes = {f: len(figure_bytes(fit_plot(**_fit_args()), f)) for f in ImageFormat}
-    plt.close(fig)
+    # same figure, same bytes (deterministic SVG ids): the chosen file is the smaller one
     assert len(data) == min(sizes.values())
     assert 5_000 < len(data) < 800_000
 

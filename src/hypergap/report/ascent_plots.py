@@ -9,7 +9,7 @@ from __future__ import annotations
 from hypergap.report.figures import figure_bytes, plt, styled
 from hypergap.units import DEG
 
-__all__ = ["ascent_figure", "ascent_plan_figure"]
+__all__ = ["ascent_figure", "ascent_plan_figure", "ascent_plan_plot"]
 
 
 def _phase_lines(axes, plan) -> None:
@@ -80,8 +80,13 @@ def ascent_figure(sim, plan=None, *, actuator=None, title: str = "Ascent trackin
     return figure_bytes(fig)
 
 
-@styled
 def ascent_plan_figure(plan) -> bytes:
+    """:func:`ascent_plan_plot` as PNG or SVG bytes, whichever is lighter."""
+    return figure_bytes(ascent_plan_plot(plan))
+
+
+@styled
+def ascent_plan_plot(plan):
     """The planned ascent: h(V) path, a_c(V), gamma(t), gamma'(t) and the trim schedule.
 
     Parameters
@@ -91,8 +96,7 @@ def ascent_plan_figure(plan) -> bytes:
 
     Returns
     -------
-    bytes
-        PNG or SVG, whichever is lighter.
+    matplotlib.figure.Figure
     """
     fig, axes = plt.subplots(2, 3, figsize=(10.5, 6.6), layout="constrained")
     ax = axes.ravel()
@@ -129,4 +133,4 @@ def ascent_plan_figure(plan) -> bytes:
                  + "; ".join(f"{s.name} h {s.altitude_start / 1e3:.2f}→{s.altitude_end / 1e3:.2f}"
                              f" km, Ma {s.mach_start:.2f}→{s.mach_end:.2f}"
                              for s in plan.summary) + ")", wrap=True)
-    return figure_bytes(fig)
+    return fig

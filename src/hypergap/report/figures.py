@@ -76,17 +76,18 @@ def styled(func):
     return wrapper
 
 
-def _render(fig, fmt: ImageFormat, dpi: int) -> bytes:
+def _render(fig, fmt: ImageFormat, dpi: int, bbox="tight") -> bytes:
     buf = io.BytesIO()
     with matplotlib.rc_context(STYLE):
         if fmt is ImageFormat.SVG:
-            fig.savefig(buf, format="svg", bbox_inches="tight", metadata={"Date": None})
+            fig.savefig(buf, format="svg", bbox_inches=bbox, metadata={"Date": None})
         else:
-            fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+            fig.savefig(buf, format="png", dpi=dpi, bbox_inches=bbox)
     return buf.getvalue()
 
 
-def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI) -> bytes:
+def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI,
+                 bbox="tight") -> bytes:
     """Render a figure to PNG or SVG bytes and close it.
 
     Parameters
@@ -98,6 +99,8 @@ def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI) -> byte
         the vector file is lighter, as issue 14 asks).
     dpi : int
         Raster resolution [1/in].
+    bbox : "tight" or matplotlib.transforms.Bbox
+        Saved region (a Bbox in inches).
 
     Returns
     -------
@@ -106,17 +109,17 @@ def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI) -> byte
     """
     try:
         if fmt is not None:
-            return _render(fig, fmt, dpi)
-        png = _render(fig, ImageFormat.PNG, dpi)
-        svg = _render(fig, ImageFormat.SVG, dpi)
+            return _render(fig, fmt, dpi, bbox)
+        png = _render(fig, ImageFormat.PNG, dpi, bbox)
+        svg = _render(fig, ImageFormat.SVG, dpi, bbox)
         return svg if len(svg) < len(png) else png
     finally:
         plt.close(fig)
 
 
-def png_bytes(fig, dpi: int = DPI) -> bytes:
+def png_bytes(fig, dpi: int = DPI, bbox="tight") -> bytes:
     """Render a figure to PNG bytes at ``dpi`` [1/in] and close it."""
-    return figure_bytes(fig, ImageFormat.PNG, dpi=dpi)
+    return figure_bytes(fig, ImageFormat.PNG, dpi=dpi, bbox=bbox)
 
 
 def image_format(data: bytes) -> ImageFormat:

@@ -81,7 +81,7 @@ def plot_pole_zero_map(analyses: Sequence, labels: Sequence[str] | None = None, 
     handles, names = ax.get_legend_handles_labels()
     handles += [Line2D([], [], marker="x", color="0.2", ls="none", ms=8, mew=1.6),
                 Line2D([], [], marker="o", mfc="none", color="0.2", ls="none", ms=7)]
-    names += ["× pole", "○ transmission zero"]
+    names += ["pole", "transmission zero"]
     fig.legend(handles, names, loc="outside right upper")
     return _finish(fig, path)
 
@@ -113,7 +113,7 @@ def plot_neighbour_gap_field(grid, *, path=None, title: str | None = None) -> Fi
             segs.append([(nv[i], nh[j]), (nv[i], nh[j + 1])])
             vals.append(grid.gaps_h[i, j])
     vals = np.asarray(vals, dtype=float)
-    fig = Figure(figsize=(7.0, 5.4), layout="constrained")
+    fig = Figure(figsize=(9.0, 5.0), layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
     finite = np.isfinite(vals)
     norm = Normalize(vmin=0.0, vmax=max(float(grid.eps_max), float(np.max(vals[finite]))

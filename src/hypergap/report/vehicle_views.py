@@ -8,6 +8,7 @@ import matplotlib
 import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.patches import Patch
+from matplotlib.transforms import Bbox
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from hypergap.report.figures import plt, png_bytes, styled
@@ -61,6 +62,21 @@ def _view(ax, mesh, i: int, j: int, depth: int, sign: float, title: str) -> None
     ax.set_ylim(pts[:, 1].min() - 0.5, pts[:, 1].max() + 0.5)
     ax.set_aspect("equal")
     ax.set_title(title)
+
+
+def _ink_bbox(fig, pad: float = 0.1) -> Bbox:
+    """Bounding box [in] of the drawn (non-white) pixels: 3-D axes keep a cube of empty space
+    around a slender vehicle, which ``bbox_inches="tight"`` does not remove."""
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+    ink = np.argwhere((rgb < 250).any(axis=2))
+    dpi = fig.dpi
+    h = rgb.shape[0]
+    if ink.size == 0:
+        return Bbox.from_bounds(0.0, 0.0, *fig.get_size_inches())
+    (r0, c0), (r1, c1) = ink.min(axis=0), ink.max(axis=0)
+    return Bbox.from_extents(c0 / dpi - pad, (h - r1) / dpi - pad, c1 / dpi + pad,
+                             (h - r0) / dpi + pad)
 
 
 def _tag_legend(ax, mesh) -> None:
@@ -158,20 +174,22 @@ def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     for k, (elev, azim, name) in enumerate(((25.0, -125.0, "from above"),
                                             (-25.0, -125.0, "from below"))):
-        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        # axes larger than their half of the figure: a 3-D box keeps empty corners around a
+        # slender vehicle; _ink_bbox crops the white margins afterwards
+        ax = fig.add_axes((0.5 * k, -0.1, 0.5, 1.2), projection="3d")
         light = (-0.3, -0.5, 1.0) if elev > 0 else (-0.3, -0.5, -1.0)
         cols = _shade(mesh, _face_colors(mesh), light)
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=cols, edgecolors="none"))
+        ax.add_collection3d(Poly3DCollection(tri, facecolors=cols, edgecolors="none",
+                                             clip_on=False))
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
         ax.set_zlim(lo[2], hi[2])
         ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
         ax.view_init(elev=elev, azim=azim)
-        ax.set_title(name)
+        ax.text2D(0.5, 0.8, name, transform=ax.transAxes, ha="center")
         ax.set_axis_off()
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
     p = Path(path)
-    p.write_bytes(png_bytes(fig))
+    p.write_bytes(png_bytes(fig, bbox=_ink_bbox(fig)))
     return p
