@@ -140,8 +140,12 @@ def test_raster_figures_kind_and_size(render):
 def test_fit_figure_is_the_lighter_of_png_and_svg():
     data = fit_figure_png(**_fit_args())
     sizes = {f: len(figure_bytes(fit_plot(**_fit_args()), f)) for f in ImageFormat}
-    # same figure, same bytes (deterministic SVG ids): the chosen file is the smaller one
-    assert len(data) == min(sizes.values())
+    # the chosen format is the one whose file is smaller; its size agrees with a fresh render
+    # to 0.1 % (rendering the PNG first re-solves the constrained layout, which moves SVG
+    # coordinates in their last digits)
+    chosen = image_format(data)
+    assert sizes[chosen] == min(sizes.values())
+    assert len(data) == pytest.approx(sizes[chosen], rel=1e-3)
     assert 5_000 < len(data) < 800_000
 
 
