@@ -21,7 +21,7 @@ from hypergap.report.figures import (
 )
 
 __all__ = ["gap_margin_figure", "gap_margin_plot", "ncsm_nu_figure", "ncsm_nu_plot",
-           "path_margin_figure"]
+           "path_margin_figure", "path_margin_plot"]
 
 NO_TRIM_LABEL = "no trim ({n} points)"
 """Legend entry of the untrimmed map points (issue 14)."""
@@ -155,8 +155,13 @@ def gap_margin_plot(maps: list[RobustnessMap], *, path=None, terminal=None, star
     return fig
 
 
-@styled
 def path_margin_figure(paths) -> bytes:
+    """:func:`path_margin_plot` as PNG or SVG bytes, whichever is lighter."""
+    return figure_bytes(path_margin_plot(paths))
+
+
+@styled
+def path_margin_plot(paths):
     """NCSM, nu-gap and gap margin of each design point's controller along the ascent.
 
     Parameters
@@ -166,8 +171,7 @@ def path_margin_figure(paths) -> bytes:
 
     Returns
     -------
-    bytes
-        PNG or SVG, whichever is lighter (:func:`~hypergap.report.figures.figure_bytes`).
+    matplotlib.figure.Figure
     """
     fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained")
     for k, (name, t, ncsm, nu) in enumerate(paths):
@@ -183,4 +187,4 @@ def path_margin_figure(paths) -> bytes:
         ax.set_xlabel("ascent time [s]")
         ax.grid(True, alpha=0.3)
     legend_below(fig, ncol=3)
-    return figure_bytes(fig)
+    return fig
