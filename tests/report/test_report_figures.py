@@ -214,6 +214,13 @@ def test_colour_bar_ticks_are_round():
         step = float(np.diff(ticks)[0])
         assert _round_step(step)
         assert np.allclose(ticks / step, np.round(ticks / step), atol=1e-6)
+    # every tick sits on a colour boundary (a contour level) of its map
+    levels = np.concatenate([c.levels for ax in fig.axes for c in ax.collections
+                             if hasattr(c, "levels")])
+    for cax in cbars:
+        for t in cax.get_yticks():
+            if cax.get_ylim()[0] <= t <= cax.get_ylim()[1]:
+                assert np.min(np.abs(levels - t)) < 1e-9 * max(1.0, abs(t))
     plt.close(fig)
 
 

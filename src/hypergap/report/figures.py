@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 __all__ = ["DPI", "STYLE", "ImageFormat", "figure_bytes", "image_format", "legend_below",
-           "nice_levels", "nice_ticks", "plt", "png_bytes", "styled"]
+           "level_ticks", "nice_levels", "nice_ticks", "plt", "png_bytes", "styled"]
 
 DPI = 150
 """Raster resolution of every report figure [dots per inch]."""
@@ -171,6 +171,27 @@ def nice_ticks(n: int = 6) -> MaxNLocator:
     """Tick locator at round values (1, 2, 2.5, 5 x 10^k steps), at most ``n`` intervals;
     used for colour bars, whose default ticks follow the contour levels."""
     return MaxNLocator(nbins=n, steps=[1, 2, 2.5, 5, 10])
+
+
+def level_ticks(levels, max_ticks: int = 9) -> np.ndarray:
+    """Colour-bar ticks on a subset of evenly spaced contour ``levels``: every k-th level,
+    starting where the level is a multiple of k steps, so that each tick sits on a colour
+    boundary and stays a round number."""
+    levels = np.asarray(levels, dtype=float)
+    if levels.size < 2:
+        return levels
+    step = float(levels[1] - levels[0])
+    k = max(1, int(np.ceil((levels.size - 1) / (max_ticks - 1))))
+    while k > 1 and not _round_step(k * step):
+        k += 1
+    multiple = np.abs(levels / (k * step) - np.round(levels / (k * step))) < 1e-6
+    start = int(np.argmax(multiple)) if multiple.any() else 0
+    return levels[start::k]
+
+
+def _round_step(step: float) -> bool:
+    mant = step / 10.0 ** np.floor(np.log10(step) + 1e-12)
+    return any(abs(mant - m) < 1e-6 for m in (1.0, 2.0, 2.5, 5.0, 10.0))
 
 
 def legend_below(fig, axes=None, *, ncol: int | None = None, handles=None, labels=None):

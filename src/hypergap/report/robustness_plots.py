@@ -13,8 +13,8 @@ from hypergap.analysis.robustness import PointStatus, RobustnessMap
 from hypergap.report.figures import (
     figure_bytes,
     legend_below,
+    level_ticks,
     nice_levels,
-    nice_ticks,
     plt,
     png_bytes,
     styled,
@@ -87,9 +87,10 @@ def ncsm_nu_plot(rmap: RobustnessMap, *, path=None, terminal=None, start=None):
         finite = np.isfinite(data)
         if finite.any():
             lo, hi = np.percentile(data[finite], [1, 99])
-            cs = ax.contourf(vv, hh, np.where(finite, data, np.nan),
-                             levels=nice_levels(lo, hi, 12), cmap="viridis", extend="both")
-            fig.colorbar(cs, ax=ax, label="[dB]", ticks=nice_ticks())
+            levels = nice_levels(lo, hi, 12)
+            cs = ax.contourf(vv, hh, np.where(finite, data, np.nan), levels=levels,
+                             cmap="viridis", extend="both")
+            fig.colorbar(cs, ax=ax, label="[dB]", ticks=level_ticks(levels))
         ax.set_title(title)
         _mark_no_trim(ax, rmap, vv, hh)
         _overlay(ax, rmap, path, terminal, start)
@@ -142,7 +143,7 @@ def gap_margin_plot(maps: list[RobustnessMap], *, path=None, terminal=None, star
         _overlay(ax, rmap, path, terminal, start)
     if cs is not None:
         fig.colorbar(cs, ax=axes[0].tolist(), label=r"gap margin $\mu - \nu$ [-]",
-                     ticks=nice_ticks())
+                     ticks=level_ticks(levels))
     handles, labels = [], []
     for ax in axes[0]:
         for h, lab in zip(*ax.get_legend_handles_labels()):
