@@ -137,16 +137,12 @@ def test_raster_figures_kind_and_size(render):
     assert 8.0 < w < 11.5 and 3.0 < h < 7.0
 
 
-def test_fit_figure_is_the_lighter_of_png_and_svg():
+def test_fit_figure_kind_and_size():
     data = fit_figure_png(**_fit_args())
-    sizes = {f: len(figure_bytes(fit_plot(**_fit_args()), f)) for f in ImageFormat}
-    # the chosen format is the one whose file is smaller; its size agrees with a fresh render
-    # to 0.1 % (rendering the PNG first re-solves the constrained layout, which moves SVG
-    # coordinates in their last digits)
-    chosen = image_format(data)
-    assert sizes[chosen] == min(sizes.values())
-    assert len(data) == pytest.approx(sizes[chosen], rel=1e-3)
-    assert 5_000 < len(data) < 800_000
+    assert image_format(data) is ImageFormat.PNG
+    assert 20_000 < len(data) < 800_000
+    w, h = _png_size_in(data)
+    assert 8.0 < w < 11.5 and 3.0 < h < 7.0
 
 
 def test_path_margin_figure_is_a_light_vector_file():

@@ -6,7 +6,7 @@ stays in its tables); limit lines are labelled in the legends.
 
 from __future__ import annotations
 
-from hypergap.report.figures import figure_bytes, plt, styled
+from hypergap.report.figures import ImageFormat, figure_bytes, plt, styled
 from hypergap.units import DEG
 
 __all__ = ["ascent_figure", "ascent_plan_figure", "ascent_plan_plot"]
@@ -22,7 +22,8 @@ def _phase_lines(axes, plan) -> None:
 
 @styled
 def ascent_figure(sim, plan=None, *, actuator=None, title: str = "Ascent tracking") -> bytes:
-    """V, h, alpha, gamma, delta_e, phi and the tracking errors versus time (PNG bytes).
+    """V, h, alpha, gamma, delta_e, phi and the tracking errors versus time (SVG bytes: picking
+    the lighter of both formats kept SVG, 152 KiB, for the default run).
 
     Parameters
     ----------
@@ -77,12 +78,13 @@ def ascent_figure(sim, plan=None, *, actuator=None, title: str = "Ascent trackin
     m = sim.metrics
     fig.suptitle(f"{title}: max |h error| {m.max_altitude_error:.3g} m, max |V error| "
                  f"{m.max_velocity_error:.3g} m/s" + ("" if m.completed else " (aborted)"))
-    return figure_bytes(fig)
+    return figure_bytes(fig, ImageFormat.SVG)
 
 
 def ascent_plan_figure(plan) -> bytes:
-    """:func:`ascent_plan_plot` as PNG or SVG bytes, whichever is lighter."""
-    return figure_bytes(ascent_plan_plot(plan))
+    """SVG of :func:`ascent_plan_plot` (a line plot: picking the lighter of both formats kept
+    SVG, 133 KiB, for the default run's plan)."""
+    return figure_bytes(ascent_plan_plot(plan), ImageFormat.SVG)
 
 
 @styled

@@ -11,6 +11,7 @@ import numpy as np
 
 from hypergap.analysis.robustness import PointStatus, RobustnessMap
 from hypergap.report.figures import (
+    ImageFormat,
     figure_bytes,
     legend_below,
     level_ticks,
@@ -157,8 +158,9 @@ def gap_margin_plot(maps: list[RobustnessMap], *, path=None, terminal=None, star
 
 
 def path_margin_figure(paths) -> bytes:
-    """:func:`path_margin_plot` as PNG or SVG bytes, whichever is lighter."""
-    return figure_bytes(path_margin_plot(paths))
+    """SVG of :func:`path_margin_plot` (75 against 118 KiB as PNG, measured by
+    ``python -m benchmarks bench_figures``)."""
+    return figure_bytes(path_margin_plot(paths), ImageFormat.SVG)
 
 
 @styled

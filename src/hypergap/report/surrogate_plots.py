@@ -10,20 +10,28 @@ from __future__ import annotations
 
 import numpy as np
 
-from hypergap.report.figures import figure_bytes, legend_below, nice_ticks, plt, styled
+from hypergap.report.figures import (
+    DPI,
+    ImageFormat,
+    figure_bytes,
+    legend_below,
+    nice_ticks,
+    plt,
+    styled,
+)
 
 __all__ = ["fit_figure_png", "fit_plot"]
 
 
 def fit_figure_png(coefficient: str, y_model, y_fit, *, dpi: int | None = None, **kwargs) -> bytes:
-    """The fit-versus-model figure of one coefficient (:func:`fit_plot`), as bytes.
+    """PNG of the fit-versus-model figure of one coefficient (:func:`fit_plot`).
 
-    Despite the historical name the file is PNG or SVG, whichever is lighter
-    (:func:`~hypergap.report.figures.figure_bytes`; :func:`~hypergap.report.figures.image_format`
-    tells which).  ``dpi`` [1/in] overrides the raster resolution.
+    PNG and SVG weigh the same here (~120 KiB each at 400 held-out points, measured by
+    ``python -m benchmarks bench_figures``; the SVG grows with the number of points), so the
+    raster is kept without rendering both.  ``dpi`` [1/in] overrides the resolution.
     """
     fig = fit_plot(coefficient, y_model, y_fit, **kwargs)
-    return figure_bytes(fig) if dpi is None else figure_bytes(fig, dpi=dpi)
+    return figure_bytes(fig, ImageFormat.PNG, dpi=DPI if dpi is None else dpi)
 
 
 @styled
