@@ -87,7 +87,7 @@ def _render(fig, fmt: ImageFormat, dpi: int, bbox="tight") -> bytes:
 
 
 def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI,
-                 bbox="tight") -> bytes:
+                 bbox="tight", close: bool = True) -> bytes:
     """Render a figure to PNG or SVG bytes and close it.
 
     Parameters
@@ -101,6 +101,8 @@ def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI,
         Raster resolution [1/in].
     bbox : "tight" or matplotlib.transforms.Bbox
         Saved region (a Bbox in inches).
+    close : bool
+        Close the figure afterwards (keep it open to return it as well).
 
     Returns
     -------
@@ -114,7 +116,8 @@ def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI,
         svg = _render(fig, ImageFormat.SVG, dpi, bbox)
         return svg if len(svg) < len(png) else png
     finally:
-        plt.close(fig)
+        if close:
+            plt.close(fig)
 
 
 def png_bytes(fig, dpi: int = DPI, bbox="tight") -> bytes:

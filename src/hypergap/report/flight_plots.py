@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
@@ -19,7 +18,8 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from hypergap.report.figures import DPI, STYLE, nice_ticks, styled
+from hypergap.fileio import atomic_write_bytes
+from hypergap.report.figures import ImageFormat, figure_bytes, nice_ticks, styled
 
 __all__ = ["plot_neighbour_gap_field", "plot_pole_zero_map"]
 
@@ -27,8 +27,7 @@ __all__ = ["plot_neighbour_gap_field", "plot_pole_zero_map"]
 def _finish(fig: Figure, path) -> Figure:
     FigureCanvasAgg(fig)
     if path is not None:
-        with matplotlib.rc_context(STYLE):
-            fig.savefig(Path(path), format="png", dpi=DPI, bbox_inches="tight")
+        atomic_write_bytes(Path(path), figure_bytes(fig, ImageFormat.PNG, close=False))
     return fig
 
 

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from hypergap.fileio import atomic_write_bytes
 from hypergap.model import ModelCurves
-from hypergap.report.figures import DPI, STYLE, legend_below, styled
+from hypergap.report.figures import ImageFormat, figure_bytes, legend_below, styled
 
 __all__ = ["plot_model_curves"]
 
@@ -66,6 +66,5 @@ def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None,
                            f" φ = {curves.phi:g}"))
     FigureCanvasAgg(fig)
     if path is not None:
-        with matplotlib.rc_context(STYLE):
-            fig.savefig(Path(path), format="png", dpi=DPI, bbox_inches="tight")
+        atomic_write_bytes(Path(path), figure_bytes(fig, ImageFormat.PNG, close=False))
     return fig

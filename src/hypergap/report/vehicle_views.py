@@ -11,6 +11,7 @@ from matplotlib.patches import Patch
 from matplotlib.transforms import Bbox
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from hypergap.fileio import atomic_write_bytes
 from hypergap.report.figures import plt, png_bytes, styled
 
 __all__ = ["plot_isometric", "plot_three_view", "three_view_plot"]
@@ -152,7 +153,7 @@ def plot_three_view(mesh, path: str | Path, title: str = "") -> Path:
         The written file.
     """
     p = Path(path)
-    p.write_bytes(png_bytes(three_view_plot(mesh, title)))
+    atomic_write_bytes(p, png_bytes(three_view_plot(mesh, title)))
     return p
 
 
@@ -191,5 +192,5 @@ def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
     if title:
         fig.suptitle(title)
     p = Path(path)
-    p.write_bytes(png_bytes(fig, bbox=_ink_bbox(fig)))
+    atomic_write_bytes(p, png_bytes(fig, bbox=_ink_bbox(fig)))
     return p
