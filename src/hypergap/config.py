@@ -10,14 +10,14 @@ parsed with :mod:`tomllib`, never evaluated.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
 
 from hypergap.dynamics.model import EarthModel
 from hypergap.hashing import content_hash
-from hypergap.options import Kind, Option, parse_section
+from hypergap.geometry.config import parse_vehicle_config
+from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
 from hypergap.validation import InputError
 
 __all__ = ["RunConfig", "SECTIONS", "load_run_config"]
@@ -212,17 +212,9 @@ def load_run_config(path: str | Path | None = None) -> RunConfig:
         source, base = "", None
     else:
         p = Path(path)
-        if not p.is_file():
-            raise InputError("config", f"config file {str(p)!r} does not exist or is not a file")
-        try:
-            text = p.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError("config", f"cannot read config file {str(p)!r}: {exc}") from exc
+        text = read_toml_text(p, field="config", what="config file")
         source, base = str(p), p.parent
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("config", f"{source or 'default run'}: invalid TOML: {exc}") from exc
+    data = parse_toml(text, field="config", source=source or "default run")
     for key in data:
         if key not in SECTIONS:
             raise InputError(
@@ -247,11 +239,8 @@ def load_run_config(path: str | Path | None = None) -> RunConfig:
         vp = Path(values["run"].vehicle)
         if not vp.is_absolute() and base is not None:
             vp = base / vp
-        if not vp.is_file():
-            raise InputError(
-                "run.vehicle", f"run.vehicle = {values['run'].vehicle!r}: no such file ({vp})"
-            )
         vehicle_path = vp
+    _check_domains(values)
     ascent = values["ascent"]
     if ascent.mach_end <= ascent.mach_start:
         raise InputError(
@@ -269,13 +258,44 @@ def load_run_config(path: str | Path | None = None) -> RunConfig:
     if vehicle_path is None:
         vehicle_text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
     else:
-        try:
-            vehicle_text = vehicle_path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError("run.vehicle", f"run.vehicle: cannot read {vehicle_path}: {exc}"
-                             ) from exc
+        vehicle_text = read_toml_text(vehicle_path, field="run.vehicle", what="vehicle file")
+    # the vehicle is checked now (every key, type and range), before any stage runs
+    parse_vehicle_config(parse_toml(vehicle_text, field="run.vehicle",
+                                    source=str(vehicle_path or "default vehicle")),
+                         path=str(vehicle_path or ""), text=vehicle_text)
     return RunConfig(**values, vehicle_path=vehicle_path, source=source, text=text,
                      vehicle_text=vehicle_text)
+
+
+#: Envelope keys that must lie inside a database range: the surrogate is fitted on the
+#: database's hypercube and is not valid outside it.
+_INSIDE_DATABASE = (("envelope.mach", "mach", 1.0, ""), ("envelope.altitude_km", "altitude", KM,
+                                                           " km"))
+
+
+def _check_domains(values: dict) -> None:
+    """Refuse ranges that the other sections cannot serve (InputError naming the key).
+
+    The trim envelope must lie inside the database's Mach and altitude ranges (the surrogate's
+    domain), and so must the ascent's Mach range.  The trim limits of
+    alpha, delta_e and phi may extend past the database ranges (the fit is then extrapolated
+    near the edge, as the paper does), so they are not checked here.
+    """
+    db, env, asc = values["database"], values["envelope"], values["ascent"]
+    for key, field, unit, label in _INSIDE_DATABASE:
+        lo, hi = getattr(env, field)
+        dlo, dhi = getattr(db, field)
+        if lo < dlo or hi > dhi:
+            raise InputError(key, f"{key} = [{lo / unit:g}, {hi / unit:g}]{label} is outside "
+                                  f"the surrogate's domain database.{key.split('.', 1)[1]} = "
+                                  f"[{dlo / unit:g}, {dhi / unit:g}]{label}; widen the database "
+                                  "range or narrow the envelope")
+    for key in ("mach_start", "mach_end"):
+        m = getattr(asc, key)
+        if not db.mach[0] <= m <= db.mach[1]:
+            raise InputError(f"ascent.{key}", f"ascent.{key} = {m:g} is outside the "
+                                              f"surrogate's domain database.mach = "
+                                              f"[{db.mach[0]:g}, {db.mach[1]:g}]")
 
 
 def reference_markdown() -> str:

@@ -9,14 +9,32 @@ range, and, where known, the line of the file.  Values are converted from their 
 
 from __future__ import annotations
 
+import errno
+import math
 import re
+import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import Enum
+from pathlib import Path
 
 from hypergap.validation import InputError
 
-__all__ = ["Kind", "Option", "find_line", "parse_section"]
+__all__ = [
+    "MAX_TOML_DEPTH",
+    "Kind",
+    "Option",
+    "find_line",
+    "add_flag",
+    "flag_value",
+    "parse_section",
+    "parse_toml",
+    "parse_value",
+    "read_toml_text",
+]
+
+#: Deepest nesting of arrays and tables accepted in a TOML file (hypergap's files need 4).
+MAX_TOML_DEPTH = 16
 
 
 class Kind(Enum):
@@ -76,6 +94,75 @@ class Option:
         return self.key
 
 
+def read_toml_text(path: str | Path, *, field: str, what: str = "file") -> str:
+    """The UTF-8 text of a user's TOML file, or an InputError naming ``field`` and the path.
+
+    Every way a path can fail to give text is refused with one line: missing, a folder,
+    unreadable, a name longer than the file system allows (``ENAMETOOLONG``), not UTF-8 (a
+    binary file).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    field : str
+        Key or flag that named the file (``"config"``, ``"run.vehicle"`` ...).
+    what : str
+        Description used in the message (``"config file"``, ``"vehicle file"`` ...).
+    """
+    p = Path(path)
+    shown = str(p) if len(str(p)) <= 200 else str(p)[:100] + "..." + str(p)[-40:]
+    try:
+        data = p.read_bytes()
+    except OSError as exc:
+        reason = {errno.ENOENT: "does not exist", errno.EISDIR: "is a folder, not a file",
+                  errno.ENAMETOOLONG: "the path is longer than the file system allows",
+                  errno.EACCES: "permission denied", errno.ENOTDIR: "a parent is not a folder",
+                  }.get(exc.errno, exc.strerror or str(exc))
+        raise InputError(field, f"{field}: cannot read {what} {shown!r}: {reason}") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(field, f"{field}: {what} {shown!r} is not UTF-8 text (byte "
+                                f"{exc.start}); is it a binary file?") from None
+
+
+def _depth(value) -> int:
+    """Nesting depth of arrays and tables (iterative: no recursion on hostile input)."""
+    deepest, stack = 0, [(value, 0)]
+    while stack:
+        v, d = stack.pop()
+        if isinstance(v, Mapping):
+            stack.extend((x, d + 1) for x in v.values())
+        elif isinstance(v, list):
+            stack.extend((x, d + 1) for x in v)
+        else:
+            deepest = max(deepest, d)
+            continue
+        deepest = max(deepest, d + 1)
+        if deepest > MAX_TOML_DEPTH:
+            break
+    return deepest
+
+
+def parse_toml(text: str, *, field: str, source: str) -> dict:
+    """Parse TOML text with :mod:`tomllib` (never evaluated); InputError on any problem.
+
+    Invalid syntax, NUL or other control characters, and nesting deeper than
+    :data:`MAX_TOML_DEPTH` (which would exhaust the interpreter's recursion limit) are refused
+    with one line naming ``field`` and ``source``.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(field, f"{source}: invalid TOML: {exc}") from None
+    except RecursionError:
+        raise InputError(field, f"{source}: invalid TOML: arrays or tables nested too deeply "
+                                f"(at most {MAX_TOML_DEPTH} levels)") from None
+    if _depth(data) > MAX_TOML_DEPTH:
+        raise InputError(field, f"{source}: arrays or tables nested deeper than "
+                                f"{MAX_TOML_DEPTH} levels")
+    return data
 
 
 def find_line(text: str | None, key: str) -> int | None:
@@ -101,15 +188,22 @@ def _range_text(opt: Option) -> str:
     return f"[{lo}, {hi}]"
 
 
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _check_number(dotted: str, value, opt: Option, where: str, integer: bool) -> float | int:
     ok_type = isinstance(value, int) if integer else isinstance(value, int | float)
     if isinstance(value, bool) or not ok_type:
         want = "an integer" if integer else "a number"
-        raise InputError(dotted, f"{dotted} = {value!r} must be {want}{where}")
-    if value != value or (opt.lo is not None and value < opt.lo) or (  # NaN != NaN
-            opt.hi is not None and value > opt.hi):
+        raise InputError(dotted, f"{dotted} = {_short(value)} must be {want}{where}")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise InputError(dotted, f"{dotted} = {_short(value)} must be a finite number in "
+                                 f"{_range_text(opt)}{where}")
+    if (opt.lo is not None and value < opt.lo) or (opt.hi is not None and value > opt.hi):
         raise InputError(
-            dotted, f"{dotted} = {value!r} is outside the allowed range {_range_text(opt)}{where}"
+            dotted, f"{dotted} = {_short(value)} is outside the allowed range {_range_text(opt)}{where}"
         )
     return value
 
@@ -122,24 +216,24 @@ def _convert(dotted: str, value, opt: Option, where: str):
         return int(_check_number(dotted, value, opt, where, True))
     if kind is Kind.BOOL:
         if not isinstance(value, bool):
-            raise InputError(dotted, f"{dotted} = {value!r} must be true or false{where}")
+            raise InputError(dotted, f"{dotted} = {_short(value)} must be true or false{where}")
         return value
     if kind is Kind.STR:
         if not isinstance(value, str):
-            raise InputError(dotted, f"{dotted} = {value!r} must be a string{where}")
+            raise InputError(dotted, f"{dotted} = {_short(value)} must be a string{where}")
         if opt.choices and value not in opt.choices:
             raise InputError(
-                dotted, f"{dotted} = {value!r} is not one of {list(opt.choices)}{where}"
+                dotted, f"{dotted} = {_short(value)} is not one of {list(opt.choices)}{where}"
             )
         return value
     if not isinstance(value, list):
-        raise InputError(dotted, f"{dotted} = {value!r} must be a {kind.value}{where}")
+        raise InputError(dotted, f"{dotted} = {_short(value)} must be a {kind.value}{where}")
     integer = kind is Kind.INT_PAIR
     if kind in (Kind.FLOAT_PAIR, Kind.INT_PAIR) and len(value) != 2:
-        raise InputError(dotted, f"{dotted} = {value!r} must be a {kind.value}{where}")
+        raise InputError(dotted, f"{dotted} = {_short(value)} must be a {kind.value}{where}")
     items = [_check_number(dotted, v, opt, where, integer) for v in value]
     if kind is Kind.FLOAT_PAIR and not items[0] < items[1]:
-        raise InputError(dotted, f"{dotted} = {value!r} needs low < high{where}")
+        raise InputError(dotted, f"{dotted} = {_short(value)} needs low < high{where}")
     if integer:
         return tuple(int(v) for v in items)
     return tuple(float(v) * opt.scale for v in items)
@@ -190,3 +284,64 @@ def parse_section(
         where = _where(path, text, opt.key) if opt.key in table else " (default)"
         out[opt.field] = _convert(dotted, value, opt, where)
     return out
+
+
+def parse_value(opt: Option, value, *, name: str, where: str = ""):
+    """Check one value against its declaration and convert it to SI (as in a TOML file).
+
+    Parameters
+    ----------
+    opt : Option
+        The declaration (type, range, edge unit).
+    value : object
+        The value as written (edge units).
+    name : str
+        Key or flag named in a message.
+    where : str
+        Suffix of a message, e.g. ``" (run.toml, line 3)"``.
+
+    Raises
+    ------
+    InputError
+        Wrong type, non-finite number or out-of-range value.
+    """
+    return _convert(name, value, opt, where)
+
+
+_FLAG_PARSERS = {Kind.INT: int, Kind.FLOAT: float}
+
+
+def add_flag(parser, flag: str, opt: Option, *, dotted: str, help: str | None = None) -> None:
+    """Add a command-line flag that overrides the configuration key ``dotted``.
+
+    The flag is read as text and checked by :func:`flag_value` with the key's declaration,
+    so a flag and its configuration key share one type, range and unit (one declaration per
+    option).  Only scalar numeric options (:attr:`Kind.INT`, :attr:`Kind.FLOAT`) are flags.
+    """
+    if opt.kind not in _FLAG_PARSERS:
+        raise TypeError(f"{dotted}: only integer and number options can be flags")
+    doc = help or opt.doc
+    parser.add_argument(flag, default=None, metavar=opt.kind.name,
+                        help=f"{doc}; overrides {dotted}, allowed {_range_text(opt)} "
+                             f"(default {opt.default})".replace("%", "%%"))
+
+
+def flag_value(text: str | None, opt: Option, *, flag: str, dotted: str):
+    """The SI value of a flag added by :func:`add_flag` (None when the flag was not given).
+
+    Raises
+    ------
+    InputError
+        Text that is not an integer (or number), non-finite, or outside the key's range; the
+        message names the flag, the value and the range, and the configuration key.
+    """
+    if text is None:
+        return None
+    where = f" (the range of {dotted})"
+    try:
+        value = _FLAG_PARSERS[opt.kind](str(text).strip())
+    except ValueError:
+        want = "an integer" if opt.kind is Kind.INT else "a number"
+        raise InputError(flag, f"{flag} {_short(text)} must be {want} in "
+                               f"{_range_text(opt)}{where}") from None
+    return _convert(flag, value, opt, where)

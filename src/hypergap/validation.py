@@ -92,6 +92,24 @@ def _fmt(x: float) -> str:
     return f"{x:.6g}"
 
 
+def _as_float_array(name: str, value) -> np.ndarray:
+    """``value`` as a float array; booleans, strings, bytes, None and other non-numbers are
+    refused by name (``np.asarray(True, float)`` is 1.0 and ``float("3")`` is 3.0, which would
+    let a flag or a text through a numeric check)."""
+    if isinstance(value, bool | np.bool_ | str | bytes | np.str_ | np.bytes_) or value is None:
+        raise InputError(name, f"{name} = {value!r} must be a number, not "
+                               f"{type(value).__name__}")
+    try:
+        arr = np.asarray(value)
+    except ValueError as exc:  # ragged nested sequences
+        raise InputError(name, f"{name} must be a number or an array of numbers: {exc}"
+                         ) from None
+    if arr.dtype.kind not in "iuf":
+        raise InputError(name, f"{name} = {value!r} must be a number or an array of numbers, "
+                               f"not {arr.dtype.name} data")
+    return arr.astype(float, copy=False)
+
+
 def _bound_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
     left = "(" if lo_open else "["
     right = ")" if hi_open else "]"
@@ -133,9 +151,10 @@ def check_range(
     Raises
     ------
     InputError
-        If any entry is NaN or outside the range.
+        If any entry is NaN or outside the range, or the value is not a number (booleans and
+        strings are refused, not converted).
     """
-    arr = np.asarray(value, dtype=float)
+    arr = _as_float_array(name, value)
     bad = np.isnan(arr)
     if lo is not None:
         bad |= (arr <= lo) if lo_open else (arr < lo)
@@ -157,8 +176,8 @@ def check_range(
 
 
 def check_finite(name: str, value):
-    """Reject NaN or infinite entries; return the float array (or float)."""
-    arr = np.asarray(value, dtype=float)
+    """Reject NaN or infinite entries and non-numbers; return the float array (or float)."""
+    arr = _as_float_array(name, value)
     bad = ~np.isfinite(arr)
     if np.any(bad):
         if arr.ndim == 0:
@@ -173,8 +192,9 @@ def check_finite(name: str, value):
 
 
 def check_array(name: str, value, *, ndim: int | None = None, shape: tuple | None = None):
-    """Convert to a float array and check its dimensions (``-1`` in ``shape`` is free)."""
-    arr = np.asarray(value, dtype=float)
+    """Convert to a float array and check its dimensions (``-1`` in ``shape`` is free);
+    booleans, strings and other non-numbers are refused."""
+    arr = _as_float_array(name, value)
     if ndim is not None and arr.ndim != ndim:
         raise InputError(name, f"{name} must be a {ndim}-D array, got shape {arr.shape}")
     if shape is not None:

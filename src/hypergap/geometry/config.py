@@ -11,7 +11,6 @@ the vehicle is built (:func:`hypergap.geometry.build_vehicle`), naming the key t
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
@@ -19,7 +18,7 @@ from math import pi
 from pathlib import Path
 
 from hypergap.geometry.cst import CSTCurve
-from hypergap.options import Kind, Option, parse_section
+from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
 from hypergap.validation import InputError
 
 __all__ = [
@@ -364,18 +363,14 @@ def load_vehicle_config(path: str | Path | None = None) -> VehicleConfig:
     Raises
     ------
     InputError
-        Bad TOML syntax, unknown key, wrong type or out-of-range value.
-    FileNotFoundError
-        If ``path`` does not exist.
+        A file that cannot be read (missing, a folder, a name too long, not UTF-8), bad TOML
+        syntax or nesting, an unknown key, a wrong type, a non-finite or out-of-range value.
     """
     if path is None:
         text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
         source = "default_vehicle.toml"
     else:
         source = str(path)
-        text = Path(path).read_text()
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("vehicle", f"{source}: invalid TOML: {exc}") from exc
+        text = read_toml_text(path, field="vehicle", what="vehicle file")
+    data = parse_toml(text, field="vehicle", source=source)
     return parse_vehicle_config(data, path=source, text=text)

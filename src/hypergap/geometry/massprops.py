@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap.geometry.config import MassConfig
-from hypergap.validation import check_range
+from hypergap.validation import InputError, check_range
 
 __all__ = ["MassProperties", "compute_mass_properties"]
 
@@ -76,6 +76,13 @@ def compute_mass_properties(cfg: MassConfig, vertices: np.ndarray, faces: np.nda
         Faces that carry skin (not the engine capture/exit planes).
     """
     if cfg.mode == "given":
+        # a CG outside the vehicle's bounding box is a typing error, not a design
+        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+        for key, value, axis in (("cg_x", cfg.cg_x, 0), ("cg_z", cfg.cg_z, 2)):
+            if not lo[axis] <= value <= hi[axis]:
+                raise InputError(f"mass.{key}", f"mass.{key} = {value:g} m is outside the "
+                                                f"vehicle's bounding box [{lo[axis]:.6g}, "
+                                                f"{hi[axis]:.6g}] m")
         return MassProperties(cfg.mass, np.array([cfg.cg_x, 0.0, cfg.cg_z]), cfg.pitch_inertia)
     v, first, second = _volume_moments(vertices, faces)
     p = vertices[faces]
