@@ -30,6 +30,7 @@ __all__ = [
     "GAS_CONSTANT_AIR",
     "MAX_ALTITUDE",
     "MAX_GEOPOTENTIAL_ALTITUDE",
+    "STANDARD_ALTITUDE_RANGE",
     "geometric_altitude",
     "geopotential_altitude",
     "standard_atmosphere",
@@ -55,6 +56,11 @@ _LAPSE = np.array([-6.5e-3, 0.0, 1.0e-3, 2.8e-3, 0.0, -2.8e-3, -2.0e-3])
 
 MAX_GEOPOTENTIAL_ALTITUDE = _H_TOP  #: top of the model [m']
 MAX_ALTITUDE = 86_000.0  #: top of the model, geometric [m]
+#: Geometric altitudes covered by the standard as a whole, -5 km to 1000 km (Table I and the
+#: upper-atmosphere tables of U.S. Standard Atmosphere, 1976); :func:`geometric_altitude`
+#: refuses geopotential altitudes outside their image under Eq. (18) [m].
+STANDARD_ALTITUDE_RANGE = (-5_000.0, 1_000_000.0)
+_H_RANGE = tuple(EARTH_RADIUS * z / (EARTH_RADIUS + z) for z in STANDARD_ALTITUDE_RANGE)
 
 #: Table 8 of the standard: M/M0 at geometric altitudes 80.0 ... 86.0 km in 0.5 km steps.
 _MW_Z = np.arange(80_000.0, 86_000.0 + 1.0, 500.0)
@@ -160,18 +166,26 @@ def geometric_altitude(H):
     Parameters
     ----------
     H : float or array_like
-        Geopotential altitude [m'], less than ``r0``.
+        Geopotential altitude [m'] within the standard's domain, the image under Eq. (18) of
+        the geometric altitudes :data:`STANDARD_ALTITUDE_RANGE` (-5 km to 1000 km), i.e.
+        about -5,003.9 m' to 864,071 m'.
 
     Returns
     -------
     float or numpy.ndarray
         Geometric altitude [m].
 
+    Raises
+    ------
+    InputError
+        If any entry is NaN or outside that range (the formula diverges at ``H = r0`` and
+        gives nonsense far below the ground, e.g. -6.3e6 m for H = -1e9 m').
+
     References
     ----------
     U.S. Standard Atmosphere, 1976, Eq. (18) solved for Z.
     """
-    hp = check_range("geopotential_altitude", H, None, EARTH_RADIUS, hi_open=True, unit="m")
+    hp = check_range("geopotential_altitude", H, _H_RANGE[0], _H_RANGE[1], unit="m'")
     return EARTH_RADIUS * hp / (EARTH_RADIUS - hp)
 
 

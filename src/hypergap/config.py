@@ -15,8 +15,8 @@ from importlib import resources
 from pathlib import Path
 
 from hypergap.dynamics.model import EarthModel
-from hypergap.hashing import content_hash
 from hypergap.geometry.config import parse_vehicle_config
+from hypergap.hashing import content_hash
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
 from hypergap.validation import InputError
 

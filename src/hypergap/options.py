@@ -179,12 +179,17 @@ def find_line(text: str | None, key: str) -> int | None:
 
 def _where(path: str, text: str | None, key: str) -> str:
     line = find_line(text, key)
-    return f" ({path}, line {line})" if line else (f" ({path})" if path else "")
+    if line:
+        return f" ({path}, line {line})" if path else f" (line {line})"
+    return f" ({path})" if path else ""
 
 
 def _range_text(opt: Option) -> str:
-    lo = "-inf" if opt.lo is None else f"{opt.lo:g}"
-    hi = "inf" if opt.hi is None else f"{opt.hi:g}"
+    def text(x: float) -> str:
+        return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else f"{x:g}"
+
+    lo = "-inf" if opt.lo is None else text(opt.lo)
+    hi = "inf" if opt.hi is None else text(opt.hi)
     return f"[{lo}, {hi}]"
 
 
@@ -203,7 +208,8 @@ def _check_number(dotted: str, value, opt: Option, where: str, integer: bool) ->
                                  f"{_range_text(opt)}{where}")
     if (opt.lo is not None and value < opt.lo) or (opt.hi is not None and value > opt.hi):
         raise InputError(
-            dotted, f"{dotted} = {_short(value)} is outside the allowed range {_range_text(opt)}{where}"
+            dotted,
+            f"{dotted} = {_short(value)} is outside the allowed range {_range_text(opt)}{where}",
         )
     return value
 

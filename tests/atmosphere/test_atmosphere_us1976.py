@@ -171,6 +171,6 @@ def test_monotone_pressure_and_density(z1, z2):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.floats(-1e5, 1e7, allow_nan=False))
+@given(st.floats(-5e3, 1e6, allow_nan=False))  # the standard's domain, -5 km to 1000 km
 def test_altitude_round_trip(z):
     assert geometric_altitude(geopotential_altitude(z)) == pytest.approx(z, rel=1e-12, abs=1e-7)

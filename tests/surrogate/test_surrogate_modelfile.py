@@ -166,7 +166,7 @@ def test_unknown_format_and_coefficient_refused():
         loads_model_file(HAND.replace("alpha = 2 }", "alpha = -2 }"))
     with pytest.raises(InputError, match="must be an integer"):
         loads_model_file(HAND.replace("alpha = 2 }", "alpha = 2.0 }"))
-    with pytest.raises(InputError, match="not valid TOML"):
+    with pytest.raises(InputError, match="invalid TOML"):
         loads_model_file(HAND + "\n= broken")
     with pytest.raises(InputError, match="vehicle.mass"):
         loads_model_file(HAND.replace("mass = 63500.0", "mass = -1.0"))

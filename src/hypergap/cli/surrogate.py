@@ -24,9 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.config import load_run_config
+from hypergap.config import SECTIONS, load_run_config
 from hypergap.fileio import atomic_write_bytes
 from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
+from hypergap.options import add_flag, flag_value
 from hypergap.surrogate.build import (
     SurrogateResult,
     SurrogateSettings,
@@ -65,10 +66,8 @@ def register(subparsers) -> None:
     p.add_argument("config", nargs="?", default=None,
                    help="run configuration TOML (default: the built-in default run)")
     p.add_argument("--out", required=True, help="output folder")
-    p.add_argument("--samples", type=int, default=None, help="training LHS points")
-    p.add_argument("--validation", type=int, default=None, help="held-out LHS points")
-    p.add_argument("--seed", type=int, default=None, help="random seed")
-    p.add_argument("--target-vaf", type=float, default=None, help="held-out VAF target [%%]")
+    for flag, dotted in _FLAGS.items():
+        add_flag(p, flag, _option(dotted), dotted=dotted)
     p.add_argument("--method", choices=[m.value for m in FitMethod], default="lstsq",
                    help="least-squares solver (trust-region: scipy 'trf', as the paper)")
     p.add_argument("--selection", choices=[s.value for s in Selection], default="ranked",
@@ -80,14 +79,35 @@ def register(subparsers) -> None:
     p.set_defaults(handler=handler)
 
 
+#: Flags that override a configuration key: one declaration (config.SECTIONS) serves both.
+_FLAGS = {"--samples": "database.samples", "--validation": "database.validation_samples",
+          "--seed": "run.seed", "--target-vaf": "surrogate.target_vaf"}
+
+
+def _option(dotted: str):
+    section, key = dotted.split(".")
+    return next(o for o in SECTIONS[section] if o.key == key)
+
+
+def _flag_values(args) -> dict[str, object]:
+    """Each flag's SI value checked against its configuration key (None: not given)."""
+    return {dotted: flag_value(getattr(args, flag[2:].replace("-", "_")), _option(dotted),
+                               flag=flag, dotted=dotted)
+            for flag, dotted in _FLAGS.items()}
+
+
 def _settings(config, args) -> SurrogateSettings:
     db, sg = config.database, config.surrogate
+    given = _flag_values(args)
+
+    def pick(dotted: str, configured):
+        return given[dotted] if given[dotted] is not None else configured
+
     return SurrogateSettings(
-        n_samples=args.samples if args.samples is not None else int(db.samples),
-        n_validation=args.validation if args.validation is not None
-        else int(db.validation_samples),
-        seed=args.seed if args.seed is not None else int(config.run.seed),
-        target_vaf=args.target_vaf if args.target_vaf is not None else float(sg.target_vaf),
+        n_samples=int(pick("database.samples", db.samples)),
+        n_validation=int(pick("database.validation_samples", db.validation_samples)),
+        seed=int(pick("run.seed", config.run.seed)),
+        target_vaf=float(pick("surrogate.target_vaf", sg.target_vaf)),
         screening_iterations=int(sg.screening_iterations),
         max_terms=int(sg.max_terms),
         method=FitMethod(args.method),
@@ -116,12 +136,12 @@ def handler(args) -> int:
     """Run the subcommand; returns the exit status."""
     from hypergap.model.full import FullModel
 
+    out = Path(args.out)  # checked and locked by hypergap.cli.main before this handler
     config = load_run_config(args.config)
     settings = _settings(config, args)
     bounds = _bounds(config)
     model = FullModel.from_config(config.vehicle_path)
     cache_key = surrogate_cache_key(config)
-    out = Path(args.out)
     cache_dir = None if args.no_cache else Path(args.cache) if args.cache else out / "cache"
 
     def func(X):

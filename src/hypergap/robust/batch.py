@@ -39,6 +39,7 @@ class PointStatus(enum.IntEnum):
 
     OK = 0
     ILL_POSED = 1  #: no normalized coprime factorization (see the error text in ``messages``)
+    INCOMPATIBLE = 2  #: dimensions or sampling time differ from the reference's (``messages``)
 
 
 class _ArrayResult:
@@ -159,12 +160,16 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     Returns
     -------
     NuGapSweep
-        Array-like over the nu-gap values.
+        Array-like over the nu-gap values.  A plant without a normalized coprime factorization
+        has status ``ILL_POSED``, one whose input/output dimensions or sampling time differ from
+        the reference's has status ``INCOMPATIBLE``; both have value ``nan`` and the reason in
+        ``messages``, and the other plants are computed.
     """
     tol = check_range("tol", tol, 0.0, 0.1, lo_open=True)
     ref = plant_data(reference, "reference")
     _ = ref.right, ref.left, ref.right_poles, ref.left_poles
     data, msgs = _prepare(plants, "plants")
+    msgs = list(msgs)
     n = len(data)
     vals = np.full(n, np.nan)
     upper = np.full(n, np.nan)
@@ -175,7 +180,12 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
         if d is None:
             status[i] = PointStatus.ILL_POSED
             continue
-        check_compatible(ref, d)
+        try:
+            check_compatible(ref, d)
+        except IllPosedError as exc:
+            status[i] = PointStatus.INCOMPATIBLE
+            msgs[i] = str(exc)
+            continue
         ok, _wno, lo, hi, w = _nu_core(d, ref, tol)
         wok[i] = ok
         vals[i] = lo if ok else 1.0

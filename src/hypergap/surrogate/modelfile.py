@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +28,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.fileio import atomic_write_text
 from hypergap.model.constants import (
     COEFFICIENT_NAMES,
@@ -36,10 +36,11 @@ from hypergap.model.constants import (
     AeroCoefficients,
     VehicleConstants,
 )
+from hypergap.options import parse_toml, read_toml_text
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
 
-__all__ = ["FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file",
+__all__ = ["DOMAIN_LIMITS", "FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file",
            "write_model_file", "dumps_model_file", "loads_model_file"]
 
 #: The format tag this module writes.
@@ -56,6 +57,31 @@ _VEHICLE_UNITS = ("kg", "kg m^2", "m^2   (S)", "m     (c_bar)", "m^2   (S_cap)",
                   "m     (z_T in M_y = q S c_bar Cm + z_T T)")
 _VARIABLE_UNITS = {"alpha": "rad", "delta_e": "rad", "mach": "-", "phi": "-", "altitude": "m"}
 _TERM_KEYS = ("c", "powers")
+
+#: Physical limits of each domain variable [SI, rad]: angles within a quarter turn, Mach above
+#: zero (negative powers of Mach are allowed), phi not negative, the altitude inside the US
+#: Standard Atmosphere 1976 range of :mod:`hypergap.atmosphere` (the flight model's air data).
+DOMAIN_LIMITS: Mapping[str, tuple[float, float]] = MappingProxyType({
+    "alpha": (-math.pi / 2, math.pi / 2),
+    "delta_e": (-math.pi / 2, math.pi / 2),
+    "mach": (0.0, math.inf),
+    "phi": (0.0, math.inf),
+    "altitude": (0.0, MAX_ALTITUDE),
+})
+
+
+def _domain_problem(key: str, lo: float, hi: float) -> str | None:
+    """Why ``domain.key = [lo, hi]`` is not acceptable, or None."""
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        return f"domain.{key} = [{lo!r}, {hi!r}] must be finite with lower < upper"
+    plo, phi_ = DOMAIN_LIMITS[key]
+    low_bad = lo <= plo if key == "mach" else lo < plo
+    if low_bad or hi > phi_:
+        left = "(" if key == "mach" else "["
+        unit = _VARIABLE_UNITS[key]
+        return (f"domain.{key} = [{lo!r}, {hi!r}] {unit} is outside the physical limits "
+                f"{left}{plo:.6g}, {phi_:.6g}] {unit}")
+    return None
 
 
 @dataclass(frozen=True)
@@ -108,9 +134,9 @@ class ModelFile:
                 raise InputError(f"domain.{k}", f"unknown variable {k!r} in domain; allowed: "
                                                 f"{', '.join(VARIABLES)}")
             lo, hi = (float(x) for x in v)
-            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-                raise InputError(f"domain.{k}", f"domain.{k} = [{lo}, {hi}] must be finite with "
-                                                f"lower < upper")
+            problem = _domain_problem(k, lo, hi)
+            if problem:
+                raise InputError(f"domain.{k}", problem)
             dom[k] = (lo, hi)
         rates = dict(self.rate_coefficients)
         for k, p in rates.items():
@@ -343,10 +369,7 @@ def _rate_power(loc: _Locator, section: str, n: int, p, rates_allowed: bool) -> 
 def loads_model_file(text: str, source: str = "<model file>") -> ModelFile:
     """Parse the text of a model file (see :func:`read_model_file`)."""
     loc = _Locator(text, source)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("model file", f"{source}: not valid TOML: {exc}") from None
+    data = parse_toml(text, field="model file", source=source)
     _check_keys(loc, data, _TOP_KEYS, "", None)
     fmt = data.get("format")
     if fmt is None:
@@ -391,9 +414,9 @@ def loads_model_file(text: str, source: str = "<model file>") -> ModelFile:
             raise loc.error(f"domain.{key}", f"domain.{key} must be [lower, upper]", line)
         lo = _number(loc, v[0], f"domain.{key}", line)
         hi = _number(loc, v[1], f"domain.{key}", line)
-        if not lo < hi:
-            raise loc.error(f"domain.{key}", f"domain.{key} = [{lo!r}, {hi!r}] needs "
-                                             f"lower < upper", line)
+        problem = _domain_problem(key, lo, hi)
+        if problem:
+            raise loc.error(f"domain.{key}", problem, line)
         domain[key] = (lo, hi)
     # coefficients
     coefs_raw = data.get("coefficients")
@@ -430,13 +453,13 @@ def read_model_file(path: str | os.PathLike) -> ModelFile:
     Raises
     ------
     InputError
-        On invalid TOML, an unknown format, an unknown key or variable, a non-integer power,
-        a missing table; the message starts with ``path:line`` and names the offending key.
-    FileNotFoundError
-        If the file does not exist.
+        On a file that cannot be read (missing, a folder, a name too long, not UTF-8), invalid
+        or too deeply nested TOML, an unknown format, an unknown key or variable, a
+        non-integer power, a missing table, a domain outside :data:`DOMAIN_LIMITS`; the
+        message starts with ``path:line`` and names the offending key.
     """
     p = Path(path)
-    return loads_model_file(p.read_text(encoding="utf-8"), str(p))
+    return loads_model_file(read_toml_text(p, field="model file", what="model file"), str(p))
 
 
 # ----------------------------------------------------------------------------------------------
