@@ -31,7 +31,9 @@ def test_unknown_key_names_line():
 
 
 def test_out_of_range_and_type():
-    with pytest.raises(InputError, match=r"database.samples = 5 is outside .*\[10, 1000000\] \(line 2\)"):
+    # an integer range is printed as integers; without a path the line alone is quoted
+    msg = r"database.samples = 5 is outside .*\[10, 1000000\] \(line 2\)"
+    with pytest.raises(InputError, match=msg):
         parse_section({"samples": 5}, OPTS, section="database", text=TEXT)
     with pytest.raises(InputError, match="must be an integer"):
         parse_section({"samples": 5.5}, OPTS, section="database")
