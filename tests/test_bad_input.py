@@ -21,7 +21,6 @@ from hypergap.cli import EXIT_USAGE, main
 from hypergap.config import SECTIONS, load_run_config
 from hypergap.gasdynamics import oblique_shock
 from hypergap.geometry import build_vehicle, load_vehicle_config
-from hypergap.options import flag_value
 from hypergap.robust import PointStatus, nu_gap, nu_gap_to
 from hypergap.surrogate.modelfile import read_model_file
 from hypergap.validation import InputError, check_array, check_finite, check_range
@@ -176,6 +175,7 @@ def test_surrogate_flags_use_the_configuration_ranges(tmp_path, capsys, argv, ne
 
 def test_every_flag_range_is_its_keys_range():
     from hypergap.cli.surrogate import _FLAGS
+    from hypergap.options import flag_value
 
     for flag, dotted in _FLAGS.items():
         section, key = dotted.split(".")
