@@ -142,7 +142,7 @@ def test_out_that_is_a_file(tmp_path, capsys, command):
     f = tmp_path / "file"
     f.write_text("mine")
     refused(capsys, [command, "--out", f], "--out")
-    refused(capsys, [command, "--out", f / "sub"], "is a file")
+    refused(capsys, [command, "--out", f / "sub"], "cannot write --out")
     assert f.read_text() == "mine"
 
 

@@ -90,9 +90,14 @@ def ensure_writable_folder(path: str | os.PathLike, name: str = "--out") -> list
         ``path`` (or a parent) is a file, or the folder cannot be created or written to.
     """
     p = Path(path)
-    if p.exists() and not p.is_dir():
-        raise OutputError(name, f"cannot write {name} {str(p)!r}: it exists and is not a folder")
-    created = [q for q in (p, *p.parents) if not q.exists()][::-1]
+    try:  # inside the try: a name longer than the file system allows raises ENAMETOOLONG here
+        if p.exists() and not p.is_dir():
+            raise OutputError(name, f"cannot write {name} {str(p)!r}: it exists and is not a "
+                                    "folder")
+        created = [q for q in (p, *p.parents) if not q.exists()][::-1]
+    except OSError as exc:
+        raise OutputError(name, f"cannot write {name} {_shown(p)!r}: "
+                                f"{exc.strerror or exc}") from None
     try:
         p.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(prefix=".hypergap-probe.", dir=p)
@@ -100,9 +105,15 @@ def ensure_writable_folder(path: str | os.PathLike, name: str = "--out") -> list
         os.unlink(probe)
     except OSError as exc:
         _remove_empty(created)
-        raise OutputError(name, f"cannot write {name} {str(p)!r}: "
+        raise OutputError(name, f"cannot write {name} {_shown(p)!r}: "
                                 f"{exc.strerror or exc}") from exc
     return created
+
+
+def _shown(p: Path) -> str:
+    """The path for a one-line message (a path of thousands of characters is elided)."""
+    text = str(p)
+    return text if len(text) <= 200 else text[:100] + "..." + text[-40:]
 
 
 def _remove_empty(created: list[Path]) -> None:

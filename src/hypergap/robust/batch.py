@@ -182,7 +182,7 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
             continue
         try:
             check_compatible(ref, d)
-        except IllPosedError as exc:
+        except (InputError, IllPosedError) as exc:  # a mismatch is reported for this point
             status[i] = PointStatus.INCOMPATIBLE
             msgs[i] = str(exc)
             continue
