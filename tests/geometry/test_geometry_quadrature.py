@@ -11,6 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hypergap.geometry import build_vehicle, load_vehicle_config
+from hypergap.geometry.fuselage import ENGINE_SIDE_MARGIN
 from hypergap.geometry.quadrature import vehicle_quadrature
 
 TOL = 5e-3  # issue 3: within 0.5 % of an independent quadrature
@@ -125,15 +126,22 @@ def test_winding_number_sanity(vehicle):
     semispan=st.floats(2.0, 5.0),
     tip_chord=st.floats(1.5, 4.0),
     incidence=st.floats(-3.0, 3.0),
-    width=st.floats(1.5, 2.8),
+    width_fraction=st.floats(0.55, 0.98),
     lip_x=st.floats(8.5, 10.5),
     chord_fraction=st.floats(0.15, 0.4),
     stations=st.integers(60, 120),
     delta_e=st.floats(-30.0, 30.0),
 )
-def test_invariants_over_designs(sweep, semispan, tip_chord, incidence, width, lip_x,
-                                 chord_fraction, stations, delta_e):
+def test_invariants_over_designs(sweep, semispan, tip_chord, incidence, width_fraction, lip_x,
+                                 chord_fraction, stations, delta_e, vehicle):
     cfg = load_vehicle_config()
+    # the engine must fit under the body with its side margin (else refused by design, tested
+    # in test_geometry_config): draw the width as a fraction of the widest that fits behind
+    # this cowl lip (the fuselage is not varied here, so the default vehicle's body serves)
+    lay = vehicle.layout
+    xe = np.linspace(lip_x, lay.nozzle_exit_x, 401)
+    widest = 2.0 * float(np.min(vehicle.fuselage.half_width(xe))) / (1.0 + ENGINE_SIDE_MARGIN)
+    width = width_fraction * widest
     L, c_r = cfg.fuselage.length, cfg.wing.root_chord
     reach = max(c_r, semispan * np.tan(np.radians(sweep)) + tip_chord)
     le_pos = min(0.62, (L - 0.2 - reach) / L)  # keep the wing on the body (else refused)
