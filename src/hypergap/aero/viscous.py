@@ -253,14 +253,44 @@ def _edge_state(mach, gamma, cp, flags):
     return np.where(live, pe, 0.0), me2, te, live
 
 
+def _split(turbulent, f_tur, f_lam, *arrays):
+    """Evaluate ``f_tur`` where ``turbulent`` and ``f_lam`` elsewhere, each on its panels only.
+
+    The arrays are broadcast to the shape of ``turbulent``; with a mixed mask each law is
+    evaluated on the gathered subset (no wasted transcendental calls on the other regime).
+    """
+    if not np.any(turbulent):
+        return f_lam(*arrays)
+    if np.all(turbulent):
+        return f_tur(*arrays)
+    shape = turbulent.shape
+    flat = turbulent.ravel()
+    it = np.flatnonzero(flat)
+    il = np.flatnonzero(~flat)
+    full = [np.broadcast_to(a, shape).ravel() for a in arrays]
+    out = np.empty(flat.size)
+    out[it] = f_tur(*[a.take(it) for a in full])
+    out[il] = f_lam(*[a.take(il) for a in full])
+    return out.reshape(shape)
+
+
 def _cf(me, re, te, tw, gamma, turbulent, mu_e):
     """cf on each panel: Eckert where laminar, van Driest II where turbulent."""
-    if not np.any(turbulent):
-        return _eckert_laminar(me, re, te, tw, mu_e)
-    tur = _van_driest_ii(me, re, te, tw, gamma, mu_e)
-    if np.all(turbulent):
-        return tur
-    return np.where(turbulent, tur, _eckert_laminar(me, re, te, tw, mu_e))
+    return _split(turbulent, _van_driest_ii, lambda m, r, t, w, g, mu: _eckert_laminar(
+        m, r, t, w, mu), me, re, te, tw, gamma, mu_e)
+
+
+def _van_driest_ii_adiabatic(rm, re, mu_e, taw):
+    """van Driest II at the adiabatic wall T_w = T_aw = T_e (1 + r m) (closed form).
+
+    There b = T_aw/T_w - 1 = 0 and a^2 = r m / (1 + r m), so A = a, B = 0 and
+    asin A + asin B = asin(sqrt(r m / (1 + r m))) = atan(sqrt(r m)) (White 2006, section 7-8.3;
+    the same function as :func:`hypergap.aero.friction._van_driest_ii`, one atan, no atan2).
+    """
+    s = np.arctan(np.sqrt(rm))
+    f_c = rm / (s * s)
+    ln = np.log((0.06 * re) * (mu_e / sutherland_viscosity(taw)) / f_c)
+    return 0.455 / (ln * ln * f_c)
 
 
 def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
@@ -318,8 +348,16 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
         taw = te * (1.0 + r * (0.5 * (gamma - 1.0)) * me2)
         es = settings.emissivity * STEFAN_BOLTZMANN
         hfac = rho_e * u_e * (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0)))
-        tw = taw
-        for _ in range(_CF_PASSES):
+        # first cf at the adiabatic wall: closed-form van Driest II (b = 0) where turbulent
+        rm_t = (TURBULENT_RECOVERY_FACTOR * 0.5) * (gamma - 1.0) * me2
+        cf0 = _split(turbulent,
+                     lambda rm_, re_, mu_, taw_, _me, _te: _van_driest_ii_adiabatic(
+                         rm_, re_, mu_, taw_),
+                     lambda _rm, re_, mu_, taw_, me_, te_: _eckert_laminar(
+                         me_, re_, te_, taw_, mu_),
+                     rm_t, re, mu_e, taw, me, te)
+        tw = radiative_wall_ratio(cf0 * hfac / (es * taw * taw * taw)) * taw
+        for _ in range(_CF_PASSES - 1):
             h = _cf(me, re, te, tw, gamma, turbulent, mu_e) * hfac  # W/(m^2 K)
             tw = radiative_wall_ratio(h / (es * taw * taw * taw)) * taw
     cf = _cf(me, re, te, tw, gamma, turbulent, mu_e)
