@@ -202,3 +202,26 @@ def test_one_fixed_point_pass_for_the_wall_temperature(monkeypatch):
     monkeypatch.setattr(visc, "_CF_PASSES", 8)
     conv = panel_loads(plate, machs, 0.02, reference=ref, freestream=FS).CD_friction
     np.testing.assert_allclose(one, conv, rtol=0.03)
+
+
+def test_adiabatic_wall_closed_form_equals_van_driest_ii():
+    """At T_w = T_aw (b = 0) van Driest II reduces to F_c = r m / atan^2(sqrt(r m)) (White,
+    *Viscous Fluid Flow*, 3rd ed., 2006, section 7-8.3, with asin(sqrt(x/(1+x))) = atan(sqrt x));
+    the kernel's first wall-temperature pass uses that closed form.  Tolerance 1e-12 relative:
+    the two are the same function evaluated along different rounding paths."""
+    from hypergap.aero.friction import (
+        TURBULENT_RECOVERY_FACTOR,
+        _van_driest_ii,
+        sutherland_viscosity,
+    )
+    from hypergap.aero.viscous import _van_driest_ii_adiabatic
+
+    rng = np.random.default_rng(3)
+    me = rng.uniform(0.5, 12.0, 500)
+    re = 10.0 ** rng.uniform(4.0, 9.0, 500)
+    te = rng.uniform(150.0, 2000.0, 500)
+    rm = TURBULENT_RECOVERY_FACTOR * 0.2 * me * me
+    taw = te * (1.0 + rm)
+    mu = sutherland_viscosity(te)
+    ref = _van_driest_ii(me, re, te, taw, 1.4, mu)
+    np.testing.assert_allclose(_van_driest_ii_adiabatic(rm, re, mu, taw), ref, rtol=1e-12)

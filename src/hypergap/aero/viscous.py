@@ -219,65 +219,66 @@ def radiative_wall_ratio(k):
 
 
 def _edge_state(mach, gamma, cp, flags):
-    """Edge p_e/p_inf, M_e^2, T_e/T_inf of each panel (see the module docstring, step 1).
+    """Edge state of the live panels (see the module docstring, step 1).
+
+    Returns the flat indices ``idx`` of the live panels (p_e > 0, not vacuum or failed) in
+    the broadcast shape of the inputs, and there p_e/p_inf, M_e^2, T_e/T_inf.
 
     T_e from the panel's own process, without iteration: behind an attached oblique shock the
     static-temperature jump of its normal Mach component (NACA Report 1135, Eq. 94, a rational
     function); on expansion/parallel/shadowed panels isentropic from the freestream,
     (p_e/p_inf)^((gamma-1)/gamma); on Newtonian panels isentropic from the normal-shock total
-    pressure, T_0 (p_e/p_0')^((gamma-1)/gamma).  M_e^2 = 2/(gamma-1) (T_0/T_e - 1).
+    pressure, T_0 (p_e/p_0')^((gamma-1)/gamma).  M_e^2 = 2/(gamma-1) (T_0/T_e - 1).  Each law is
+    evaluated on its own panels only.
     """
-    gm1 = gamma - 1.0
-    gp1 = gamma + 1.0
-    m2 = mach * mach
+    pe_full = 1.0 + (0.5 * gamma) * (mach * mach) * cp
+    shape = pe_full.shape
+    live = (pe_full > 0.0) & (flags != PanelFlag.VACUUM) & (flags != PanelFlag.FAILED)
+    idx = np.flatnonzero(live)
+    pe = pe_full.ravel().take(idx)
+    f = np.broadcast_to(flags, shape).ravel().take(idx)
+    m2 = _gather(mach, idx, shape) ** 2
+    g = _gather(gamma, idx, shape)
+    gm1 = g - 1.0
     t0 = 1.0 + 0.5 * gm1 * m2  # T0 / T_inf
-    pe = 1.0 + (0.5 * gamma) * m2 * cp
-    live = (pe > 0.0) & (flags != PanelFlag.VACUUM) & (flags != PanelFlag.FAILED)
-    base = np.where(live, pe, 1.0)
-    newt = (flags == PanelFlag.DETACHED_NEWTONIAN) | (flags == PanelFlag.WINDWARD_NEWTONIAN)
-    any_newt = bool(np.any(newt))
-    if any_newt:
+    te = np.empty(idx.size)
+    shock = f == PanelFlag.WINDWARD_SHOCK
+    newt = (f == PanelFlag.DETACHED_NEWTONIAN) | (f == PanelFlag.WINDWARD_NEWTONIAN)
+    iso = ~(shock | newt)
+
+    def sel(v, mask):
+        return v if np.ndim(v) == 0 else v[mask]
+
+    if np.any(iso):
+        gi = sel(g, iso)
+        te[iso] = pe[iso] ** ((gi - 1.0) / gi)
+    if np.any(newt):
         # total pressure behind the normal shock over p_inf (NACA Report 1135, Eq. 99)
-        p0n = (gp1 * m2 / (gm1 * m2 + 2.0)) ** (gamma / gm1) * (
-            gp1 / (2.0 * gamma * m2 - gm1)) ** (1.0 / gm1) * t0 ** (gamma / gm1)
-        base = np.where(newt, base / p0n, base)
-    te = base ** (gm1 / gamma)
-    if any_newt:
-        te = np.where(newt, te * t0, te)
-    shock = flags == PanelFlag.WINDWARD_SHOCK
+        gn, mn, t0n = sel(g, newt), m2[newt], t0[newt]
+        p0n = ((gn + 1.0) * mn / ((gn - 1.0) * mn + 2.0)) ** (gn / (gn - 1.0)) * (
+            (gn + 1.0) / (2.0 * gn * mn - (gn - 1.0))) ** (1.0 / (gn - 1.0)) * t0n ** (
+            gn / (gn - 1.0))
+        te[newt] = (pe[newt] / p0n) ** ((gn - 1.0) / gn) * t0n
     if np.any(shock):
-        mn2 = np.maximum(m2 * ((0.25 * gp1) * cp) + 1.0, 1.0)  # M^2 sin^2(beta)
-        tr = (2.0 * gamma * mn2 - gm1) * (gm1 * mn2 + 2.0) / (gp1 * gp1 * mn2)
-        te = np.where(shock, tr, te)
+        gs, ms = sel(g, shock), m2[shock]
+        mn2 = np.maximum(ms * ((0.25 * (gs + 1.0)) * cp.ravel().take(idx[shock])) + 1.0, 1.0)
+        te[shock] = (2.0 * gs * mn2 - (gs - 1.0)) * ((gs - 1.0) * mn2 + 2.0) / (
+            (gs + 1.0) ** 2 * mn2)  # M^2 sin^2(beta) -> T2/T1
     me2 = np.maximum((2.0 / gm1) * (t0 / te - 1.0), 1e-12)
-    return np.where(live, pe, 0.0), me2, te, live
+    return idx, shape, pe, me2, te
 
 
-def _split(turbulent, f_tur, f_lam, *arrays):
-    """Evaluate ``f_tur`` where ``turbulent`` and ``f_lam`` elsewhere, each on its panels only.
-
-    The arrays are broadcast to the shape of ``turbulent``; with a mixed mask each law is
-    evaluated on the gathered subset (no wasted transcendental calls on the other regime).
-    """
-    if not np.any(turbulent):
-        return f_lam(*arrays)
-    if np.all(turbulent):
-        return f_tur(*arrays)
-    shape = turbulent.shape
-    flat = turbulent.ravel()
-    it = np.flatnonzero(flat)
-    il = np.flatnonzero(~flat)
-    full = [np.broadcast_to(a, shape).ravel() for a in arrays]
-    out = np.empty(flat.size)
-    out[it] = f_tur(*[a.take(it) for a in full])
-    out[il] = f_lam(*[a.take(il) for a in full])
-    return out.reshape(shape)
-
-
-def _cf(me, re, te, tw, gamma, turbulent, mu_e):
-    """cf on each panel: Eckert where laminar, van Driest II where turbulent."""
-    return _split(turbulent, _van_driest_ii, lambda m, r, t, w, g, mu: _eckert_laminar(
-        m, r, t, w, mu), me, re, te, tw, gamma, mu_e)
+def _gather(a, idx, shape):
+    """Entries ``idx`` of ``a`` broadcast to ``shape`` (flat), without materializing
+    per-condition arrays of shape (m, 1); scalars pass through."""
+    a = np.asarray(a)
+    if a.ndim == 0:
+        return a
+    if a.shape == shape:
+        return a.ravel().take(idx)
+    if len(shape) == 2 and a.shape == (shape[0], 1):
+        return a.ravel().take(idx // shape[1])
+    return np.broadcast_to(a, shape).ravel().take(idx)
 
 
 def _van_driest_ii_adiabatic(rm, re, mu_e, taw):
@@ -332,40 +333,54 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     monotonically to it; cf is then evaluated at T_w (one fixed-point pass on the weak cf(T_w)
     dependence; ``tests/aero/test_aero_viscous.py`` bounds its effect on the friction drag).
     """
-    pe, me2, te_r, live = _edge_state(mach, gamma, cp, flags)
-    me = np.sqrt(me2)
-    te = te_r * freestream_t
-    rho_e = pe * freestream_p / (r_gas * te)
-    u_e = me * np.sqrt(gamma * r_gas * te)
+    # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
+    idx, shape, pe_c, me2_c, te_r = _edge_state(mach, gamma, cp, flags)
+    te = te_r * _gather(freestream_t, idx, shape)
+    gam = _gather(gamma, idx, shape)
+    rho_u = (pe_c * _gather(freestream_p, idx, shape) / (r_gas * te)) * np.sqrt(
+        me2_c * gam * r_gas * te)  # rho_e u_e
     mu_e = sutherland_viscosity(te)
-    re = np.maximum(rho_e * u_e * x / mu_e, 1e-300)
+    re = np.maximum(rho_u * _gather(x, idx, shape) / mu_e, 1e-300)
     turbulent = re >= settings.transition_reynolds
-    if settings.wall_mode is WallTemperatureMode.FIXED:
-        tw = np.full_like(te, settings.wall_temperature)
-    else:
-        pr = settings.prandtl
-        r = np.where(turbulent, TURBULENT_RECOVERY_FACTOR, np.sqrt(pr))
-        taw = te * (1.0 + r * (0.5 * (gamma - 1.0)) * me2)
-        es = settings.emissivity * STEFAN_BOLTZMANN
-        hfac = rho_e * u_e * (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0)))
-        # first cf at the adiabatic wall: closed-form van Driest II (b = 0) where turbulent
-        rm_t = (TURBULENT_RECOVERY_FACTOR * 0.5) * (gamma - 1.0) * me2
-        cf0 = _split(turbulent,
-                     lambda rm_, re_, mu_, taw_, _me, _te: _van_driest_ii_adiabatic(
-                         rm_, re_, mu_, taw_),
-                     lambda _rm, re_, mu_, taw_, me_, te_: _eckert_laminar(
-                         me_, re_, te_, taw_, mu_),
-                     rm_t, re, mu_e, taw, me, te)
-        tw = radiative_wall_ratio(cf0 * hfac / (es * taw * taw * taw)) * taw
-        for _ in range(_CF_PASSES - 1):
-            h = _cf(me, re, te, tw, gamma, turbulent, mu_e) * hfac  # W/(m^2 K)
-            tw = radiative_wall_ratio(h / (es * taw * taw * taw)) * taw
-    cf = _cf(me, re, te, tw, gamma, turbulent, mu_e)
-    tau = np.where(live, cf * pe * (me2 / (mach * mach)), 0.0)
-    if not np.all(np.isfinite(tau)):
+    cf = np.empty(idx.size)
+    for turb in (True, False):
+        sub = np.flatnonzero(turbulent if turb else ~turbulent)
+        if sub.size:
+            g_s = gam if np.ndim(gam) == 0 else gam.take(sub)
+            cf[sub] = _regime_cf(turb, me2_c.take(sub), re.take(sub), te.take(sub),
+                                 mu_e.take(sub), g_s, rho_u.take(sub), r_gas, settings)
+    tau_c = cf * pe_c * (me2_c / _gather(mach, idx, shape) ** 2)
+    if not np.all(np.isfinite(tau_c)):
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
-    return tau
+    tau = np.zeros(int(np.prod(shape)))
+    tau[idx] = tau_c
+    return tau.reshape(shape)
+
+
+def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings):
+    """cf of panels of one regime (flat arrays): the wall temperature, then the law at it."""
+    me = np.sqrt(me2)
+    if turbulent:
+        def law(tw):
+            return _van_driest_ii(me, re, te, tw, gamma, mu_e)
+    else:
+        def law(tw):
+            return _eckert_laminar(me, re, te, tw, mu_e)
+    if settings.wall_mode is WallTemperatureMode.FIXED:
+        return law(np.full_like(te, settings.wall_temperature))
+    pr = settings.prandtl
+    rm = (TURBULENT_RECOVERY_FACTOR if turbulent else np.sqrt(pr)) * (0.5 * (gamma - 1.0)) * me2
+    taw = te * (1.0 + rm)
+    es_taw3 = (settings.emissivity * STEFAN_BOLTZMANN) * taw * taw * taw
+    hfac = rho_u * (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0)))
+    # first cf at the adiabatic wall; turbulent: closed-form van Driest II (b = 0)
+    cf0 = (_van_driest_ii_adiabatic(rm, re, mu_e, taw) if turbulent
+           else _eckert_laminar(me, re, te, taw, mu_e))
+    tw = radiative_wall_ratio(cf0 * hfac / es_taw3) * taw
+    for _ in range(_CF_PASSES - 1):
+        tw = radiative_wall_ratio(law(tw) * hfac / es_taw3) * taw
+    return law(tw)
 
 
 def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np.ndarray:
