@@ -222,7 +222,8 @@ def _edge_state(mach, gamma, cp, flags):
     """Edge state of the live panels (see the module docstring, step 1).
 
     Returns the flat indices ``idx`` of the live panels (p_e > 0, not vacuum or failed) in
-    the broadcast shape of the inputs, and there p_e/p_inf, M_e^2, T_e/T_inf.
+    the broadcast shape ``shape`` of the inputs, their condition rows ``idx // n`` (2-D shapes;
+    else None), and on them p_e/p_inf, M_e^2, T_e/T_inf, the freestream M^2 and gamma.
 
     T_e from the panel's own process, without iteration: behind an attached oblique shock the
     static-temperature jump of its normal Mach component (NACA Report 1135, Eq. 94, a rational
@@ -237,8 +238,9 @@ def _edge_state(mach, gamma, cp, flags):
     idx = np.flatnonzero(live)
     pe = pe_full.ravel().take(idx)
     f = np.broadcast_to(flags, shape).ravel().take(idx)
-    m2 = _gather(mach, idx, shape) ** 2
-    g = _gather(gamma, idx, shape)
+    rows = idx // shape[1] if len(shape) == 2 else None
+    m2 = _gather(mach, idx, shape, rows) ** 2
+    g = _gather(gamma, idx, shape, rows)
     gm1 = g - 1.0
     t0 = 1.0 + 0.5 * gm1 * m2  # T0 / T_inf
     te = np.empty(idx.size)
@@ -265,19 +267,20 @@ def _edge_state(mach, gamma, cp, flags):
         te[shock] = (2.0 * gs * mn2 - (gs - 1.0)) * ((gs - 1.0) * mn2 + 2.0) / (
             (gs + 1.0) ** 2 * mn2)  # M^2 sin^2(beta) -> T2/T1
     me2 = np.maximum((2.0 / gm1) * (t0 / te - 1.0), 1e-12)
-    return idx, shape, pe, me2, te
+    return idx, rows, shape, pe, me2, te, m2, g
 
 
-def _gather(a, idx, shape):
+def _gather(a, idx, shape, rows=None):
     """Entries ``idx`` of ``a`` broadcast to ``shape`` (flat), without materializing
-    per-condition arrays of shape (m, 1); scalars pass through."""
+    per-condition arrays of shape (m, 1) (``rows``: ``idx // shape[1]`` if already known);
+    scalars pass through."""
     a = np.asarray(a)
     if a.ndim == 0:
         return a
     if a.shape == shape:
         return a.ravel().take(idx)
     if len(shape) == 2 and a.shape == (shape[0], 1):
-        return a.ravel().take(idx // shape[1])
+        return a.ravel().take(idx // shape[1] if rows is None else rows)
     return np.broadcast_to(a, shape).ravel().take(idx)
 
 
@@ -334,10 +337,9 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     dependence; ``tests/aero/test_aero_viscous.py`` bounds its effect on the friction drag).
     """
     # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
-    idx, shape, pe_c, me2_c, te_r = _edge_state(mach, gamma, cp, flags)
-    te = te_r * _gather(freestream_t, idx, shape)
-    gam = _gather(gamma, idx, shape)
-    rho_u = (pe_c * _gather(freestream_p, idx, shape) / (r_gas * te)) * np.sqrt(
+    idx, rows, shape, pe_c, me2_c, te_r, m2, gam = _edge_state(mach, gamma, cp, flags)
+    te = te_r * _gather(freestream_t, idx, shape, rows)
+    rho_u = (pe_c * _gather(freestream_p, idx, shape, rows) / (r_gas * te)) * np.sqrt(
         me2_c * gam * r_gas * te)  # rho_e u_e
     mu_e = sutherland_viscosity(te)
     re = np.maximum(rho_u * _gather(x, idx, shape) / mu_e, 1e-300)
@@ -349,7 +351,7 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
             g_s = gam if np.ndim(gam) == 0 else gam.take(sub)
             cf[sub] = _regime_cf(turb, me2_c.take(sub), re.take(sub), te.take(sub),
                                  mu_e.take(sub), g_s, rho_u.take(sub), r_gas, settings)
-    tau_c = cf * pe_c * (me2_c / _gather(mach, idx, shape) ** 2)
+    tau_c = cf * pe_c * (me2_c / m2)
     if not np.all(np.isfinite(tau_c)):
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
