@@ -68,8 +68,9 @@ def test_two_worker_study_of_eight_samples(tmp_path, cluster):
     assert set(REQUIRED) <= set(table.column_names)
     csv = pacsv.read_csv(tmp_path / "study.csv")
     assert csv.column_names == table.column_names and csv.num_rows == 8
-    # 'given' mass mode: the mass is the file's 48 t in every variant
-    assert all(abs(m - 48000.0) < 1e-9 for m in table.column("mass_kg").to_pylist())
+    # 'given' mass mode: the mass is the default vehicle file's in every variant
+    mass = load_vehicle_config(None).mass.mass
+    assert all(abs(m - mass) < 1e-9 for m in table.column("mass_kg").to_pylist())
     summary = json.loads((tmp_path / "study.json").read_text())
     assert summary["status_counts"] == {"ok": 8, "failed": 0, "error": 0}
     assert "<img" in (tmp_path / "study.html").read_text()
