@@ -93,3 +93,44 @@ def test_hash_follows_the_vehicle_file(tmp_path):
     assert load_run_config(tmp_path / "run.toml").hash == first.hash
     vehicle.write_text(text + "\n# a comment changes the text\n")
     assert load_run_config(tmp_path / "run.toml").hash != first.hash
+
+
+def test_model_file_key_overrides_and_refusals(tmp_path):
+    # [run] model is relative to the config file; the CLI's --model (an override) to the
+    # working directory; a model file given as the configuration is refused with the hint.
+    from pathlib import Path
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "winged_cone.toml"
+    (tmp_path / "m.toml").write_text(example.read_text())
+    cfg = load_run_config(write(tmp_path, "[run]\nmodel = 'm.toml'\n"))
+    assert cfg.model_path == tmp_path / "m.toml" and "winged-cone" in cfg.model_text
+    assert cfg.hash != load_run_config().hash
+    over = load_run_config(overrides={"run.model": str(example)})
+    assert over.model_path == example and over.vehicle_path is None
+    with pytest.raises(InputError, match="run.model"):
+        load_run_config(write(tmp_path, "[run]\nmodel = 'missing.toml'\n"))
+    (tmp_path / "v.toml").write_text("")
+    with pytest.raises(InputError, match="give one of them"):
+        load_run_config(write(tmp_path, "[run]\nmodel = 'm.toml'\nvehicle = 'v.toml'\n"))
+    with pytest.raises(InputError, match="hypergap run --model"):
+        load_run_config(example)
+    with pytest.raises(InputError, match="surrogate.method"):
+        load_run_config(overrides={"surrogate.method": "magic"})
+    with pytest.raises(InputError, match="database.samples"):
+        load_run_config(overrides={"database.samples": 3})
+
+
+def test_one_default_per_option_config_and_surrogate_settings_agree():
+    # the dataclass defaults of the library stages equal the declared run defaults, so that a
+    # library call and `hypergap run` without a config build the same surrogate
+    from dataclasses import fields
+
+    from hypergap.pipeline.surrogate_stage import surrogate_settings
+    from hypergap.surrogate.build import SurrogateSettings
+
+    ours = surrogate_settings(load_run_config())
+    library = SurrogateSettings()
+    for f in fields(SurrogateSettings):
+        if f.name in ("n_samples", "n_validation", "seed", "target_vaf",
+                      "screening_iterations", "max_terms", "method", "selection"):
+            assert getattr(ours, f.name) == getattr(library, f.name), f.name

@@ -10,6 +10,7 @@ parsed with :mod:`tomllib`, never evaluated.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
@@ -18,6 +19,7 @@ from hypergap.dynamics.model import EarthModel
 from hypergap.geometry.config import parse_vehicle_config
 from hypergap.hashing import content_hash
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
+from hypergap.surrogate.fitting import FitMethod, Selection
 from hypergap.validation import InputError
 
 __all__ = ["RunConfig", "SECTIONS", "load_run_config"]
@@ -31,6 +33,10 @@ KW_M2 = 1000.0
 SECTIONS: dict[str, tuple[Option, ...]] = {
     "run": (
         Option("vehicle", Kind.STR, "", doc="vehicle TOML, relative to this file; '' = default"),
+        Option("model", Kind.STR, "",
+               doc="coefficient model file (docs/model-file.md), relative to this file: the "
+                   "geometry and surrogate stages are skipped and every later stage runs on "
+                   "it; '' = build the surrogate of the vehicle"),
         Option("seed", Kind.INT, 20230421, 0, 2**31 - 1, "master random seed"),
         Option("earth", Kind.STR, EarthModel.FLAT.value,
                choices=tuple(e.value for e in EarthModel),
@@ -53,6 +59,10 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
         Option("target_vaf", Kind.FLOAT, 99.9, 50.0, 100.0, "held-out VAF target [%]"),
         Option("screening_iterations", Kind.INT, 64, 8, 4096, "IFFD iterations"),
         Option("max_terms", Kind.INT, 24, 2, 200, "largest number of terms per coefficient"),
+        Option("method", Kind.STR, "lstsq", choices=tuple(m.value for m in FitMethod),
+               doc="least-squares solver (trust-region: scipy 'trf', as the paper)"),
+        Option("selection", Kind.STR, "ranked", choices=tuple(m.value for m in Selection),
+               doc="term selection (ranked: IFFD order, the paper's way)"),
     ),
     "envelope": (
         Option("mach", Kind.FLOAT_PAIR, [6.0, 10.0], 1.5, 25.0, "envelope Mach range [-]"),
@@ -159,6 +169,10 @@ class RunConfig:
     vehicle_text : str
         Text of the vehicle TOML in use (the packaged default when none is given), read once
         when the configuration is loaded, so that the hash describes what was loaded.
+    model_path : pathlib.Path or None
+        Resolved ``[run] model`` file (None: the surrogate of the vehicle is built).
+    model_text : str
+        Its text, read once at load ("" without a model file).
     """
 
     run: RunSection
@@ -174,6 +188,8 @@ class RunConfig:
     source: str
     text: str
     vehicle_text: str
+    model_path: Path | None = None
+    model_text: str = ""
 
     def section_settings(self, name: str) -> dict:
         """The SI values of one section as a plain mapping (for hashing and manifests)."""
@@ -183,7 +199,11 @@ class RunConfig:
     @property
     def hash(self) -> str:
         """Content hash of the resolved settings and the vehicle file's text."""
-        return content_hash({n: self.section_settings(n) for n in SECTIONS}, self.vehicle_text)
+        if self.model_path is None:
+            return content_hash({n: self.section_settings(n) for n in SECTIONS},
+                                self.vehicle_text)
+        return content_hash({n: self.section_settings(n) for n in SECTIONS}, self.vehicle_text,
+                            self.model_text)
 
 
 _CLASSES = {
@@ -199,13 +219,26 @@ _CLASSES = {
 }
 
 
-def load_run_config(path: str | Path | None = None) -> RunConfig:
+def load_run_config(path: str | Path | None = None, *,
+                    overrides: Mapping[str, object] | None = None) -> RunConfig:
     """Read and validate a run configuration; ``None`` gives the built-in default run.
+
+    Parameters
+    ----------
+    path : path or None
+        Run configuration TOML (None: the built-in default run).
+    overrides : mapping, optional
+        ``{"section.key": value}`` in edge units, as written in the file (e.g. the CLI's
+        ``--model FILE`` is ``{"run.model": FILE}``, ``--samples N`` is
+        ``{"database.samples": N}``); validated by the same declarations as the file.  A
+        relative ``run.model`` or ``run.vehicle`` given here is relative to the working
+        directory, one written in the file relative to the file.
 
     Raises
     ------
     InputError
-        Unknown section or key, wrong type, out-of-range value, unreadable or invalid TOML.
+        Unknown section or key, wrong type, out-of-range value, unreadable or invalid TOML,
+        a model file given as the configuration, both ``run.model`` and ``run.vehicle``.
     """
     if path is None:
         text = resources.files("hypergap.data").joinpath("default_run.toml").read_text()
@@ -215,6 +248,17 @@ def load_run_config(path: str | Path | None = None) -> RunConfig:
         text = read_toml_text(p, field="config", what="config file")
         source, base = str(p), p.parent
     data = parse_toml(text, field="config", source=source or "default run")
+    if str(data.get("format", "")).startswith("hypergap-model"):
+        raise InputError("config", f"{source} is a model file, not a run configuration: run "
+                                   f"it with 'hypergap run --model {source}'")
+    overrides = dict(overrides or {})
+    for dotted, value in overrides.items():
+        section, _, key = dotted.partition(".")
+        if section not in SECTIONS or not key:
+            raise InputError(dotted, f"unknown override {dotted!r}")
+        table = data.setdefault(section, {})
+        if value is not None and isinstance(table, dict):  # a non-table is refused below
+            table[key] = value
     for key in data:
         if key not in SECTIONS:
             raise InputError(
@@ -225,23 +269,33 @@ def load_run_config(path: str | Path | None = None) -> RunConfig:
         name: parse_section(data.get(name), opts, section=name, path=source, text=text)
         for name, opts in SECTIONS.items()
     }
-    # scalings are written in edge units (degrees for angles); convert them to SI
-    to_si = {"output_scale": (1.0, DEG, 1.0, DEG, DEG), "input_scale": (DEG, 1.0)}
-    rob = parsed["robustness"]
-    for key, factors in to_si.items():
-        if len(rob[key]) != len(factors):
-            raise InputError(f"robustness.{key}", f"robustness.{key} has {len(rob[key])} "
-                                                  f"entries; it needs {len(factors)}")
-        rob[key] = tuple(g * f for g, f in zip(rob[key], factors))
+    _scalings_to_si(parsed["robustness"])
     values = {name: _CLASSES[name](**vals) for name, vals in parsed.items()}
-    vehicle_path = None
-    if values["run"].vehicle:
-        vp = Path(values["run"].vehicle)
-        if not vp.is_absolute() and base is not None:
-            vp = base / vp
-        vehicle_path = vp
-    _check_domains(values)
-    ascent = values["ascent"]
+    vehicle_path = _resolve(values["run"].vehicle, None if "run.vehicle" in overrides else base)
+    model_path = _resolve(values["run"].model, None if "run.model" in overrides else base)
+    if vehicle_path is not None and model_path is not None:
+        raise InputError("run.model", f"run.model = {values['run'].model!r} and run.vehicle = "
+                                      f"{values['run'].vehicle!r}: give one of them (a model "
+                                      "file run has no vehicle)")
+    if model_path is None:  # a model file's own domain applies, not the database's
+        _check_domains(values)
+    _check_ascent(values["ascent"])
+    if vehicle_path is None:
+        vehicle_text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
+    else:
+        vehicle_text = read_toml_text(vehicle_path, field="run.vehicle", what="vehicle file")
+    # the vehicle is checked now (every key, type and range), before any stage runs
+    parse_vehicle_config(parse_toml(vehicle_text, field="run.vehicle",
+                                    source=str(vehicle_path or "default vehicle")),
+                         path=str(vehicle_path or ""), text=vehicle_text)
+    model_text = ("" if model_path is None else
+                  read_toml_text(model_path, field="run.model", what="model file"))
+    return RunConfig(**values, vehicle_path=vehicle_path, source=source, text=text,
+                     vehicle_text=vehicle_text, model_path=model_path, model_text=model_text)
+
+
+def _check_ascent(ascent) -> None:
+    """The ascent's phases must follow one another (Mach up, then dynamic pressure down)."""
     if ascent.mach_end <= ascent.mach_start:
         raise InputError(
             "ascent.mach_end",
@@ -255,16 +309,25 @@ def load_run_config(path: str | Path | None = None) -> RunConfig:
             f"be below ascent.dynamic_pressure_kpa = {ascent.dynamic_pressure / KPA:g}: the "
             "constant-Mach climb loses dynamic pressure",
         )
-    if vehicle_path is None:
-        vehicle_text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
-    else:
-        vehicle_text = read_toml_text(vehicle_path, field="run.vehicle", what="vehicle file")
-    # the vehicle is checked now (every key, type and range), before any stage runs
-    parse_vehicle_config(parse_toml(vehicle_text, field="run.vehicle",
-                                    source=str(vehicle_path or "default vehicle")),
-                         path=str(vehicle_path or ""), text=vehicle_text)
-    return RunConfig(**values, vehicle_path=vehicle_path, source=source, text=text,
-                     vehicle_text=vehicle_text)
+
+
+def _scalings_to_si(rob: dict) -> None:
+    """The ``[robustness]`` scalings are written in edge units (degrees for angles)."""
+    to_si = {"output_scale": (1.0, DEG, 1.0, DEG, DEG), "input_scale": (DEG, 1.0)}
+    for key, factors in to_si.items():
+        if len(rob[key]) != len(factors):
+            raise InputError(f"robustness.{key}", f"robustness.{key} has {len(rob[key])} "
+                                                  f"entries; it needs {len(factors)}")
+        rob[key] = tuple(g * f for g, f in zip(rob[key], factors))
+
+
+def _resolve(value: str, base: Path | None) -> Path | None:
+    """The path of a file option (relative to ``base`` when given), or None for ''; the file
+    is read (and refused when it cannot be) by :func:`hypergap.options.read_toml_text`."""
+    if not value:
+        return None
+    p = Path(value)
+    return base / p if not p.is_absolute() and base is not None else p
 
 
 #: Envelope keys that must lie inside a database range: the surrogate is fitted on the

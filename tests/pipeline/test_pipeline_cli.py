@@ -186,3 +186,28 @@ def test_stage_failure_is_recorded_bad_input_and_bugs_propagate(tmp_path, monkey
     monkeypatch.setattr(stages, "make_plan", bug)
     with pytest.raises(IndexError):
         main(["run", str(cfg), "--out", str(out), "--quiet"])
+
+
+@pytest.mark.slow
+def test_model_file_run_of_the_winged_cone_end_to_end(tmp_path):
+    # issue 13: any coefficient model through the CLI.  Reference: the source's published
+    # trim (Wang & Stengel 2000; examples/README.md) is level flight at Mach 15, 33.5 km with a
+    # small positive alpha; the middle Table 2 point here is that condition.
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    out = tmp_path / "out"
+    code = main(["run", "--model", str(root / "examples" / "winged_cone.toml"),
+                 str(root / "examples" / "winged_cone_run.toml"), "--out", str(out), "--quiet"])
+    results = json.loads((out / "results.json").read_text())
+    assert code == 0 and results["failures"] == []
+    assert results["surrogate"] is None and results["vehicle"]["name"].startswith("winged-cone")
+    mid = results["trim_table"][2]
+    assert (mid["mach"], mid["altitude_m"]) == pytest.approx((15.0, 33.5e3))
+    assert mid["status"] == "OK" and 0.0 < mid["alpha_deg"] < 10.0   # inside the model domain
+    assert mid["paper"] is None and mid["full_model"] is None
+    assert results["ascent"]["completed"] and results["ascent"]["phases"]
+    assert len(results["robustness"]["design_points"]) == 2
+    html = (out / "report.html").read_text()
+    assert "Not available for a model-file run" in html
+    assert not (out / "mesh").exists() and (out / "model.toml").read_text().startswith("#")

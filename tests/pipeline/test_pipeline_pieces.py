@@ -6,10 +6,11 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from hypergap.analysis import Axis, MarginBoundary
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import load_run_config
-from hypergap.pipeline.outputs import _boundary, _dynamic_pressure_change, _sensitivity
-from hypergap.pipeline.stages import bryson_weights, trim_trends
+from hypergap.pipeline.results import _boundary, _dynamic_pressure_change, _sensitivity
+from hypergap.pipeline.stages import bryson_weights, table_points, trim_trends
 
 
 def test_bryson_weights_are_inverse_squares():
@@ -43,22 +44,28 @@ def test_trim_trends_count_cells():
     assert tr["phi"]["rises_with_altitude"] == 0.0 and tr["phi"]["falls_with_mach"] == 0.0
 
 
-META = {"velocity": 2000.0, "altitude": 25e3,
-        "boundaries": {"altitude": {"increase": 800.0, "decrease": None, "precision": 1.0,
-                                    "max_deviation": 5e3, "limited_by_trim": [False, True]},
-                       "velocity": {"increase": 300.0, "decrease": 200.0, "precision": 0.5,
-                                    "max_deviation": 800.0,
-                                    "limited_by_trim": [False, False]}}}
+ALT = MarginBoundary(Axis.ALTITUDE, 800.0, math.inf, 1.0, 5e3, (False, True), 12)
+VEL = MarginBoundary(Axis.VELOCITY, 300.0, 200.0, 0.5, 800.0, (False, False), 9)
 
 
-def test_boundaries_from_cached_meta():
-    alt = _boundary(META, "altitude")
+def test_boundaries_from_typed_results():
+    alt = _boundary(ALT)
     assert alt["value"] == 800.0 and alt["decrease"] is None  # null = not found (inf)
-    assert _boundary(META, "velocity")["value"] == 200.0
+    assert _boundary(VEL)["value"] == 200.0
     # q = rho V^2 / 2 with US 1976 density: +800 m and -200 m/s from the design point
     rho0, rho1 = (standard_atmosphere(h).density for h in (25e3, 25.8e3))
-    assert _dynamic_pressure_change(META, "altitude") == pytest.approx(rho1 / rho0 - 1)
-    assert _dynamic_pressure_change(META, "velocity") == pytest.approx((1800 / 2000) ** 2 - 1)
+    assert _dynamic_pressure_change(ALT, 2000.0, 25e3) == pytest.approx(rho1 / rho0 - 1)
+    assert _dynamic_pressure_change(VEL, 2000.0, 25e3) == pytest.approx((1800 / 2000) ** 2 - 1)
+
+
+def test_table_points_of_the_default_envelope_are_the_papers_table2():
+    # Liu et al. 2023, Table 2: Mach 6 / 25 km ... Mach 10 / 29 km, 1 km and Mach 1 apart
+    pts = table_points(load_run_config())
+    assert [(m, h) for m, h, _ in pts] == pytest.approx(
+        [(6.0, 25e3), (7.0, 26e3), (8.0, 27e3), (9.0, 28e3), (10.0, 29e3)], abs=1e-9)
+    assert pts[0][2] == pytest.approx((2.1645, 14.4488, 0.391))
+    other = table_points(load_run_config(overrides={"envelope.mach": [13.0, 17.0]}))
+    assert all(p is None for _, _, p in other)
 
 
 def test_sensitivity_uses_the_envelope_half_ranges():

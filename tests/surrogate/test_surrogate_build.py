@@ -14,7 +14,7 @@ import json
 import numpy as np
 import pytest
 
-from hypergap.cli.surrogate import register, run_surrogate_stage
+from hypergap.cli.surrogate import register
 from hypergap.model.constants import AeroCoefficients, VehicleConstants
 from hypergap.surrogate.build import SurrogateSettings, bounds_array, build_surrogate
 from hypergap.surrogate.database import build_database, evaluate_function
@@ -112,22 +112,6 @@ def test_bounds_validation():
         bounds_array({**BOUNDS, "beta": (0, 1)})
 
 
-def test_stage_writes_model_tables_and_figures(tmp_path):
-    out = run_surrogate_stage(poly_model, VEHICLE, BOUNDS, SMALL, tmp_path / "out",
-                              cache_dir=tmp_path / "cache", cache_key="poly", config_hash="abc")
-    mf = read_model_file(out.model_file)
-    assert mf.provenance["config_hash"] == "abc"
-    assert mf.provenance["n_samples"] == 160
-    assert mf.vehicle == VEHICLE
-    rows = list(csv.DictReader(out.table_csv.open()))
-    assert len(rows) == 8 and rows[0]["coefficient"] == "CL"
-    doc = json.loads(out.table_json.read_text())
-    assert doc["table"][0]["structure"] == "selected" and "screening" in doc
-    assert len(out.figures) == 4
-    for p in out.figures:
-        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
 def test_cli_parser_registers_subcommand():
     parser = argparse.ArgumentParser()
     register(parser.add_subparsers(dest="command"))
@@ -147,9 +131,11 @@ def test_cli_handler_on_the_default_vehicle(tmp_path):
                    "[surrogate]\nscreening_iterations = 16\n")
     parser = argparse.ArgumentParser()
     register(parser.add_subparsers(dest="command"))
-    args = parser.parse_args(["surrogate", str(cfg), "--out", str(tmp_path / "o"), "--quiet",
-                              "--no-plots"])
+    args = parser.parse_args(["surrogate", str(cfg), "--out", str(tmp_path / "o"), "--quiet"])
     assert args.handler(args) == 0
+    for k in ("CL", "CD", "Cm", "CT"):
+        assert (tmp_path / "o" / f"fit_{k}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert list(csv.DictReader((tmp_path / "o" / "table1.csv").open()))[0]["coefficient"] == "CL"
     mf = read_model_file(tmp_path / "o" / "model.toml")
     full = FullModel.from_config(None)
     assert mf.vehicle == full.vehicle_constants
@@ -157,7 +143,7 @@ def test_cli_handler_on_the_default_vehicle(tmp_path):
     # the held-out metrics of the table, recomputed from the written file and the cached
     # held-out database (30 points), agree: write -> read -> evaluate is exact
     dbs = []
-    for path in (tmp_path / "o" / "cache").glob("*.npz"):
+    for path in (tmp_path / "o" / ".cache" / "database").glob("*.npz"):
         with np.load(path) as d:
             dbs.append({k: d[k] for k in d.files})
     (val,) = [d for d in dbs if d["points"].shape[0] == 30]
@@ -178,21 +164,19 @@ def test_cli_cache_key_is_the_vehicle_content_hash():
     from importlib import resources
 
     import hypergap
-    from hypergap.cli.surrogate import surrogate_cache_key
     from hypergap.config import load_run_config
     from hypergap.hashing import content_hash
-    from hypergap.pipeline.run import vehicle_text_hash
+    from hypergap.pipeline.surrogate_stage import vehicle_hash
 
     cfg = load_run_config(None)
     default_text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
     assert cfg.vehicle_text == default_text
-    key = surrogate_cache_key(cfg)
-    assert key["vehicle"] == vehicle_text_hash(cfg)
-    assert key["vehicle"] == content_hash("vehicle", default_text, hypergap.__version__)
+    key = vehicle_hash(cfg)   # the database cache key of hypergap run and hypergap surrogate
+    assert key == content_hash("vehicle", default_text, hypergap.__version__)
     edited = dataclasses.replace(cfg, vehicle_text=default_text.replace("length = 30.0",
                                                                        "length = 30.5"))
     assert edited.vehicle_text != default_text
-    assert surrogate_cache_key(edited) != key
+    assert vehicle_hash(edited) != key
 
 
 def test_cli_edited_vehicle_recomputes_the_database(tmp_path):
@@ -213,8 +197,8 @@ def test_cli_edited_vehicle_recomputes_the_database(tmp_path):
         args = parser.parse_args(["surrogate", str(cfg), "--out", str(tmp_path / out),
                                   "--cache", str(cache), "--quiet", "--no-plots"])
         assert args.handler(args) == 0
-        return sorted(p.name for p in cache.glob("*.npz")), read_model_file(tmp_path / out /
-                                                                            "model.toml")
+        return (sorted(p.name for p in (cache / "database").glob("*.npz")),
+                read_model_file(tmp_path / out / "model.toml"))
 
     first, mf1 = run("a")
     again, _ = run("b")

@@ -26,6 +26,7 @@ from scipy.optimize import brentq
 
 from hypergap._blas import single_blas_threaded
 from hypergap.analysis.closed_loop import is_internally_stable
+from hypergap.records import Record
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
 from hypergap.units import to_db
 from hypergap.validation import InputError, TrimInfeasible, as_enum, check_range
@@ -61,7 +62,7 @@ class Axis(Enum):
 
 
 @dataclass(frozen=True)
-class TheoremCheck:
+class TheoremCheck(Record):
     """Cross-check of the robust stability theorem over a map.
 
     Attributes
@@ -91,7 +92,7 @@ class TheoremCheck:
 
 
 @dataclass(frozen=True)
-class RobustnessMap:
+class RobustnessMap(Record):
     """NCSM, nu-gap and gap margin of one controller over a (velocity, altitude) grid.
 
     Arrays have shape (n_altitudes, n_velocities); NaN marks points without a trim (see
@@ -163,7 +164,7 @@ def _plant_grid(plant_at: PlantFamily, velocities, altitudes):
 
 
 @dataclass(frozen=True)
-class PlantMargins:
+class PlantMargins(Record):
     """b(P_j, K) and nu(P_i, P_j) for a list of plants (None entries: no plant there).
 
     Attributes
@@ -307,7 +308,7 @@ def robustness_map(
 
 
 @dataclass(frozen=True)
-class MarginBoundary:
+class MarginBoundary(Record):
     """Where the gap margin vanishes along one axis from the design point.
 
     Attributes

@@ -25,6 +25,10 @@ def register(sub) -> None:
     p.add_argument("config", nargs="?", default=None,
                    help="run configuration TOML (default: the built-in default run)")
     p.add_argument("--out", default="hypergap-out", help="output folder (default hypergap-out)")
+    p.add_argument("--model", default=None, metavar="FILE",
+                   help="run on this coefficient model file (docs/model-file.md) instead of "
+                        "the vehicle's surrogate: the geometry and surrogate stages are "
+                        "skipped (the [run] model key; relative to the working directory)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--quiet", action="store_true", help="print errors only")
     g.add_argument("--verbose", action="store_true", help="print every stage and sub-step")
@@ -32,7 +36,7 @@ def register(sub) -> None:
 
 
 def _handle(args: argparse.Namespace) -> int:
-    cfg = load_run_config(args.config)
+    cfg = load_run_config(args.config, overrides={"run.model": args.model})
     level = Verbosity.QUIET if args.quiet else (Verbosity.VERBOSE if args.verbose
                                                  else Verbosity.NORMAL)
     summary = run_pipeline(cfg, args.out, verbosity=level)

@@ -48,6 +48,7 @@ __all__ = [
     "augmented_system",
     "design_lqi",
     "lqi_gains",
+    "loop_plant",
     "plant_matrices",
 ]
 
@@ -213,8 +214,14 @@ class LQIController:
         given (another flight condition, for the gap-margin map).
         """
         a, b = (self.plant_A, self.plant_B) if plant is None else plant_matrices(plant)[:2]
-        return control.ss(a, b, np.eye(5), np.zeros((5, 2)), states=list(CONTROL_STATES),
-                          inputs=["delta_e", "phi"], outputs=list(CONTROL_STATES))
+        return loop_plant(a, b)
+
+
+def loop_plant(a, b) -> control.StateSpace:
+    """The plant the LQI's state feedback sees: (A, B) of the ``StateSet.CONTROL`` states
+    [V, gamma, h, alpha, q] with inputs [delta_e, phi] and all five states as outputs."""
+    return control.ss(a, b, np.eye(5), np.zeros((5, 2)), states=list(CONTROL_STATES),
+                      inputs=["delta_e", "phi"], outputs=list(CONTROL_STATES))
 
 
 def augmented_system(a_p, b_p, c_p):

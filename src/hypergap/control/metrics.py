@@ -6,11 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.records import Record
+
 __all__ = ["TrackingMetrics", "tracking_metrics"]
 
 
 @dataclass(frozen=True)
-class TrackingMetrics:
+class TrackingMetrics(Record):
     """Figures of one simulated ascent (SI units, radians).
 
     Attributes

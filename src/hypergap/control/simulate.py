@@ -34,6 +34,7 @@ from hypergap.control.metrics import TrackingMetrics, tracking_metrics
 from hypergap.dynamics.eom import derivatives
 from hypergap.dynamics.model import FlightModel
 from hypergap.model.constants import AeroCoefficients
+from hypergap.records import Record
 from hypergap.units import DEG
 from hypergap.validation import InputError, check_array, check_range
 
@@ -131,7 +132,7 @@ class _Perturbed:
 
 
 @dataclass(frozen=True, eq=False)
-class AscentSimulation:
+class AscentSimulation(Record):
     """Result of :func:`simulate_ascent` (arrays over output times).
 
     Attributes

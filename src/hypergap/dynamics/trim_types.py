@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.records import Record
 from hypergap.validation import InputError, check_range
 
 __all__ = ["TrimBounds", "TrimPoint", "TrimStatus"]
@@ -82,7 +83,7 @@ class TrimBounds:
 
 
 @dataclass(frozen=True)
-class TrimPoint:
+class TrimPoint(Record):
     """A trimmed (or failed) flight condition.
 
     Attributes

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.records import Record
 from hypergap.validation import check_range
 
 __all__ = ["AeroCoefficients", "COEFFICIENT_NAMES", "VARIABLES", "VehicleConstants"]
@@ -31,7 +32,7 @@ COEFFICIENT_NAMES: tuple[str, ...] = ("CL", "CD", "Cm", "CT")
 
 
 @dataclass(frozen=True)
-class VehicleConstants:
+class VehicleConstants(Record):
     """Mass, inertia and reference quantities of a vehicle (the model file's ``[vehicle]``).
 
     Attributes

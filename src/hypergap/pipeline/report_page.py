@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from hypergap import __version__
+from hypergap import __version__, paper
+from hypergap.aero import PanelMesh
 from hypergap.fileio import atomic_write_bytes
 from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1
+from hypergap.pipeline.surrogate_stage import fit_figures
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
 from hypergap.report.cp_field import cp_field_png
 from hypergap.report.figures import figure_bytes, image_format
@@ -17,13 +20,24 @@ from hypergap.report.flight_plots import plot_neighbour_gap_field, plot_pole_zer
 from hypergap.report.html import Figure, HtmlReport, Table
 from hypergap.report.model_curves import plot_model_curves
 from hypergap.report.robustness_plots import gap_margin_figure, ncsm_nu_figure, path_margin_figure
-from hypergap.report.surrogate_plots import fit_figure_png
 from hypergap.report.vehicle_views import plot_isometric, plot_three_view
 
-__all__ = ["make_figures", "render"]
+__all__ = ["Surface", "make_figures", "render"]
 
 RAD2DEG = 180.0 / np.pi
 COEFFS = ("CL", "CD", "Cm", "CT")
+NO_GEOMETRY = ("Not available for a model-file run ([run] model / --model): the model file has "
+               "no geometry, full model or surrogate database.")
+
+
+@dataclass(frozen=True)
+class Surface:
+    """The vehicle mesh with Cp at one condition (``condition``: Mach, alpha [rad],
+    delta_e [rad])."""
+
+    mesh: PanelMesh
+    cp: np.ndarray
+    condition: tuple[float, float, float]
 
 
 def _save(figs: Path, name: str, data: bytes, caption: str, out: dict) -> None:
@@ -48,42 +62,43 @@ def _ascent_path(o):
     return out
 
 
-def make_figures(o, figs: Path, mesh, cp, cp_condition, maps) -> dict:
+def make_figures(o, figs: Path, surface: Surface | None) -> dict:
     """Render every figure to ``figs/*.png`` or ``*.svg``; return {name: Figure} for the page."""
     out: dict[str, Figure] = {}
+    if surface is not None:
+        _vehicle_figures(o, figs, surface, out)
+    if o.surrogate is not None:
+        for name, png in fit_figures(o.surrogate).items():
+            _save(figs, name, png, f"{name[4:]}: surrogate against the full model "
+                  "(paper Figures 2-3 analogue)", out)
+    if o.full is not None:
+        alphas, deltas = o.surrogate.curve_alphas, o.surrogate.curve_deltas
+        paper_curves = o.full.curves(4.0, 25.9e3, alphas, deltas,
+                                     phi=o.surrogate.curve_condition[2])
+        fig = plot_model_curves(paper_curves, title="Full model at the paper's Figures 2-3 "
+                                                    "condition: Mach 4, 25.9 km")
+        _save(figs, "model_curves_mach4", _figure_bytes(fig), "Full model at Mach 4, 25.9 km, "
+              "the paper's Figures 2-3 condition (below this run's database, so no fit is "
+              "drawn)", out)
+    _flight_figures(o, figs, out)
+    return out
+
+
+def _vehicle_figures(o, figs: Path, surface: Surface, out: dict) -> None:
+    mesh = surface.mesh
     three = plot_three_view(mesh, figs / "vehicle_three_view.png", title=o.vehicle.config.name
                             if hasattr(o.vehicle.config, "name") else "")
     out["vehicle_three_view"] = Figure("Vehicle three-view (tags coloured)", three.read_bytes())
     iso = plot_isometric(mesh, figs / "vehicle_isometric.png")
     out["vehicle_isometric"] = Figure("Vehicle, isometric views", iso.read_bytes())
-    mach, alpha, delta_e = cp_condition
+    mach, alpha, delta_e = surface.condition
     _save(figs, "cp_field", cp_field_png(
-        mesh, cp, title=f"Cp at Mach {mach:.2f}, alpha {alpha * RAD2DEG:.2f} deg, "
-                        f"delta_e {delta_e * RAD2DEG:.2f} deg"),
+        mesh, surface.cp, title=f"Cp at Mach {mach:.2f}, alpha {alpha * RAD2DEG:.2f} deg, "
+                                f"delta_e {delta_e * RAD2DEG:.2f} deg"),
           "Surface pressure coefficient (oblique shock windward, Prandtl-Meyer leeward)", out)
 
-    sur = o.surrogate
-    rows = {r["coefficient"]: r for r in sur.meta["table"] if r["structure"] == "selected"}
-    cm, ca, ph = o.curve_condition
-    for k, name in enumerate(COEFFS):
-        r = rows[name]
-        png = fit_figure_png(
-            name, sur.arrays["validation_model"][:, k], sur.arrays["validation_fit"][:, k],
-            alphas_deg=o.curve_alphas_deg, delta_es_deg=o.curve_deltas_deg,
-            model_curves=sur.arrays["curves_model"][k], fit_curves=sur.arrays["curves_fit"][k],
-            condition=f"Mach {cm:g}, {ca / 1e3:g} km, phi {ph:g}",
-            metrics_text=f"held-out VAF {r['vaf']:.2f} %, RMSE {r['rmse']:.3g}")
-        _save(figs, f"fit_{name}", png, f"{name}: surrogate against the full model "
-              "(paper Figures 2-3 analogue)", out)
 
-    paper_curves = o.full.curves(4.0, 25.9e3, np.deg2rad(o.curve_alphas_deg),
-                                 np.deg2rad(o.curve_deltas_deg), phi=ph)
-    fig = plot_model_curves(paper_curves, title="Full model at the paper's Figures 2-3 "
-                                                "condition: Mach 4, 25.9 km")
-    _save(figs, "model_curves_mach4", _figure_bytes(fig), "Full model at Mach 4, 25.9 km, "
-          "the paper's Figures 2-3 condition (below this run's database, so no fit is drawn)",
-          out)
-
+def _flight_figures(o, figs: Path, out: dict) -> None:
     analyses = [r.modes for r in o.trim_rows if r.modes is not None]
     if analyses:
         labels = [f"Ma {r.mach:g}, {r.altitude / 1e3:g} km" for r in o.trim_rows
@@ -105,20 +120,20 @@ def make_figures(o, figs: Path, mesh, cp, cp_condition, maps) -> dict:
         start = (o.designs[0].trim.velocity, o.designs[0].trim.altitude)
     if len(o.designs) > 1:
         terminal = (o.designs[1].trim.velocity, o.designs[1].trim.altitude)
+    maps = o.maps
     for m in maps:
         slug = m.name.replace(" ", "_")
         _save(figs, f"ncsm_nu_{slug}", ncsm_nu_figure(m, path=path, terminal=terminal, start=start),
               f"NCSM and nu-gap, controller designed at the {m.name} (paper Figures 7-8)", out)
-    if o.robustness:
-        paths = [(s.meta["name"], s.arrays["path_t"], s.arrays["path_ncsm"],
-                  s.arrays["path_nu_gap"]) for s in o.robustness]
+    paths = [(s.name, s.path.t, s.path.margins.ncsm, s.path.margins.nu_gap)
+             for s in o.robustness if s.path is not None]
+    if paths:
         _save(figs, "path_margins", path_margin_figure(paths),
               "NCSM, nu-gap and gap margin along the planned ascent", out)
     if maps:
         _save(figs, "gap_margin", gap_margin_figure(list(maps), path=path, terminal=terminal,
                                                  start=start),
               "Gap margin mu - nu; black line: where it vanishes (paper Figure 9)", out)
-    return out
 
 
 def _f(x, fmt="{:.4g}"):
@@ -151,9 +166,9 @@ def _summary(sec, results: dict) -> None:
     """Headline figures beside the paper's."""
     rb, asc = results["robustness"], results["ascent"]
     rows = [(f"{k} held-out VAF [%]", results["surrogate"][k]["vaf"], PAPER_TABLE1[k][0])
-            for k in COEFFS]
+            for k in COEFFS] if results["surrogate"] else []
     t2 = results["trim_table"]
-    if t2 and t2[0]["alpha_deg"] is not None:
+    if t2 and t2[0]["alpha_deg"] is not None and t2[0]["paper"] is not None:
         rows.append(("trim alpha at Mach 6 / 25 km [deg]", t2[0]["alpha_deg"],
                      t2[0]["paper"]["alpha_deg"]))
         rows.append(("trim delta_e at Mach 6 / 25 km [deg]", t2[0]["delta_e_deg"],
@@ -185,8 +200,8 @@ def _summary(sec, results: dict) -> None:
             "follows dynamic pressure, as the paper observes.")
 
 
-def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
-    """The HTML page."""
+def render(o, results: dict, figures: dict, surface: Surface | None) -> str:
+    """The HTML page of a run: one section per stage (see the ``_*_section`` functions)."""
     rep = HtmlReport(
         "hypergap run report",
         "From the parametric vehicle to the gap-margin robustness map of its ascent control, "
@@ -199,7 +214,14 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
         for f in o.failures:
             sec.paragraph(f"{f['stage']}: {f['reason']} ({f['kind']})", css="warn")
     _summary(rep.section("Summary"), results)
+    for section in (_vehicle_section, _surrogate_section, _trim_section, _lpv_section,
+                    _ascent_section, _robustness_section, _run_section):
+        section(rep, o, results, figures)
+    return rep.render()
 
+
+def _vehicle_section(rep, o, results: dict, figures: dict) -> None:
+    """Geometry, mass properties, views and Cp (not for a model-file run)."""
     v = results["vehicle"]
     sec = rep.section("Vehicle")
     labels = (("length", "length [m]"), ("span", "span [m]"), ("volume", "volume [m^3]"),
@@ -208,12 +230,23 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
               ("reference_area", "reference area S [m^2]"),
               ("reference_length", "reference length c [m]"),
               ("capture_area", "capture area S_cap [m^2]"), ("n_faces", "mesh triangles"))
-    sec.table(Table("Geometry and mass properties", ("quantity", "value"),
+    title = ("Geometry and mass properties" if o.vehicle is not None else
+             f"Constants of the model file {o.cfg.model_path}")
+    sec.table(Table(title, ("quantity", "value"),
                     tuple((label, v[k]) for k, label in labels if k in v)))
+    if o.vehicle is None:
+        sec.paragraph("Geometry, vehicle views and the Cp field: " + NO_GEOMETRY, css="warn")
+        return
     for name in ("vehicle_three_view", "vehicle_isometric", "cp_field"):
         sec.figure(figures[name])
 
+
+def _surrogate_section(rep, o, results: dict, figures: dict) -> None:
+    """Table 1 analogue and fit figures (not for a model-file run)."""
     sec = rep.section("Surrogate model (Table 1)")
+    if o.surrogate is None:
+        sec.paragraph(NO_GEOMETRY, css="warn")
+        return
     rows = []
     for k in COEFFS:
         r = results["surrogate"][k]
@@ -229,10 +262,14 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
         sec.figure(figures[f"fit_{k}"])
     sec.figure(figures["model_curves_mach4"])
 
+
+def _trim_section(rep, o, results: dict, figures: dict) -> None:
+    """Table 2 analogue, modes and trim trends."""
     sec = rep.section("Trim (Table 2) and dynamics (Figure 5)")
     rows, mode_rows = [], []
     for r in results["trim_table"]:
-        p, fm = r["paper"], r["full_model"]
+        p = r["paper"] or {"alpha_deg": "n/a", "delta_e_deg": "n/a", "phi": "n/a"}
+        fm = r["full_model"] or {"alpha_deg": None, "delta_e_deg": None, "phi": None}
         rows.append((f"{r['mach']:g}", r["altitude_m"] / 1e3, _f(r["alpha_deg"]),
                      _f(fm["alpha_deg"]), p["alpha_deg"], _f(r["delta_e_deg"]),
                      _f(fm["delta_e_deg"]), p["delta_e_deg"], _f(r["phi"]), _f(fm["phi"]),
@@ -263,6 +300,10 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
                   f"{o.cfg.envelope.grid[1]} envelope grid: {text}.")
     if "pole_zero" in figures:
         sec.figure(figures["pole_zero"])
+
+
+def _lpv_section(rep, o, results: dict, figures: dict) -> None:
+    """The LPV grid chosen by the gap metric."""
     lp = results["lpv"]
     sec = rep.section("LPV grid by the gap metric")
     sec.paragraph(f"{lp['nodes_velocity']} x {lp['nodes_altitude']} nodes in (delta_V, "
@@ -270,13 +311,14 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
                   f" against eps_max = {lp['eps_max']:g} (converged: {lp['converged']}).")
     sec.figure(figures["lpv_gaps"])
 
+
+def _ascent_section(rep, o, results: dict, figures: dict) -> None:
+    """Table 3 analogue and the closed-loop tracking."""
     sec = rep.section("Ascent (Table 3, Figure 6)")
     asc = results["ascent"]
-    paper3 = {0: (23408, 25769, 6.5, 7.8), 1: (25769, 26495, 7.8, 7.8), 2: (26495, 26495,
-                                                                           7.8, 7.8)}
     rows = tuple((ph["name"], ph["altitude_start_geopotential_m"],
                   ph["altitude_end_geopotential_m"], ph["mach_start"], ph["mach_end"],
-                  *paper3.get(i, ("",) * 4)) for i, ph in enumerate(asc["phases"]))
+                  *paper.TABLE3.get(i, ("",) * 4)) for i, ph in enumerate(asc["phases"]))
     sec.table(Table("Phases (geopotential altitudes, as the paper's Table 3)",
                     ("phase", "h0 [m]", "h1 [m]", "Ma0", "Ma1", "paper h0", "paper h1",
                      "paper Ma0", "paper Ma1"), rows))
@@ -309,6 +351,9 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
         if name in figures:
             sec.figure(figures[name])
 
+
+def _robustness_section(rep, o, results: dict, figures: dict) -> None:
+    """Design points, maps, boundaries and the theorem check."""
     rb = results["robustness"]
     sec = rep.section("Robustness (Figures 7-9)")
     if rb["design_points"]:
@@ -353,13 +398,16 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
             f"{du[0] * RAD2DEG:g} deg, phi {du[1]:g}. Boundaries by root bracketing to "
             f"{rb['altitude_boundary_precision_m']:g} m and "
             f"{rb['velocity_boundary_precision_mps']:g} m/s.")
-        for m in maps:
+        for m in o.maps:
             sec.figure(figures[f"ncsm_nu_{m.name.replace(' ', '_')}"])
         sec.figure(figures["gap_margin"])
         sec.figure(figures["path_margins"])
     else:
         sec.paragraph("No controller could be designed; see the failures above.", css="warn")
 
+
+def _run_section(rep, o, results: dict, figures: dict) -> None:
+    """Provenance and timings."""
     sec = rep.section("Run")
     sec.table(Table("Provenance", ("item", "value"), (
         ("hypergap", __version__), ("python", sys.version.split()[0]),
@@ -371,4 +419,3 @@ def render(o, results: dict, figures: dict, maps, cp_condition) -> str:
                     tuple((k, v) for k, v in results.get("timings", {}).items()),
                     note="Total time, the report stage and the peak memory are in "
                          "manifest.json and results.json."))
-    return rep.render()

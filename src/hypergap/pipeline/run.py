@@ -31,7 +31,7 @@ import numpy as np
 
 from hypergap import __version__
 from hypergap.config import RunConfig
-from hypergap.control import AscentSimulation, TrackingMetrics
+from hypergap.control import AscentSimulation
 from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
 from hypergap.geometry import build_vehicle, parse_vehicle_config
@@ -43,22 +43,13 @@ from hypergap.pipeline import stages
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
+from hypergap.pipeline.stages import RobustnessStudy, TrimRows
 from hypergap.pipeline.store import StageStore
-from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
+from hypergap.pipeline.surrogate_stage import run_surrogate_stage, vehicle_hash
+from hypergap.surrogate.modelfile import loads_model_file
 from hypergap.validation import InputError, StageFailure
 
-__all__ = ["RunSummary", "failure_record", "run_pipeline"]
-
-#: Flight condition of the fit-versus-model curves.  The paper plots Mach 4, 25.9 km (its
-#: Figures 2-3), below this run's database; we keep its altitude and use a Mach inside it.
-CURVE_MACH = 7.0
-CURVE_ALTITUDE = 25.9e3
-CURVE_PHI = 0.5
-CURVE_ALPHAS_DEG = np.linspace(-1.0, 7.0, 17)
-CURVE_DELTAS_DEG = np.array([-10.0, 0.0, 10.0, 20.0])
-SIM_ARRAYS = ("t", "x", "u", "u_command", "reference", "x_reference", "integrator",
-              "velocity_error", "altitude_error")
-
+__all__ = ["RunSummary", "failure_record", "run_pipeline", "vehicle_and_full_model"]
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -113,116 +104,36 @@ def _required(stage: str, compute):
         raise
 
 
-def _surrogate_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_hash: str,
-                     cache: Path):
-    settings = {"database": cfg.section_settings("database"),
-                "surrogate": cfg.section_settings("surrogate"), "seed": cfg.run.seed}
-
-    def compute():
-        with runner.multi_progress() as progress:
-            res = stages.run_surrogate(cfg, full, progress=progress,
-                                       cache_dir=cache / "database", cache_key=vehicle_hash)
-        mf = res.model_file(full.vehicle_constants, name="hypergap default-vehicle surrogate",
-                            config_hash=cfg.hash)
-        val = res.validation
-        ok = val.valid
-        x = val.points[ok]
-        fitted = mf.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4]).as_array().T
-        model_vals = np.stack([val.coefficient(k)[ok] for k in ("CL", "CD", "Cm", "CT")], 1)
-        curves = full.curves(CURVE_MACH, CURVE_ALTITUDE, np.deg2rad(CURVE_ALPHAS_DEG),
-                             np.deg2rad(CURVE_DELTAS_DEG), phi=CURVE_PHI)
-        aa, dd = np.meshgrid(np.deg2rad(CURVE_ALPHAS_DEG), np.deg2rad(CURVE_DELTAS_DEG))
-        fc = mf.evaluate(aa, dd, CURVE_MACH, CURVE_PHI, CURVE_ALTITUDE).as_array()
-        mc = np.stack([np.asarray(getattr(curves, k)) for k in ("CL", "CD", "Cm", "CT")])
-        meta = {
-            "model_toml": dumps_model_file(mf),
-            "table": [r.__dict__ for r in res.table],
-            "ranking": {k: [int(i) for i in res.screening[k].ranking]
-                        for k in ("CL", "CD", "Cm", "CT")},
-            "n_failed": int(res.training.n_failed + res.validation.n_failed),
-            "n_samples": int(res.training.points.shape[0]),
-        }
-        arrays = {"validation_model": model_vals, "validation_fit": fitted,
-                  "curves_model": mc.reshape(4, len(CURVE_DELTAS_DEG), -1),
-                  "curves_fit": fc.reshape(4, len(CURVE_DELTAS_DEG), -1)}
-        return meta, arrays
-
-    return runner.stage("surrogate", settings, (vehicle_hash,), compute, spinner=False)
-
-
-def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel, vehicle_hash: str):
+def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel) -> TrimRows:
     """Table 2 trimmed on the full (panel + scramjet) model itself: the surrogate's check."""
     settings = {"envelope": cfg.section_settings("envelope"), "earth": cfg.run.earth}
 
-    def compute():
-        rows = stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth), cfg,
-                             modes=False)
-        meta = {"rows": [{"mach": r.mach, "altitude": r.altitude, "alpha": r.point.alpha,
-                          "delta_e": r.point.delta_e, "phi": r.point.phi,
-                          "status": r.point.status.name, "message": r.point.message}
-                         for r in rows]}
-        return meta, {}
+    def compute() -> TrimRows:
+        return TrimRows(stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth),
+                                      cfg, modes=False))
 
-    return runner.stage("full-model trim", settings, (vehicle_hash,), compute)
+    return runner.stage("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows)[1]
 
 
-def _simulation_stage(runner: Runner, cfg: RunConfig, model, plan, design, upstream: str):
+def _simulation_stage(runner: Runner, cfg: RunConfig, model, plan, design,
+                      upstream: str) -> AscentSimulation:
     settings = {"ascent": cfg.section_settings("ascent"),
                 "control": cfg.section_settings("control"),
                 "envelope": cfg.section_settings("envelope")}
-
-    def compute():
-        sim = stages.simulate(model, plan, design, cfg)
-        meta = {"metrics": dict(sim.metrics.__dict__), "message": sim.message}
-        arrays = {f: getattr(sim, f) for f in SIM_ARRAYS}
-        return meta, arrays
-
-    _, stage = runner.stage("closed-loop ascent", settings, (upstream,), compute)
-    return AscentSimulation(**{f: stage.arrays[f] for f in SIM_ARRAYS},
-                            metrics=TrackingMetrics(**stage.meta["metrics"]),
-                            message=stage.meta["message"])
+    return runner.stage("closed-loop ascent", settings, (upstream,),
+                        lambda: stages.simulate(model, plan, design, cfg), AscentSimulation)[1]
 
 
-def _robustness_stage(runner: Runner, cfg: RunConfig, model, design, plan, upstream: str):
+def _robustness_stage(runner: Runner, cfg: RunConfig, model, design, plan,
+                      upstream: str) -> RobustnessStudy:
     settings = {"robustness": cfg.section_settings("robustness"),
                 "control": cfg.section_settings("control"),
                 "envelope": cfg.section_settings("envelope"),
                 "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
+    return runner.stage(f"robustness ({design.name})", settings, (upstream,),
+                        lambda: stages.robustness_study(model, cfg, design, plan),
+                        RobustnessStudy)[1]
 
-    def compute():
-        study = stages.robustness_study(model, cfg, design, plan)
-        path = stages.path_margins(model, cfg, design, plan)
-        rm = study.map
-        meta = {
-            "name": design.name, "velocity": rm.design_velocity, "altitude": rm.design_altitude,
-            "ncsm_design": rm.ncsm_design, "theorem": rm.theorem.__dict__,
-            "boundaries": {
-                b.axis.value: {"increase": b.increase, "decrease": b.decrease,
-                               "precision": b.precision, "max_deviation": b.max_deviation,
-                               "limited_by_trim": list(b.limited_by_trim),
-                               "evaluations": b.evaluations}
-                for b in (study.altitude_boundary, study.velocity_boundary)
-            },
-        }
-        arrays = {"velocities": rm.velocities, "altitudes": rm.altitudes, "ncsm": rm.ncsm,
-                  "nu_gap": rm.nu_gap, "stable": rm.stable, "status": rm.status,
-                  "path_t": path.t, "path_velocity": path.velocity,
-                  "path_altitude": path.altitude, "path_gamma": path.gamma,
-                  "path_ncsm": path.margins.ncsm, "path_nu_gap": path.margins.nu_gap,
-                  "path_stable": path.margins.stable}
-        return meta, arrays
-
-    return runner.stage(f"robustness ({design.name})", settings, (upstream,), compute)
-
-
-
-def vehicle_text_hash(cfg: RunConfig) -> str:
-    """Content hash of the vehicle text the configuration read (file or packaged default).
-
-    The key of every database and stage that depends on the vehicle: an edited vehicle, the
-    built-in default included, never reuses a stale result.
-    """
-    return content_hash("vehicle", cfg.vehicle_text, __version__)
 
 def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
                  verbosity: int = Verbosity.NORMAL) -> RunSummary:
@@ -260,27 +171,22 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     runner = Runner(StageStore(cache / "stages"), verbosity=verbosity)
     failures: list[dict] = []
 
-    # the vehicle is parsed from the text the configuration hashed (read once at load)
-    source = str(cfg.vehicle_path) if cfg.vehicle_path else "default_vehicle.toml"
-    try:
-        vehicle_data = tomllib.loads(cfg.vehicle_text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("run.vehicle", f"{source}: invalid TOML: {exc}") from exc
-    vehicle_cfg = parse_vehicle_config(vehicle_data, path=source, text=cfg.vehicle_text)
-    vehicle = _required("geometry", lambda: runner.timed(
-        "geometry", lambda: build_vehicle(vehicle_cfg)))
-    vehicle_hash = vehicle_text_hash(cfg)
-    full = _required("full model", lambda: runner.timed("full model", lambda: FullModel(vehicle)))
-
-    key_s, sur = _required("surrogate", lambda: _surrogate_stage(runner, cfg, full,
-                                                                 vehicle_hash, cache))
-    model_file = loads_model_file(sur.meta["model_toml"], source="surrogate stage")
+    vehicle = full = sur = full_trim = None
+    if cfg.model_path is not None:
+        # a model-file run: no geometry, full model or surrogate; the model is the given file
+        model_file = loads_model_file(cfg.model_text, source=str(cfg.model_path))
+        key_s = content_hash("model", cfg.model_text, __version__)
+    else:
+        vehicle, full = vehicle_and_full_model(runner, cfg)
+        key_s, sur = _required("surrogate", lambda: run_surrogate_stage(runner, cfg, full,
+                                                                        cache))
+        model_file = sur.model_file
     model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
-    _, full_trim = _required("full-model trim", lambda: _full_trim_stage(
-        runner, cfg, full, vehicle_hash))
+    if full is not None:
+        full_trim = _required("full-model trim", lambda: _full_trim_stage(runner, cfg, full))
     envelope = _required("trim envelope", lambda: runner.timed(
         "trim envelope", lambda: stages.envelope_table(model, cfg)))
     lpv_env = Envelope.from_mach(cfg.envelope.mach, cfg.envelope.altitude)
@@ -293,8 +199,8 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
     heating = None
-    if plan is not None:
-        heating = stagnation_heating(plan, vehicle_cfg.fuselage.nose_radius,
+    if plan is not None and vehicle is not None:  # the nose radius is the vehicle's
+        heating = stagnation_heating(plan, vehicle.config.fuselage.nose_radius,
                                      limit=cfg.ascent.max_heat_flux or None)
     if plan is not None:
         def design_at(name: str, i: int):
@@ -311,20 +217,23 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
             runner, cfg, model, plan, design_start, upstream))
     for design in (d for d in (design_start, design_end) if d is not None):
-        stage = _attempt(failures, f"robustness ({design.name})", lambda d=design:
+        study = _attempt(failures, f"robustness ({design.name})", lambda d=design:
                          _robustness_stage(runner, cfg, model, d, plan, upstream))
-        if stage is not None:
-            robust.append(stage[1])
+        if study is not None:
+            robust.append(study)
 
     outputs = Outputs(
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,
         trim_rows=trim_rows, full_trim=full_trim, envelope=envelope, lpv=lpv, plan=plan,
         designs=tuple(d for d in (design_start, design_end) if d is not None),
-        simulation=sim, robustness=tuple(robust), failures=tuple(failures),
-        curve_condition=(CURVE_MACH, CURVE_ALTITUDE, CURVE_PHI),
-        curve_alphas_deg=CURVE_ALPHAS_DEG, curve_deltas_deg=CURVE_DELTAS_DEG,
-        heating=heating,
+        simulation=sim, robustness=tuple(robust), failures=tuple(failures), heating=heating,
     )
+    return _finish(outputs, out, runner, t_start)
+
+
+def _finish(outputs: Outputs, out: Path, runner: Runner, t_start: float) -> RunSummary:
+    """Write the outputs into the staging folder, then the manifest, and move them in place."""
+    cfg, failures = outputs.cfg, list(outputs.failures)
     staging = out / ".staging"
     if staging.exists():  # left by an interrupted run (the folder lock excludes a live one)
         shutil.rmtree(staging)
@@ -339,7 +248,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         "config_source": cfg.source or "built-in default", "config_hash": cfg.hash,
         "config_text": cfg.text, "seed": cfg.run.seed,
         "stages": [r.__dict__ for r in runner.records], "peak_memory_mib": peak_memory_mib(),
-        "total_seconds": seconds, "failures": list(failures),
+        "total_seconds": seconds, "failures": failures,
     }
     finalize(staging, out, results, manifest)
     runner.log(f"[green]wrote[/green] {out / 'report.html'} ({seconds:.1f} s)")
@@ -347,3 +256,18 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         runner.log(f"[yellow]could not complete[/yellow] {f['stage']}: {f['reason']}")
     return RunSummary(out=out, results=results, ok=not failures, seconds=seconds,
                       failures=tuple(failures))
+
+
+def vehicle_and_full_model(runner: Runner, cfg: RunConfig):
+    """The vehicle, parsed from the text the configuration hashed (read once at load), and
+    its full aero-propulsive model."""
+    source = str(cfg.vehicle_path) if cfg.vehicle_path else "default_vehicle.toml"
+    try:
+        vehicle_data = tomllib.loads(cfg.vehicle_text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError("run.vehicle", f"{source}: invalid TOML: {exc}") from exc
+    vehicle_cfg = parse_vehicle_config(vehicle_data, path=source, text=cfg.vehicle_text)
+    vehicle = _required("geometry", lambda: runner.timed(
+        "geometry", lambda: build_vehicle(vehicle_cfg)))
+    full = _required("full model", lambda: runner.timed("full model", lambda: FullModel(vehicle)))
+    return vehicle, full

@@ -1,7 +1,8 @@
 """Stage runner: content-hash caching, timings, progress and console output.
 
-A stage is a function returning ``(meta, arrays)`` — JSON-able scalars and numpy arrays.  The
-runner looks the stage up in the :class:`~hypergap.pipeline.store.StageStore` by a key hashed
+A stage is a function returning a typed result, a :class:`~hypergap.records.Record` (frozen
+dataclass stored as JSON-able metadata plus numpy arrays, versioned).  The runner looks the
+stage up in the :class:`~hypergap.pipeline.store.StageStore` by a key hashed
 from its settings and the keys of the stages it reads; on a hit it loads the stored result,
 otherwise it computes and stores it.  An interrupted run therefore resumes from the last
 completed stage.
@@ -14,13 +15,17 @@ import time
 from collections.abc import Callable
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from hypergap.pipeline.store import CachedStage, StageStore
+from hypergap.pipeline.store import StageStore
+from hypergap.records import Record, StaleRecord
 
 __all__ = ["Runner", "StageRecord", "Verbosity"]
+
+R = TypeVar("R", bound=Record)
 
 
 class Verbosity:
@@ -104,32 +109,45 @@ class Runner:
         name: str,
         settings,
         upstream: tuple[str, ...],
-        compute: Callable[[], tuple[dict, dict]],
+        compute: Callable[[], R],
+        result_type: type[R],
         *,
         spinner: bool = True,
-    ) -> tuple[str, CachedStage]:
-        """Run or load one stage; return its cache key and result.
+    ) -> tuple[str, R]:
+        """Run or load one stage; return its cache key and its typed result.
 
+        ``compute()`` returns a :class:`~hypergap.records.Record` of ``result_type``; it is
+        stored as ``to_record()`` and loaded with ``result_type.from_record``.  A stored result
+        of another format version (:class:`~hypergap.records.StaleRecord`) is recomputed.
         ``spinner`` shows a live status line while the stage computes; a stage that draws its
         own progress bars passes False (one live display at a time).
         """
         key = self.store.key(name, settings, *upstream)
         t0 = time.perf_counter()
+        result = None
         cached = self.store.load(key)
-        hit = cached is not None
+        if cached is not None:
+            try:
+                result = result_type.from_record(cached.meta, cached.arrays)
+            except StaleRecord:
+                self.log(f"  {name}: cache of an older format, recomputing", Verbosity.VERBOSE)
+        hit = result is not None
         if not hit:
             self.log(f"[bold]{name}[/bold] ...", Verbosity.NORMAL)
             if spinner and self.verbosity >= Verbosity.NORMAL:
                 with self.console.status(f"  {name}"):
-                    meta, arrays = compute()
+                    result = compute()
             else:
-                meta, arrays = compute()
-            cached = self.store.save(key, meta, arrays)
+                result = compute()
+            if not isinstance(result, result_type):
+                raise TypeError(f"stage {name!r} returned a {type(result).__name__}, not a "
+                                f"{result_type.__name__}")
+            self.store.save(key, *result.to_record())
         seconds = time.perf_counter() - t0
         self.records.append(StageRecord(name, key, seconds, hit))
         note = "cached" if hit else f"{seconds:.2f} s"
         self.log(f"  {name}: {note}", Verbosity.VERBOSE if hit else Verbosity.NORMAL)
-        return key, cached
+        return key, result
 
     def timed(self, name: str, func: Callable[[], object]):
         """Run an uncached step (cheap, or producing objects) and record its time."""

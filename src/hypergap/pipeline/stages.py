@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import control
 import numpy as np
 
+from hypergap import paper
 from hypergap.analysis import (
     Axis,
     MarginBoundary,
@@ -20,6 +20,13 @@ from hypergap.analysis import (
     margin_boundary,
     plant_margins,
     robustness_map,
+)
+from hypergap.analysis.plant_family import (
+    PlantScaling,
+    grid_plants,
+    plant_family,
+    scaled_controller,
+    scaled_plants,
 )
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import RunConfig
@@ -30,56 +37,41 @@ from hypergap.dynamics import (
     StateSet,
     TrimBounds,
     TrimPoint,
-    TrimStatus,
     linearize,
     modal_analysis,
     trim,
     trim_envelope,
 )
-from hypergap.dynamics.linearize import linearize_arrays
-from hypergap.dynamics.trim import solve_trim
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
     CruisePhase,
     plan_ascent,
 )
-from hypergap.robust import ncf_margin, scale_controller, scale_plant
-from hypergap.surrogate.build import SurrogateSettings, build_surrogate
+from hypergap.records import Record
+from hypergap.robust import ncf_margin, scale_plant
 from hypergap.validation import TrimInfeasible
 
 __all__ = [
     "PAPER_TABLE2",
     "DesignPoint",
+    "RobustnessStudy",
     "TrimRow",
+    "TrimRows",
     "bryson_weights",
     "design_controller",
     "design_ncsm",
     "make_plan",
     "margin_boundaries",
     "robustness_study",
-    "run_surrogate",
     "table2",
     "trim_bounds",
 ]
 
-#: The paper's Table 2 (Liu et al. 2023): Mach, altitude [km], alpha [deg], delta_e [deg], phi.
-PAPER_TABLE2 = (
-    (6.0, 25.0, 2.1645, 14.4488, 0.391),
-    (7.0, 26.0, 1.9073, 13.6513, 0.4044),
-    (8.0, 27.0, 1.7253, 13.1218, 0.4393),
-    (9.0, 28.0, 1.6016, 12.7670, 0.4811),
-    (10.0, 29.0, 1.5224, 12.5351, 0.5309),
-)
-
-#: The paper's Table 1: coefficient -> (VAF [%], RMSE).
-PAPER_TABLE1 = {"CL": (99.08, 0.0007), "CD": (98.04, 0.00008), "Cm": (98.36, 0.0022),
-                "CT": (90.82, 0.0094)}
-
-#: The paper's robustness figures (section 5.3): NCSM at the start point and the deviations
-#: where the gap margin vanishes.
-PAPER_ROBUSTNESS = {"ncsm_design_point": 0.1, "altitude_boundary_m": 800.0,
-                    "velocity_boundary_mps": 210.0}
+#: The paper's published values (:mod:`hypergap.paper`), under the names the outputs use.
+PAPER_TABLE2 = paper.TABLE2
+PAPER_TABLE1 = paper.TABLE1
+PAPER_ROBUSTNESS = paper.ROBUSTNESS
 
 
 def trim_bounds(cfg: RunConfig) -> TrimBounds:
@@ -88,30 +80,22 @@ def trim_bounds(cfg: RunConfig) -> TrimBounds:
     return TrimBounds(alpha=env.alpha_limit, delta_e=env.delta_e_limit, phi=env.phi_limit)
 
 
-def run_surrogate(cfg: RunConfig, full_model, *, progress=None, cache_dir=None,
-                  cache_key="") -> object:
-    """Database, IFFD screening and polynomial fits of the full model (paper section 2.3)."""
-    db = cfg.database
-    settings = SurrogateSettings(
-        n_samples=db.samples, n_validation=db.validation_samples, seed=cfg.run.seed,
-        target_vaf=cfg.surrogate.target_vaf,
-        screening_iterations=cfg.surrogate.screening_iterations,
-        max_terms=cfg.surrogate.max_terms,
-    )
-    bounds = {"alpha": db.alpha, "delta_e": db.delta_e, "mach": db.mach, "phi": db.phi,
-              "altitude": db.altitude}
-
-    def func(x):
-        # the whole result: the database reads its per-point validity (aero_valid) flags
-        return full_model.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4])
-
-    return build_surrogate(func, bounds, settings, progress=progress, cache_dir=cache_dir,
-                           cache_key=cache_key)
-
-
 @dataclass(frozen=True)
-class TrimRow:
-    """One row of the Table 2 analogue, beside the paper's values."""
+class TrimRow(Record):
+    """One row of the Table 2 analogue, beside the paper's values.
+
+    Attributes
+    ----------
+    mach, altitude : float
+        Flight condition [-], [m] (geometric).
+    point : TrimPoint
+        Level-flight trim there.
+    modes : ModalAnalysis or None
+        Its modes (None when not trimmed or not asked for; rows with modes are not stored).
+    paper : tuple of float or None
+        The paper's (alpha [deg], delta_e [deg], phi) at this point, None when the point is
+        not one of the paper's Table 2 points.
+    """
 
     mach: float
     altitude: float
@@ -120,12 +104,40 @@ class TrimRow:
     paper: tuple[float, float, float] | None
 
 
+@dataclass(frozen=True)
+class TrimRows(Record):
+    """The Table 2 analogue as one record (the cached full-model trim)."""
+
+    rows: tuple[TrimRow, ...]
+
+
+#: Points of the Table 2 analogue: evenly spaced along the envelope's diagonal.
+TABLE_POINTS = 5
+
+
+def table_points(cfg: RunConfig) -> list[tuple[float, float, tuple[float, float, float] | None]]:
+    """(Mach, altitude [m], paper's values or None) of the trim table.
+
+    Five points evenly spaced from the envelope's (Mach, altitude) low corner to its high one:
+    on the default envelope (Mach 6-10, 25-29 km) these are the paper's Table 2 points
+    (Mach 6 / 25 km ... Mach 10 / 29 km), whose published trim is attached; on another
+    envelope (e.g. a model file's) they lie inside its domain and have no paper values.
+    """
+    env = cfg.envelope
+    out = []
+    for mach, h in zip(np.linspace(*env.mach, TABLE_POINTS),
+                       np.linspace(*env.altitude, TABLE_POINTS)):
+        paper = next(((a, d, f) for m, alt_km, a, d, f in PAPER_TABLE2
+                      if abs(m - mach) < 1e-9 and abs(alt_km * 1e3 - h) < 1e-6), None)
+        out.append((float(mach), float(h), paper))
+    return out
+
+
 def table2(model: FlightModel, cfg: RunConfig, *, modes: bool = True) -> tuple[TrimRow, ...]:
-    """Trim (and modal analysis) at the paper's five Table 2 points (warm-started in order)."""
+    """Trim (and modal analysis) at the :func:`table_points` (warm-started in order)."""
     bounds = trim_bounds(cfg)
     rows, guess = [], None
-    for mach, alt_km, a, d, f in PAPER_TABLE2:
-        h = alt_km * 1e3
+    for mach, h, published in table_points(cfg):
         v = mach * float(standard_atmosphere(h).speed_of_sound)
         tp = trim(model, v, h, bounds=bounds, guess=guess)
         analysis = None
@@ -133,7 +145,7 @@ def table2(model: FlightModel, cfg: RunConfig, *, modes: bool = True) -> tuple[T
             guess = (tp.alpha, tp.delta_e, tp.phi)
             if modes:
                 analysis = modal_analysis(linearize(model, tp, states=StateSet.FLIGHT))
-        rows.append(TrimRow(mach, h, tp, analysis, (a, d, f)))
+        rows.append(TrimRow(mach, h, tp, analysis, published))
     return tuple(rows)
 
 
@@ -222,76 +234,35 @@ def simulate(model: FlightModel, plan, design: DesignPoint, cfg: RunConfig):
 
 
 @dataclass(frozen=True)
-class RobustnessStudy:
-    """Maps and boundaries of one design point (paper Figures 7-9 and section 5.3)."""
+class RobustnessStudy(Record):
+    """Maps, boundaries and margins along the ascent of one design point (paper Figures 7-9
+    and section 5.3)."""
 
     map: RobustnessMap
     altitude_boundary: MarginBoundary
     velocity_boundary: MarginBoundary
+    path: PathMargins | None = None
+
+    @property
+    def name(self) -> str:
+        """The design point's label."""
+        return self.map.name
 
 
-def plant_family(model: FlightModel, cfg: RunConfig, design: DesignPoint):
-    """(V, h) -> scaled loop plant of ``design``'s controller, or None without a level trim."""
-    bounds = trim_bounds(cfg)
-    du = np.asarray(cfg.robustness.input_scale)
-    dy = np.asarray(cfg.robustness.output_scale)
-    cache: dict[tuple[float, float], object] = {}
-    last = [(design.trim.alpha, design.trim.delta_e, design.trim.phi)]
-
-    def plant_at(velocity: float, altitude: float):
-        key = (round(velocity, 9), round(altitude, 6))
-        if key in cache:
-            return cache[key]
-        tp = trim(model, velocity, altitude, bounds=bounds, guess=last[0])
-        if not tp.ok:
-            tp = trim(model, velocity, altitude, bounds=bounds)
-        plant = None
-        if tp.ok:
-            last[0] = (tp.alpha, tp.delta_e, tp.phi)
-            lin = linearize(model, tp, states=StateSet.CONTROL, outputs=("V", "h"))
-            plant = scale_plant(design.controller.loop_plant(lin), du, dy)
-        cache[key] = plant
-        return plant
-
-    return plant_at
+def plant_scaling(cfg: RunConfig) -> PlantScaling:
+    """The one scaling of every plant of the robustness study (config ``[robustness]``)."""
+    return PlantScaling(np.asarray(cfg.robustness.input_scale),
+                        np.asarray(cfg.robustness.output_scale))
 
 
-def scaled_controller(design: DesignPoint, cfg: RunConfig):
-    """K(s) in the scaled units of :func:`plant_family`."""
-    return scale_controller(design.controller.as_system(), np.asarray(cfg.robustness.input_scale),
-                            np.asarray(cfg.robustness.output_scale))
-
-
-def scaled_plants(model: FlightModel, cfg: RunConfig, velocity, altitude, gamma=0.0, *,
-                  guess=None) -> list:
-    """Scaled loop plants at many conditions: one vectorized trim (warm-started from
-    ``guess``), one vectorized linearization; None where no trim exists strictly inside the
-    bounds."""
-    sol = solve_trim(model, velocity, altitude, gamma, bounds=trim_bounds(cfg), guess=guess)
-    ok = np.array([st is TrimStatus.OK for st in sol.status])
-    alpha, delta_e, phi = sol.z.T
-    x = np.stack([sol.altitude, sol.velocity, alpha, alpha + sol.gamma,
-                  np.zeros_like(alpha)], axis=-1)
-    u = np.stack([delta_e, phi], axis=-1)
-    a, b, _, _ = linearize_arrays(model, x, u, states=StateSet.CONTROL, outputs=("V", "h"))
-    du = np.asarray(cfg.robustness.input_scale)
-    dy = np.asarray(cfg.robustness.output_scale)
-    # the loop plant of LQIController.loop_plant: inputs [delta_e, phi], all five states out
-    return [scale_plant(control.ss(a[k], b[k], np.eye(5), np.zeros((5, 2))), du, dy)
-            if ok[k] else None for k in range(ok.size)]
-
-
-def grid_plants(model: FlightModel, cfg: RunConfig, velocities, altitudes, *,
-                guess=None) -> list[list]:
-    """:func:`scaled_plants` of level flight on a (velocity, altitude) grid, ``[alt][vel]``."""
-    vv, hh = np.meshgrid(velocities, altitudes)
-    flat = scaled_plants(model, cfg, vv.ravel(), hh.ravel(), guess=guess)
-    n_v = len(velocities)
-    return [flat[i * n_v:(i + 1) * n_v] for i in range(len(altitudes))]
+def design_plant_family(model: FlightModel, cfg: RunConfig, design: DesignPoint):
+    """(V, h) -> scaled loop plant of ``design``'s controller (None without a level trim)."""
+    return plant_family(model, trim_bounds(cfg), plant_scaling(cfg), design.trim,
+                        design.controller)
 
 
 @dataclass(frozen=True)
-class PathMargins:
+class PathMargins(Record):
     """NCSM, nu-gap and gap margin of one controller along the planned ascent.
 
     Attributes
@@ -316,9 +287,11 @@ def path_margins(model: FlightModel, cfg: RunConfig, design: DesignPoint, plan,
     t, vel, alt, gam = (np.asarray(a)[idx] for a in (plan.t, plan.velocity, plan.altitude,
                                                      plan.flight_path_angle))
     guess = np.stack([np.asarray(a)[idx] for a in (plan.alpha, plan.delta_e, plan.phi)], -1)
-    plants = scaled_plants(model, cfg, vel, alt, gam, guess=guess)
-    design_plant = plant_family(model, cfg, design)(design.trim.velocity, design.trim.altitude)
-    k = scaled_controller(design, cfg)
+    plants = scaled_plants(model, trim_bounds(cfg), plant_scaling(cfg), vel, alt, gam,
+                           guess=guess)
+    design_plant = design_plant_family(model, cfg, design)(design.trim.velocity,
+                                                           design.trim.altitude)
+    k = scaled_controller(design.controller, plant_scaling(cfg))
     return PathMargins(t, vel, alt, gam, plant_margins(design_plant, k, plants))
 
 
@@ -348,16 +321,17 @@ def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
                      plan=None) -> RobustnessStudy:
     """Gap-margin map over the ascent region and the two boundaries where it vanishes."""
     v0, h0 = design.trim.velocity, design.trim.altitude
-    plant_at = plant_family(model, cfg, design)
-    k = scaled_controller(design, cfg)
+    plant_at = design_plant_family(model, cfg, design)
+    k = scaled_controller(design.controller, plant_scaling(cfg))
     velocities, altitudes = map_grid(cfg, design, plan)
     # no warm start: the grid reaches far from the design point, and the multi-start trim
     # (docs/dynamics.md) finds every trim there is inside the bounds
-    plants = grid_plants(model, cfg, velocities, altitudes)
+    plants = grid_plants(model, trim_bounds(cfg), plant_scaling(cfg), velocities, altitudes)
     rmap = robustness_map(plant_at, k, v0, h0, velocities, altitudes, plants=plants,
                           name=design.name)
     alt_b, vel_b = margin_boundaries(model, cfg, design, plant_at=plant_at)
-    return RobustnessStudy(rmap, alt_b, vel_b)
+    path = None if plan is None else path_margins(model, cfg, design, plan)
+    return RobustnessStudy(rmap, alt_b, vel_b, path)
 
 
 def design_ncsm(model: FlightModel, cfg: RunConfig, design: DesignPoint) -> float:
@@ -368,9 +342,9 @@ def design_ncsm(model: FlightModel, cfg: RunConfig, design: DesignPoint) -> floa
     and converges to the same point, so the two agree to the trim tolerance).
     """
     lin = linearize(model, design.trim, states=StateSet.CONTROL, outputs=("V", "h"))
-    plant = scale_plant(design.controller.loop_plant(lin), np.asarray(cfg.robustness.input_scale),
-                        np.asarray(cfg.robustness.output_scale))
-    return float(ncf_margin(plant, scaled_controller(design, cfg)).value)
+    scaling = plant_scaling(cfg)
+    plant = scale_plant(design.controller.loop_plant(lin), scaling.inputs, scaling.outputs)
+    return float(ncf_margin(plant, scaled_controller(design.controller, scaling)).value)
 
 
 def margin_boundaries(model: FlightModel, cfg: RunConfig, design: DesignPoint, *,
@@ -378,8 +352,8 @@ def margin_boundaries(model: FlightModel, cfg: RunConfig, design: DesignPoint, *
     """Altitude and velocity deviations where ``design``'s gap margin vanishes (section 5.3)."""
     rb = cfg.robustness
     v0, h0 = design.trim.velocity, design.trim.altitude
-    plant_at = plant_family(model, cfg, design) if plant_at is None else plant_at
-    k = scaled_controller(design, cfg)
+    plant_at = design_plant_family(model, cfg, design) if plant_at is None else plant_at
+    k = scaled_controller(design.controller, plant_scaling(cfg))
     alt_b = margin_boundary(plant_at, k, v0, h0, Axis.ALTITUDE,
                             max_deviation=2 * rb.altitude_span_m,
                             step=rb.altitude_span_m / 20, precision=rb.altitude_precision_m)

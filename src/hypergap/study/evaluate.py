@@ -28,6 +28,7 @@ from hypergap.geometry import build_vehicle
 from hypergap.guidance.dynamic_pressure import altitude_for_dynamic_pressure
 from hypergap.model import FullModel
 from hypergap.pipeline import stages
+from hypergap.pipeline.surrogate_stage import fit_full_model
 from hypergap.study.config import METRIC_COLUMNS, NEEDS_DESIGN, Metric, StudyConfig
 from hypergap.study.design import variant_config
 from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
@@ -120,7 +121,7 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
     full = timed("full model", lambda: FullModel(vehicle))
     if study.surrogate:
         def fit():
-            res = stages.run_surrogate(cfg, full)
+            res = fit_full_model(cfg, full)
             mf = res.model_file(full.vehicle_constants, name=f"study variant of {vcfg.name}",
                                 config_hash=cfg.hash)
             # the run reads its model back from the model file's text: do the same

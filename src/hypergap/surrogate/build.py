@@ -27,6 +27,7 @@ from hypergap import __version__
 from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
+from hypergap.records import Record
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, PAPER_EQ20, CandidateSet
 from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_database
 from hypergap.surrogate.fitting import FitMethod, PolynomialFit, Selection, fit_polynomial
@@ -79,7 +80,7 @@ class SurrogateSettings:
     n_samples: int = 1600
     n_validation: int = 400
     seed: int = 20230421
-    target_vaf: float = 99.0
+    target_vaf: float = 99.9
     screening_iterations: int = 64
     null_fraction: float = 0.25
     n_bootstrap: int = 400
@@ -111,7 +112,7 @@ class SurrogateSettings:
 
 
 @dataclass(frozen=True)
-class TableRow:
+class TableRow(Record):
     """One row of the Table 1 analogue (held-out metrics of one fit).
 
     Attributes

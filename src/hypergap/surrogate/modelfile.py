@@ -37,6 +37,7 @@ from hypergap.model.constants import (
     VehicleConstants,
 )
 from hypergap.options import parse_toml, read_toml_text
+from hypergap.records import Record
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
 
@@ -85,7 +86,7 @@ def _domain_problem(key: str, lo: float, hi: float) -> str | None:
 
 
 @dataclass(frozen=True)
-class ModelFile:
+class ModelFile(Record):
     """A complete polynomial model: vehicle constants, four coefficient polynomials, metadata.
 
     Attributes

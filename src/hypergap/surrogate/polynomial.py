@@ -20,6 +20,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hypergap.model.constants import VARIABLES
+from hypergap.records import Record
 from hypergap.surrogate.candidates import (  # noqa: F401  (candidate sets live next door)
     DEFAULT_CANDIDATES,
     PAPER_EQ20,
@@ -91,7 +92,7 @@ def _validate_powers(powers, field: str) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class Polynomial:
+class Polynomial(Record):
     """A polynomial in (alpha, delta_e, mach, phi, altitude), Laurent in Mach.
 
     Parameters

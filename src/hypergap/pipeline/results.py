@@ -1,0 +1,307 @@
+"""The content of ``results.json``, built from the typed stage results of a run.
+
+Every value comes from the frozen results in :class:`~hypergap.pipeline.outputs.Outputs`;
+the schema is documented in ``docs/results.md``.  The dictionary is written, never read back
+to render anything.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hypergap.analysis import MarginBoundary
+from hypergap.atmosphere import standard_atmosphere
+from hypergap.pipeline.stages import (
+    PAPER_ROBUSTNESS,
+    PAPER_TABLE1,
+    PathMargins,
+    RobustnessStudy,
+    TrimRow,
+    TrimRows,
+    trim_trends,
+)
+from hypergap.pipeline.surrogate_stage import SurrogateStage
+
+__all__ = ["build_results", "requirement_checks"]
+
+RAD2DEG = 180.0 / np.pi
+SCHEMA = "hypergap-results/1"
+
+
+def _num(x):
+    """JSON-friendly float: None for non-finite values."""
+    x = float(x)
+    return x if np.isfinite(x) else None
+
+
+def _surrogate_results(sur: SurrogateStage | None) -> dict | None:
+    if sur is None:  # a model-file run has no surrogate stage
+        return None
+    out = {}
+    for row in sur.table:
+        k = row.coefficient
+        entry = out.setdefault(k, {})
+        rec = {"vaf": row.vaf, "rmse": row.rmse, "msr": row.msr, "r2": row.r2,
+               "bias": row.bias, "terms": row.n_terms, "target_met": row.target_met}
+        if row.structure == "selected":
+            entry.update(rec)
+        else:
+            entry["paper_structure"] = rec
+        entry["paper_table1"] = {"vaf": PAPER_TABLE1[k][0], "rmse": PAPER_TABLE1[k][1]}
+    return out
+
+
+def _full_model_trim(row: TrimRow | None) -> dict | None:
+    if row is None:
+        return None
+    tp = row.point
+    return {"alpha_deg": _num(tp.alpha * RAD2DEG), "delta_e_deg": _num(tp.delta_e * RAD2DEG),
+            "phi": _num(tp.phi), "status": tp.status.name}
+
+
+def _trim_results(rows: tuple[TrimRow, ...], full_trim: TrimRows | None) -> list[dict]:
+    out = []
+    full_rows = full_trim.rows if full_trim is not None else (None,) * len(rows)
+    for r, f in zip(rows, full_rows):
+        tp = r.point
+        ok = tp.ok
+        out.append({
+            "mach": r.mach, "altitude_m": r.altitude,
+            "alpha_deg": _num(tp.alpha * RAD2DEG) if ok else None,
+            "delta_e_deg": _num(tp.delta_e * RAD2DEG) if ok else None,
+            "phi": _num(tp.phi) if ok else None,
+            "status": tp.status.name, "message": tp.message,
+            "paper": (None if r.paper is None else
+                      {"alpha_deg": r.paper[0], "delta_e_deg": r.paper[1], "phi": r.paper[2]}),
+            "full_model": _full_model_trim(f),
+            "modes": _modes(r.modes),
+            "short_period": (None if r.modes is None or r.modes.short_period is None else
+                             [complex(e).real for e in r.modes.short_period.eigenvalues]),
+            "rhp_poles": [] if r.modes is None else [str(complex(p)) for p in r.modes.rhp_poles],
+            "rhp_zeros": [] if r.modes is None else [str(complex(z)) for z in r.modes.rhp_zeros],
+        })
+    return out
+
+
+def _modes(analysis) -> dict | None:
+    if analysis is None:
+        return None
+    out = {}
+    for name in ("short_period", "phugoid", "height"):
+        m = getattr(analysis, name)
+        out[name] = None if m is None else {
+            "eigenvalues": [str(complex(e)) for e in m.eigenvalues],
+            "natural_frequency": _num(m.natural_frequency), "damping": _num(m.damping),
+            "unstable": bool(m.unstable)}
+    return out
+
+
+def _boundary(b: MarginBoundary) -> dict:
+    return {"value": _num(b.nearest), "increase": _num(b.increase), "decrease": _num(b.decrease),
+            "precision": b.precision, "max_deviation": b.max_deviation,
+            "limited_by_trim": list(b.limited_by_trim)}
+
+
+def _dynamic_pressure_change(b: MarginBoundary, velocity: float, altitude: float
+                             ) -> float | None:
+    """Relative change of q = rho V^2 / 2 at the nearer side of boundary ``b`` from the design
+    point (``velocity`` [m/s], ``altitude`` [m]) [-]."""
+    d = -b.decrease if b.decrease <= b.increase else b.increase
+    if not np.isfinite(d):
+        return None
+    v0, h0 = velocity, altitude
+    v1, h1 = (v0, h0 + d) if b.axis.value == "altitude" else (v0 + d, h0)
+    q0 = float(standard_atmosphere(h0).density) * v0**2
+    return float(standard_atmosphere(h1).density) * v1**2 / q0 - 1.0
+
+
+def _sensitivity(alt: float | None, vel: float | None, envelope) -> dict:
+    """Compare the two boundaries in the normalized scheduling variables (paper section 3).
+
+    A deviation d in altitude is d / ((h_max - h_min) / 2) in delta_h, likewise in velocity:
+    the axis whose boundary is nearer in these units is the more sensitive one.
+    """
+    half_h = 0.5 * (envelope.altitude[1] - envelope.altitude[0])
+    half_v = 0.5 * (envelope.velocity[1] - envelope.velocity[0])
+    dh = None if alt is None else alt / half_h
+    dv = None if vel is None else vel / half_v
+    if dh is None and dv is None:
+        which = None
+    elif dv is None or (dh is not None and dh < dv):
+        which = "altitude"
+    else:
+        which = "velocity"
+    return {"altitude_boundary_normalized": dh, "velocity_boundary_normalized": dv,
+            "more_sensitive_to": which}
+
+
+def _path_summary(p: PathMargins | None) -> dict | None:
+    if p is None:
+        return None
+    gm = p.margins.gap_margin
+    ok = np.isfinite(gm)
+    return {"points": int(ok.sum()), "stable": int(p.margins.stable.sum()),
+            "min_gap_margin": _num(np.min(gm[ok])) if ok.any() else None,
+            "positive_margin_fraction": float(np.mean(gm[ok] > 0)) if ok.any() else None,
+            "first_negative_margin_time_s": (_num(p.t[ok][np.argmax(gm[ok] <= 0)])
+                                             if ok.any() and np.any(gm[ok] <= 0) else None)}
+
+
+def _design_point(s: RobustnessStudy) -> dict:
+    m = s.map
+    return {"name": m.name, "velocity_mps": m.design_velocity, "altitude_m": m.design_altitude,
+            "ncsm": m.ncsm_design, "altitude_boundary": _boundary(s.altitude_boundary),
+            "velocity_boundary": _boundary(s.velocity_boundary),
+            "theorem_check": {k: int(getattr(m.theorem, k)) for k in _THEOREM_KEYS},
+            "along_ascent": _path_summary(s.path)}
+
+
+_THEOREM_KEYS = ("points", "stable", "unstable_with_positive_margin", "guaranteed",
+                 "conservative")
+
+
+def _robustness_results(studies: tuple[RobustnessStudy, ...], envelope) -> dict:
+    if not studies:
+        return {"design_points": [], "ncsm_design_point": None, "altitude_boundary_m": None,
+                "velocity_boundary_mps": None, "theorem_check": None,
+                "paper": PAPER_ROBUSTNESS}
+    start = studies[0]
+    v0, h0 = start.map.design_velocity, start.map.design_altitude
+    alt, vel = _boundary(start.altitude_boundary), _boundary(start.velocity_boundary)
+    theorem = {k: sum(int(getattr(s.map.theorem, k)) for s in studies) for k in _THEOREM_KEYS}
+    theorem["conservatism"] = (theorem["conservative"] / theorem["stable"]
+                               if theorem["stable"] else 0.0)
+    return {
+        "design_points": [_design_point(s) for s in studies],
+        "ncsm_design_point": start.map.ncsm_design,
+        "altitude_boundary_m": alt["value"],
+        "altitude_boundary_precision_m": alt["precision"],
+        "velocity_boundary_mps": vel["value"],
+        "velocity_boundary_precision_mps": vel["precision"],
+        **_sensitivity(alt["value"], vel["value"], envelope),
+        "altitude_boundary_dynamic_pressure_change": _dynamic_pressure_change(
+            start.altitude_boundary, v0, h0),
+        "velocity_boundary_dynamic_pressure_change": _dynamic_pressure_change(
+            start.velocity_boundary, v0, h0),
+        "theorem_check": theorem,
+        "paper": PAPER_ROBUSTNESS,
+    }
+
+
+def _heating_results(heating) -> dict | None:
+    """Stagnation-point heating along the plan (hypergap.guidance.heating), or None."""
+    if heating is None:
+        return None
+    return {"method": "Sutton-Graves (NASA TR R-376, 1971)",
+            "nose_radius_m": heating.nose_radius,
+            "peak_heat_flux_w_m2": heating.peak_heat_flux,
+            "time_of_peak_s": heating.time_of_peak, "heat_load_j_m2": heating.heat_load,
+            "limit_w_m2": heating.limit, "met": heating.met}
+
+
+def _check(name: str, value, op: str, required: float, unit: str = "") -> dict:
+    """One requirement: ``value op required``; ``met`` is None when there is no value."""
+    ok = None
+    if value is not None and np.isfinite(value):
+        ok = bool(value <= required) if op == "<=" else bool(value >= required)
+    return {"name": name, "value": None if value is None else _num(value), "op": op,
+            "required": float(required), "unit": unit, "met": ok}
+
+
+def requirement_checks(cfg, results: dict) -> list[dict]:
+    """Every target and requirement of the run, met or missed, from the configured values.
+
+    Surrogate held-out VAF of each coefficient (``surrogate.target_vaf``; none in a
+    model-file run), closed-loop tracking (``requirements.max_altitude_error_m``,
+    ``max_velocity_error_mps``), trim coverage of the envelope grid
+    (``requirements.trim_coverage``) and, at each design point, the fraction of the ascent
+    with a positive gap margin (``requirements.gap_margin_coverage``).  A requirement whose
+    stage did not complete has ``value`` None and ``met`` None (not met).
+    """
+    req = cfg.requirements
+    sur = results["surrogate"] or {}
+    out = [_check(f"surrogate {k} held-out VAF", sur[k].get("vaf"), ">=",
+                  cfg.surrogate.target_vaf, "%") for k in sur]
+    asc = results["ascent"]
+    out.append(_check("ascent max |h error|", asc.get("max_altitude_error_m"), "<=",
+                      req.max_altitude_error_m, "m"))
+    out.append(_check("ascent max |V error|", asc.get("max_velocity_error_mps"), "<=",
+                      req.max_velocity_error_mps, "m/s"))
+    env = results["trim_envelope"]
+    cover = env["trimmed"] / env["points"] if env["points"] else None
+    out.append(_check("trim coverage of the envelope grid", cover, ">=", req.trim_coverage))
+    for d in results["robustness"]["design_points"]:
+        along = d["along_ascent"] or {}
+        out.append(_check(f"positive gap margin along the ascent ({d['name']})",
+                          along.get("positive_margin_fraction"), ">=",
+                          req.gap_margin_coverage))
+    return out
+
+
+def _ascent_results(plan, sim) -> dict:
+    if plan is None:
+        return {"phases": [], "max_altitude_error_m": None, "max_velocity_error_mps": None}
+    phases = [{
+        "name": s.name, "t_start_s": s.t_start, "t_end_s": s.t_end,
+        "altitude_start_m": s.altitude_start, "altitude_end_m": s.altitude_end,
+        "altitude_start_geopotential_m": s.altitude_start_geopotential,
+        "altitude_end_geopotential_m": s.altitude_end_geopotential,
+        "mach_start": s.mach_start, "mach_end": s.mach_end,
+        "velocity_start_mps": s.velocity_start, "velocity_end_mps": s.velocity_end,
+        "dynamic_pressure_start_pa": s.q_start, "dynamic_pressure_end_pa": s.q_end,
+    } for s in plan.summary]
+    out = {"phases": phases, "duration_s": float(plan.t[-1] - plan.t[0])}
+    if sim is not None:
+        m = sim.metrics
+        out.update({
+            "completed": bool(m.completed), "message": sim.message,
+            "max_altitude_error_m": m.max_altitude_error,
+            "max_velocity_error_mps": m.max_velocity_error,
+            "rms_altitude_error_m": m.rms_altitude_error,
+            "rms_velocity_error_mps": m.rms_velocity_error,
+            "max_alpha_deg": m.max_alpha * RAD2DEG, "min_alpha_deg": m.min_alpha * RAD2DEG,
+            "max_abs_delta_e_deg": m.max_abs_delta_e * RAD2DEG,
+            "max_abs_delta_e_rate_deg_s": m.max_abs_delta_e_rate * RAD2DEG,
+            "max_phi": m.max_phi, "min_phi": m.min_phi,
+            "saturated_fraction": m.saturated_fraction,
+        })
+    return out
+
+
+
+
+def _vehicle_results(o) -> dict:
+    if o.vehicle is not None:
+        return o.vehicle.summary().to_dict()
+    # a model-file run: the model's constants stand for the vehicle
+    vc = o.model_file.vehicle
+    return {"model_file": str(o.cfg.model_path), "name": o.model_file.name,
+            **{k: getattr(vc, k) for k in ("mass", "pitch_inertia", "reference_area",
+                                           "reference_length", "capture_area",
+                                           "thrust_offset")}}
+
+
+def build_results(o, timings: dict) -> dict:
+    """The ``results.json`` dictionary of a run's :class:`~hypergap.pipeline.outputs.Outputs`
+    (``timings``: stage name -> seconds)."""
+    results = {
+        "schema": SCHEMA,
+        "vehicle": _vehicle_results(o),
+        "surrogate": _surrogate_results(o.surrogate),
+        "trim_table": _trim_results(o.trim_rows, o.full_trim),
+        "trim_trends": trim_trends(o.envelope),
+        "trim_envelope": {"points": int(np.size(o.envelope.status)),
+                          "trimmed": int(np.sum(o.envelope.ok))},
+        "lpv": {"eps_max": o.cfg.lpv.eps_max, "metric": o.cfg.lpv.metric,
+                "nodes_velocity": int(len(o.lpv.nodes_v)),
+                "nodes_altitude": int(len(o.lpv.nodes_h)),
+                "max_neighbour_gap": _num(o.lpv.max_neighbour_gap),
+                "converged": bool(o.lpv.converged)},
+        "ascent": _ascent_results(o.plan, o.simulation),
+        "heating": _heating_results(o.heating),
+        "robustness": _robustness_results(o.robustness, o.lpv.envelope),
+        "failures": list(o.failures),
+        "timings": dict(timings),
+    }
+    results["requirements"] = requirement_checks(o.cfg, results)
+    return results
