@@ -64,7 +64,8 @@ def test_table_points_of_the_default_envelope_are_the_papers_table2():
     assert [(m, h) for m, h, _ in pts] == pytest.approx(
         [(6.0, 25e3), (7.0, 26e3), (8.0, 27e3), (9.0, 28e3), (10.0, 29e3)], abs=1e-9)
     assert pts[0][2] == pytest.approx((2.1645, 14.4488, 0.391))
-    other = table_points(load_run_config(overrides={"envelope.mach": [13.0, 17.0]}))
+    other = table_points(load_run_config(overrides={"envelope.mach": [13.0, 17.0],
+                                                    "database.mach": [5.0, 18.0]}))
     assert all(p is None for _, _, p in other)
 
 
