@@ -1,6 +1,13 @@
 """``hypergap aero MESH --out DIR``: the panel-method aerodynamic deck of any closed surface.
 
-Writes ``DIR/deck.csv`` (columns :data:`hypergap.aero.deck.DECK_COLUMNS`), ``DIR/cp.vtu`` (the
+Inviscid unless ``--altitude-km`` gives the freestream state (US Standard Atmosphere 1976): then
+skin friction is added (:mod:`hypergap.aero.viscous`) with the options of the vehicle file's
+``[viscous]`` table (:data:`hypergap.geometry.config.SECTIONS`, the one declaration shared with
+the configuration: ``--transition-reynolds``, ``--wall-mode``, ``--wall-temperature``,
+``--emissivity``), and the deck gains a ``CD_friction`` column.
+
+Writes ``DIR/deck.csv`` (columns :data:`hypergap.aero.deck.DECK_COLUMNS`, plus ``CD_friction``
+with friction), ``DIR/cp.vtu`` (the
 surface in the body frame [m] with one Cp cell array per grid point, named
 ``cp_M<mach>_a<alpha_deg>``), ``DIR/deck.html`` and ``DIR/deck.json`` (reference and repairs).
 See docs/aero-cli.md.
@@ -24,11 +31,71 @@ from hypergap.aero.importers import (
     read_surface,
 )
 from hypergap.aero.pressure import PanelMethod
+from hypergap.aero.viscous import Freestream, ViscousSettings
+from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
+from hypergap.geometry.config import SECTIONS
+from hypergap.options import Kind, Option, parse_section
 from hypergap.report.aero_deck import deck_page_html
 from hypergap.validation import InputError, as_enum, check_range
 
-__all__ = ["register", "parse_list"]
+__all__ = ["ALTITUDE_OPTION", "VISCOUS_OPTIONS", "register", "parse_list", "viscous_settings"]
+
+#: ``--altitude-km``: the freestream state of the skin friction (US 1976, geometric altitude).
+ALTITUDE_OPTION = Option("altitude_km", Kind.FLOAT, None, 0.0, MAX_ALTITUDE / 1e3,
+                         "geometric altitude of the freestream p, T (US Standard Atmosphere "
+                         "1976) [km]; given, skin friction is added", scale=1e3)
+#: The friction options: the ``[viscous]`` declarations of the vehicle file (one declaration
+#: per option), except ``enabled`` (``--altitude-km`` given is what enables friction here).
+VISCOUS_OPTIONS: tuple[Option, ...] = tuple(o for o in SECTIONS["viscous"] if o.key != "enabled")
+
+
+def _flag(opt: Option) -> str:
+    return "--" + opt.key.replace("_", "-")
+
+
+def _add_option(p: argparse.ArgumentParser, opt: Option, extra: str = "") -> None:
+    """An argparse argument from a declared :class:`Option` (default None: not given)."""
+    dest = opt.key
+    if opt.kind is Kind.STR:
+        p.add_argument(_flag(opt), dest=dest, default=None, choices=list(opt.choices),
+                       help=f"{opt.doc} (default {opt.default}){extra}")
+    elif opt.kind is Kind.FLOAT:
+        rng = f"[{opt.lo:g}, {opt.hi:g}]"
+        default = "" if opt.default is None else f", default {opt.default:g}"
+        p.add_argument(_flag(opt), dest=dest, type=float, default=None,
+                       help=f"{opt.doc}, in {rng}{default}{extra}")
+    else:  # pragma: no cover - no other kind is declared for this command
+        raise TypeError(f"option kind {opt.kind} has no command-line form")
+
+
+def _option_value(opt: Option, value):
+    """Checked SI value of a declared option given on the command line (the flag is named)."""
+    if opt.kind is Kind.STR:
+        return value  # argparse checked the choices
+    return check_range(_flag(opt), value, opt.lo, opt.hi) * opt.scale
+
+
+def viscous_settings(args: argparse.Namespace) -> tuple[float | None, ViscousSettings | None]:
+    """Altitude [m] and friction options of the command line (None, None: inviscid).
+
+    Raises
+    ------
+    InputError
+        A value outside its declared range (NaN and inf included), or a friction option
+        given without ``--altitude-km``.
+    """
+    given = [o for o in VISCOUS_OPTIONS if getattr(args, o.key) is not None]
+    if getattr(args, ALTITUDE_OPTION.key) is None:
+        if given:
+            flag = _flag(given[0])
+            raise InputError(flag, f"{flag} needs {_flag(ALTITUDE_OPTION)} (skin friction is "
+                                   "computed only with a freestream state)")
+        return None, None
+    altitude = _option_value(ALTITUDE_OPTION, getattr(args, ALTITUDE_OPTION.key))
+    values = parse_section(None, VISCOUS_OPTIONS, section="viscous")  # declared defaults
+    values.update({o.field: _option_value(o, getattr(args, o.key)) for o in given})
+    return altitude, ViscousSettings(enabled=True, **values)
 
 
 def parse_list(name: str, text: str, count: int | None = None) -> list[float]:
@@ -81,6 +148,9 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=float, default=1.4, help="ratio of specific heats")
     p.add_argument("--method", default=PanelMethod.TANGENT_WEDGE_PM.value,
                    choices=[m.value for m in PanelMethod], help="surface-pressure method")
+    _add_option(p, ALTITUDE_OPTION)
+    for opt in VISCOUS_OPTIONS:
+        _add_option(p, opt, " (with --altitude-km)")
     p.add_argument("--repair", action="store_true",
                    help="merge duplicate vertices, drop degenerate faces and re-wind faces "
                    "outward (each repair is reported); without it a defect is an error")
@@ -102,10 +172,13 @@ def _handle(args: argparse.Namespace) -> int:
     if args.moment_point is not None:
         point = np.asarray(parse_list("--moment-point", args.moment_point, 3)) \
             * factors
+    altitude, viscous = viscous_settings(args)
+    freestream = None if altitude is None else Freestream.at_altitude(altitude)
     imported = read_surface(args.mesh, frame=frame, units=units, repair=args.repair)
     mesh = imported.mesh
     ref = default_reference(mesh, area=area, length=length, moment_point=point)
-    deck = compute_deck(mesh, ref, mach, alpha, gamma=args.gamma, method=method)
+    deck = compute_deck(mesh, ref, mach, alpha, gamma=args.gamma, method=method,
+                        freestream=freestream, viscous=viscous)
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -133,8 +206,17 @@ def _handle(args: argparse.Namespace) -> int:
                       "moment_point_m": list(ref.moment_point), "defaults": defaults},
         "method": deck.method.value, "gamma": args.gamma, "repairs": list(imported.repairs),
         "all_valid": bool(np.all(deck.valid)),
+        "friction": None if freestream is None else {
+            "altitude_m": altitude, "pressure_pa": float(freestream.pressure),
+            "temperature_k": float(freestream.temperature),
+            "atmosphere": "US Standard Atmosphere 1976",
+            "transition_reynolds": viscous.transition_reynolds,
+            "wall_mode": viscous.wall_mode.value,
+            "wall_temperature_k": viscous.wall_temperature, "emissivity": viscous.emissivity,
+        },
     }
     atomic_write_text(out / "deck.json", json.dumps(info, indent=2) + "\n")
-    print(f"hypergap aero: {mesh.n_faces} faces, {deck.CL.size} conditions -> {out}/"
+    kind = "inviscid" if freestream is None else f"with friction at {altitude / 1e3:g} km"
+    print(f"hypergap aero: {mesh.n_faces} faces, {deck.CL.size} conditions, {kind} -> {out}/"
           + (f" (repaired: {'; '.join(imported.repairs)})" if imported.repairs else ""))
     return 0 if info["all_valid"] else 1
