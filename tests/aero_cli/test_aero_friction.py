@@ -184,6 +184,8 @@ def test_laminar_friction_scales_as_blasius(k, altitude_km, mach):
         (["--altitude-km", "inf"], "--altitude-km"),
         (["--altitude-km=-1"], "--altitude-km"),
         (["--altitude-km", "87"], "--altitude-km"),
+        (["--altitude-km", "abc"], "--altitude-km"),
+        (["--altitude-km", "30", "--emissivity", "x"], "--emissivity"),
         (["--altitude-km", "30", "--transition-reynolds", "10"], "--transition-reynolds"),
         (["--altitude-km", "30", "--transition-reynolds", "nan"], "--transition-reynolds"),
         (["--altitude-km", "30", "--emissivity", "0"], "--emissivity"),

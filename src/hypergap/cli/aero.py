@@ -35,7 +35,7 @@ from hypergap.aero.viscous import Freestream, ViscousSettings
 from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
 from hypergap.geometry.config import SECTIONS
-from hypergap.options import Kind, Option, parse_section
+from hypergap.options import Kind, Option, add_flag, flag_value, parse_section, parse_value
 from hypergap.report.aero_deck import deck_page_html
 from hypergap.validation import InputError, as_enum, check_range
 
@@ -54,26 +54,31 @@ def _flag(opt: Option) -> str:
     return "--" + opt.key.replace("_", "-")
 
 
-def _add_option(p: argparse.ArgumentParser, opt: Option, extra: str = "") -> None:
-    """An argparse argument from a declared :class:`Option` (default None: not given)."""
-    dest = opt.key
-    if opt.kind is Kind.STR:
-        p.add_argument(_flag(opt), dest=dest, default=None, choices=list(opt.choices),
-                       help=f"{opt.doc} (default {opt.default}){extra}")
-    elif opt.kind is Kind.FLOAT:
-        rng = f"[{opt.lo:g}, {opt.hi:g}]"
-        default = "" if opt.default is None else f", default {opt.default:g}"
-        p.add_argument(_flag(opt), dest=dest, type=float, default=None,
-                       help=f"{opt.doc}, in {rng}{default}{extra}")
-    else:  # pragma: no cover - no other kind is declared for this command
-        raise TypeError(f"option kind {opt.kind} has no command-line form")
+def _add_options(p: argparse.ArgumentParser) -> None:
+    """``--altitude-km`` and the ``[viscous]`` flags, each from its one declaration."""
+    alt = ALTITUDE_OPTION
+    p.add_argument(_flag(alt), dest=alt.key, default=None, metavar="KM",
+                   help=f"{alt.doc}, allowed [{alt.lo:g}, {alt.hi:g}] (default: none, inviscid)")
+    for opt in VISCOUS_OPTIONS:
+        dotted = f"viscous.{opt.key}"
+        if opt.kind is Kind.STR:
+            p.add_argument(_flag(opt), dest=opt.key, default=None, choices=list(opt.choices),
+                           help=f"{opt.doc}; as {dotted} (default {opt.default}; with "
+                                "--altitude-km)")
+        else:
+            add_flag(p, _flag(opt), opt, dotted=dotted,
+                     help=f"{opt.doc}; with --altitude-km")
 
 
-def _option_value(opt: Option, value):
-    """Checked SI value of a declared option given on the command line (the flag is named)."""
-    if opt.kind is Kind.STR:
-        return value  # argparse checked the choices
-    return check_range(_flag(opt), value, opt.lo, opt.hi) * opt.scale
+def _altitude(text: str) -> float:
+    """``--altitude-km`` text to metres, checked against :data:`ALTITUDE_OPTION`."""
+    flag = _flag(ALTITUDE_OPTION)
+    try:
+        value = float(str(text).strip())
+    except ValueError:
+        raise InputError(flag, f"{flag} {text!r} must be a number in [{ALTITUDE_OPTION.lo:g}, "
+                               f"{ALTITUDE_OPTION.hi:g}] km") from None
+    return float(parse_value(ALTITUDE_OPTION, value, name=flag))
 
 
 def viscous_settings(args: argparse.Namespace) -> tuple[float | None, ViscousSettings | None]:
@@ -92,9 +97,12 @@ def viscous_settings(args: argparse.Namespace) -> tuple[float | None, ViscousSet
             raise InputError(flag, f"{flag} needs {_flag(ALTITUDE_OPTION)} (skin friction is "
                                    "computed only with a freestream state)")
         return None, None
-    altitude = _option_value(ALTITUDE_OPTION, getattr(args, ALTITUDE_OPTION.key))
+    altitude = _altitude(getattr(args, ALTITUDE_OPTION.key))
     values = parse_section(None, VISCOUS_OPTIONS, section="viscous")  # declared defaults
-    values.update({o.field: _option_value(o, getattr(args, o.key)) for o in given})
+    for opt in given:
+        raw = getattr(args, opt.key)
+        values[opt.field] = raw if opt.kind is Kind.STR else flag_value(
+            raw, opt, flag=_flag(opt), dotted=f"viscous.{opt.key}")
     return altitude, ViscousSettings(enabled=True, **values)
 
 
@@ -148,9 +156,7 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=float, default=1.4, help="ratio of specific heats")
     p.add_argument("--method", default=PanelMethod.TANGENT_WEDGE_PM.value,
                    choices=[m.value for m in PanelMethod], help="surface-pressure method")
-    _add_option(p, ALTITUDE_OPTION)
-    for opt in VISCOUS_OPTIONS:
-        _add_option(p, opt, " (with --altitude-km)")
+    _add_options(p)
     p.add_argument("--repair", action="store_true",
                    help="merge duplicate vertices, drop degenerate faces and re-wind faces "
                    "outward (each repair is reported); without it a defect is an error")
