@@ -3,13 +3,13 @@
 References:
 
 * the laminar flat plate: Blasius, mean skin friction C_F = 1.328 / sqrt(Re_L) on one side of
-  a plate of length L (White, *Viscous Fluid Flow*, 3rd ed., 2006, Sec. 4-3, the Blasius flat plate), made
-  compressible with Eckert's reference temperature T*/T_e = 0.5 + 0.039 M_e^2 + 0.5 T_w/T_e and
+  a plate of length L (White, *Viscous Fluid Flow*, 3rd ed., 2006, Sec. 4-3), made compressible
+  with Eckert's reference temperature T*/T_e = 0.5 + 0.039 M_e^2 + 0.5 T_w/T_e and
   the Chapman-Rubesin factor C* = rho* mu* / (rho_e mu_e) (Eckert, J. Aeronaut. Sci. 22(8), 1955;
   White 2006, ch. 7; Anderson, *Hypersonic and High-Temperature Gas Dynamics*, 2006, Sec. 6.9):
   C_F = 1.328 sqrt(C* / Re_L), written out in this file (not the project's friction code);
 * air: R = 8314.32 / 28.9644 J/(kg K) and Sutherland's viscosity with beta = 1.458e-6,
-  S = 110.4 K (U.S. Standard Atmosphere 1976, NOAA-S/T 76-1562, Eqs. 51 and the M0 of Table 2).
+  S = 110.4 K (U.S. Standard Atmosphere 1976, NOAA-S/T 76-1562, Eq. 51, and R* / M0).
 """
 
 from __future__ import annotations
