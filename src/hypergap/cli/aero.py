@@ -7,9 +7,9 @@ the configuration: ``--transition-reynolds``, ``--wall-mode``, ``--wall-temperat
 ``--emissivity``), and the deck gains a ``CD_friction`` column.
 
 Writes ``DIR/deck.csv`` (columns :data:`hypergap.aero.deck.DECK_COLUMNS`, plus ``CD_friction``
-with friction), ``DIR/cp.vtu`` (the
-surface in the body frame [m] with one Cp cell array per grid point, named
-``cp_M<mach>_a<alpha_deg>``), ``DIR/deck.html`` and ``DIR/deck.json`` (reference and repairs).
+with friction), ``DIR/cp.vtu`` (the surface in the body frame [m] with one Cp cell array per
+grid point, named ``cp_M<mach>_a<alpha_deg>``), ``DIR/deck.html`` and ``DIR/deck.json``
+(reference, repairs and the friction state).
 See docs/aero-cli.md.
 """
 
