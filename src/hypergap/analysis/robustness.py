@@ -22,9 +22,9 @@ from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
-from scipy.optimize import brentq
 
 from hypergap._blas import single_blas_threaded
+from hypergap.analysis._bracket import bracket_roots
 from hypergap.analysis.closed_loop import is_internally_stable
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
 from hypergap.units import to_db
@@ -152,6 +152,13 @@ class RobustnessMap:
         """nu-gap in dB, 20 log10 nu."""
         with np.errstate(divide="ignore"):
             return to_db(self.nu_gap)
+
+
+def along_axis(axis: Axis, velocity: float, altitude: float, d: float) -> tuple[float, float]:
+    """(velocity [m/s], altitude [m]) at deviation ``d`` [m/s or m] from a point along ``axis``."""
+    if axis is Axis.ALTITUDE:
+        return float(velocity), float(altitude + d)
+    return float(velocity + d), float(altitude)
 
 
 def _plant_grid(plant_at: PlantFamily, velocities, altitudes):
@@ -360,7 +367,8 @@ def margin_boundary(
 
     The margin f(d) = mu(d) - nu(d) along the axis is sampled outward in steps of ``step``
     until it changes sign, then the root is refined by Brent's method (scipy ``brentq``) to
-    ``precision`` (Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4).
+    ``precision`` (Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4;
+    :func:`hypergap.analysis._bracket.bracket_roots`).
 
     Parameters
     ----------
@@ -384,46 +392,21 @@ def margin_boundary(
         raise TrimInfeasible(f"no trim at the design point V = {design_velocity:.1f} m/s, "
                              f"h = {design_altitude:.0f} m", field="design_point")
     b_design = float(ncf_margin(design, controller, sign=sign).value)
-    count = [0]
 
     def f(d: float) -> float:
-        vel, alt = design_velocity, design_altitude
-        if axis is Axis.ALTITUDE:
-            alt = design_altitude + d
-        else:
-            vel = design_velocity + d
-        count[0] += 1
-        plant = plant_at(float(vel), float(alt))
+        plant = plant_at(*along_axis(axis, design_velocity, design_altitude, d))
         if plant is None:
             return float("nan")
         mu = b_design if margin == "certified" else ncf_margin(plant, controller, sign=sign).value
         return float(mu - nu_gap(design, plant).value)
 
-    results, limited = [], []
-    for direction in (1.0, -1.0):
-        prev_d = 0.0
-        root, hit_trim = np.inf, False
-        d = step
-        while d <= max_deviation + 1e-12:
-            val = f(direction * d)
-            if np.isnan(val):
-                hit_trim = True
-                break
-            if val <= 0.0:
-                lo, hi = sorted((direction * prev_d, direction * d))
-                r = brentq(f, lo, hi, xtol=precision, rtol=4 * np.finfo(float).eps)
-                root = abs(r)
-                break
-            prev_d = d
-            d += step
-        results.append(root)
-        limited.append(hit_trim)
+    br = bracket_roots(f, max_deviation=max_deviation, step=step, precision=precision)
     return MarginBoundary(
         axis=axis,
-        increase=float(results[0]),
-        decrease=float(results[1]),
+        increase=br.increase,
+        decrease=br.decrease,
         precision=float(precision),
         max_deviation=float(max_deviation),
-        limited_by_trim=(limited[0], limited[1]),
-        evaluations=count[0],
+        limited_by_trim=br.limited,
+        evaluations=br.evaluations,
     )
