@@ -158,6 +158,10 @@ class HeldReference:
         ``duration`` [s]."""
         x = check_array("state", state, shape=(5,))
         u = check_array("inputs", inputs, shape=(2,))
+        for name, v in (("state", x), ("inputs", u)):
+            if not np.all(np.isfinite(v)):
+                raise InputError(name, f"{name} = {v.tolist()} must be finite")
+        check_range("duration", duration, 0.0, None, lo_open=True, unit="s")
         return cls(np.array([0.0, float(duration)]), np.stack([x, x]), np.stack([u, u]),
                    float(phi_max))
 
