@@ -4,6 +4,7 @@ Liu et al. (2023), section 4.2; see docs/control.md.
 """
 
 from hypergap.control.design import design_lqi_on_plan, plan_plant, trimmed_plant
+from hypergap.control.gap_schedule import PathCoverage, SwitchedLQI, cover_path
 from hypergap.control.lqi import (
     CONTROL_STATES,
     DEFAULT_Q,
@@ -29,10 +30,13 @@ __all__ = [
     "ActuatorLimits",
     "AscentSimulation",
     "LQIController",
+    "PathCoverage",
     "Perturbation",
     "ScheduledLQI",
+    "SwitchedLQI",
     "TrackingMetrics",
     "augmented_system",
+    "cover_path",
     "design_lqi",
     "design_lqi_on_plan",
     "design_lqi_schedule",

@@ -228,8 +228,11 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
         Nominal flight model.
     plan : AscentPlan
         From :func:`hypergap.guidance.plan_ascent`.
-    controller : LQIController or ScheduledLQI
-        Anything with ``gains_at(velocity, altitude) -> (K_x, K_z)``.
+    controller : LQIController, ScheduledLQI or SwitchedLQI
+        Anything with ``gains_at(velocity, altitude) -> (K_x, K_z)``, or a switched controller
+        with ``segments(t_end)`` and ``bumpless(...)`` (:class:`hypergap.control.SwitchedLQI`:
+        flown segment by segment, the integrator states reset at each switch so that the
+        command is continuous).
     actuator : ActuatorLimits, optional
         Default ``ActuatorLimits(phi=(0, plan.phi_max))``.
     disturbances : callable, optional
@@ -260,7 +263,8 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
     act = actuator if actuator is not None else ActuatorLimits(phi=(0.0, plan.phi_max))
     if not isinstance(act, ActuatorLimits):
         raise InputError("actuator", "actuator must be an ActuatorLimits")
-    if not callable(getattr(controller, "gains_at", None)):
+    if not (callable(getattr(controller, "gains_at", None))
+            or callable(getattr(controller, "segments", None))):
         raise InputError("controller", "controller must have gains_at(velocity, altitude)")
     if disturbances is not None and not callable(disturbances):
         raise InputError("disturbances", "disturbances must be a callable d(t)")
@@ -282,21 +286,23 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
         de = np.clip(y[..., 7], de_lo, de_hi) if rate_limited else de_c  # hard stops
         return de_c, np.stack([de, np.clip(uc[..., 1], ph_lo, ph_hi)], axis=-1)
 
-    def rhs(t, y):
-        x, xe = y[:5], y[5:7]
-        if not (np.all(np.isfinite(y)) and x[1] > 1.0):
-            return np.zeros_like(y)  # a diverged trial stage: the stall event ends the run
-        uc, xp, r, _ = _law(ref, controller, command_offset, t, x, xe)
-        de_c, u = applied(y, uc)
-        dx = derivatives(flown, x, u)
-        if disturbances is not None:
-            dx = dx + np.asarray(disturbances(t), dtype=float)
-        dxe = r - xp[[0, 2]]
-        out = [dx, dxe]
-        if rate_limited:
-            out.append([np.clip((de_c - y[7]) / act.time_constant, -act.delta_e_rate,
-                                act.delta_e_rate)])
-        return np.concatenate(out)
+    def make_rhs(ctrl):
+        def rhs(t, y):
+            x, xe = y[:5], y[5:7]
+            if not (np.all(np.isfinite(y)) and x[1] > 1.0):
+                return np.zeros_like(y)  # a diverged trial stage: the stall event ends the run
+            uc, xp, r, _ = _law(ref, ctrl, command_offset, t, x, xe)
+            de_c, u = applied(y, uc)
+            dx = derivatives(flown, x, u)
+            if disturbances is not None:
+                dx = dx + np.asarray(disturbances(t), dtype=float)
+            dxe = r - xp[[0, 2]]
+            out = [dx, dxe]
+            if rate_limited:
+                out.append([np.clip((de_c - y[7]) / act.time_constant, -act.delta_e_rate,
+                                    act.delta_e_rate)])
+            return np.concatenate(out)
+        return rhs
 
     def abort(t, y):
         xr, _ = ref(t)
@@ -316,26 +322,52 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
             t_eval = np.append(t_eval, t1)
     else:
         t_eval = np.linspace(0.0, t1, int(np.ceil(t1 / output_dt)) + 1)
-    sol = solve_ivp(rhs, (0.0, t1), y0, method=method, t_eval=t_eval, max_step=max_step,
-                    rtol=rtol, atol=tol, events=(abort, stall))
-    t = sol.t
-    y = sol.y.T
+    # a switched controller (SwitchedLQI) is flown segment by segment, the integrators reset
+    # at each switch for bumpless transfer; a fixed or interpolated one is a single segment
+    segments = controller.segments(t1) if callable(getattr(controller, "segments", None)) \
+        else [(0.0, t1, controller)]
+    ts, ys, laws, y_start, prev = [], [], [], y0, None
+    status, message, events = 0, "", None
+    for k, (ta, tb, ctrl) in enumerate(segments):
+        if prev is not None:
+            _, xp_s, r_s, _ = _law(ref, prev, command_offset, ta, y_start[:5], y_start[5:7])
+            y_start = y_start.copy()
+            y_start[5:7] = controller.bumpless(y_start[5:7], xp_s, r_s, prev, ctrl)
+        last = k == len(segments) - 1
+        te = t_eval[(t_eval > ta) & ((t_eval <= tb) if last else (t_eval < tb))]
+        te = np.concatenate([[ta], te, [] if last and te.size and te[-1] >= tb else [tb]])
+        sol = solve_ivp(make_rhs(ctrl), (ta, tb), y_start, method=method, t_eval=te,
+                        max_step=max_step, rtol=rtol, atol=tol, events=(abort, stall))
+        keep = slice(0 if k == 0 else 1, None)  # the segment start is the previous end
+        ts.append(sol.t[keep])
+        ys.append(sol.y.T[keep])
+        laws.append(ctrl)
+        status, message, events = sol.status, sol.message, sol.t_events
+        if any(ev.size for ev in sol.t_events) or sol.status != 0:
+            break
+        y_start, prev = sol.y[:, -1], ctrl
+    t = np.concatenate(ts)
+    y = np.concatenate(ys)
     x, xe = y[:, :5], y[:, 5:7]
-    uc, xp, r, xr = _law(ref, controller, command_offset, t, x, xe)
+    parts = [_law(ref, c, command_offset, tk, yk[:, :5], yk[:, 5:7])
+             for c, tk, yk in zip(laws, ts, ys)]
+    uc, xp, r, xr = (np.concatenate([p[n] for p in parts]) for n in range(4))
+    # drop the segment-end samples that are not output times (kept only for the transfer)
+    on_grid = np.isin(t, t_eval) | (t == t[-1])
+    t, y, x, xe, uc, xp, r, xr = (a[on_grid] for a in (t, y, x, xe, uc, xp, r, xr))
     de_c, u = applied(y, uc)
     ref = np.stack([xr[:, 1], xr[:, 0]], axis=-1) + r
     v_err = x[:, 1] - ref[:, 0]
     h_err = x[:, 0] - ref[:, 1]
-    aborted = any(ev.size for ev in sol.t_events)
-    completed = bool(sol.status == 0 and not aborted and t.size and t[-1] >= t1 - 1e-9)
+    aborted = any(ev.size for ev in events)
+    completed = bool(status == 0 and not aborted and t.size and t[-1] >= t1 - 1e-9)
     saturated = (uc[:, 0] < de_lo) | (uc[:, 0] > de_hi) | (uc[:, 1] < ph_lo) | \
         (uc[:, 1] > ph_hi)
-    message = sol.message
-    if sol.t_events[0].size:
-        message = f"aborted at t = {sol.t_events[0][0]:.2f} s: altitude error above " \
+    if events[0].size:
+        message = f"aborted at t = {events[0][0]:.2f} s: altitude error above " \
                   f"{abort_altitude_error} m"
-    elif sol.t_events[1].size:
-        message = f"aborted at t = {sol.t_events[1][0]:.2f} s: airspeed below 50 m/s"
+    elif events[1].size:
+        message = f"aborted at t = {events[1][0]:.2f} s: airspeed below 50 m/s"
     metrics = tracking_metrics(t, h_err, v_err, x[:, 2], u[:, 0], u[:, 1], saturated,
                                completed)
     return AscentSimulation(t=t, x=x, u=u, u_command=uc, reference=ref, x_reference=xr,
