@@ -36,7 +36,7 @@ from hypergap.surrogate.screening import ScreeningResult, iffd_analyze, iffd_des
 from hypergap.validation import InputError, check_range
 
 __all__ = ["SurrogateResult", "SurrogateSettings", "TableRow", "build_surrogate",
-           "bounds_array", "write_table_csv", "write_table_json"]
+           "bounds_array", "fit_all", "write_table_csv", "write_table_json"]
 
 #: Stage progress callback: ``progress(stage, done, total)``.
 StageProgress = Callable[[str, int, int], None]
@@ -305,6 +305,27 @@ def build_surrogate(
     scr_db = build_database(func, design.points, progress=stage("screening"), **common)
     screening = {k: iffd_analyze(design, scr_db.coefficient(k), n_bootstrap=s.n_bootstrap,
                                  seed=s.seed + 3) for k in COEFFICIENT_NAMES}
+    fits, paper, rows, rate_fits = fit_all(train, val, screening, s, cands, b,
+                                           progress=progress)
+    return SurrogateResult(
+        bounds=MappingProxyType({v: (float(lo), float(hi)) for v, (lo, hi) in zip(VARIABLES, b)}),
+        settings=s, training=train, validation=val,
+        screening=MappingProxyType(screening), fits=MappingProxyType(fits),
+        paper_fits=MappingProxyType(paper), table=tuple(rows), cache_key=key,
+        n_screening_failed=scr_db.n_failed, rate_fits=MappingProxyType(rate_fits))
+
+
+def fit_all(train: SampleDatabase, val: SampleDatabase, screening: Mapping[str, ScreeningResult],
+            s: SurrogateSettings, cands: Mapping[str, CandidateSet], b: np.ndarray, *,
+            progress: StageProgress | None = None) -> tuple[dict, dict, list, dict]:
+    """The fits of every coefficient on a training database (the term selection guided by the
+    screening ranking), if requested of the paper's Eq. 20 structure, and of the rate
+    derivatives when both databases carry them.
+
+    Returns
+    -------
+    (fits, paper_fits, table rows, rate_fits)
+    """
     fits, paper, rows = {}, {}, []
     n_steps = len(COEFFICIENT_NAMES) * (2 if s.compare_paper else 1)
     done = 0
@@ -342,12 +363,7 @@ def build_surrogate(
                 validation=(Xv, val.rate(name)[val.valid]), method=s.method,
                 selection=s.selection, max_terms=s.max_terms,
                 min_improvement=s.min_improvement, bounds=b)
-    return SurrogateResult(
-        bounds=MappingProxyType({v: (float(lo), float(hi)) for v, (lo, hi) in zip(VARIABLES, b)}),
-        settings=s, training=train, validation=val,
-        screening=MappingProxyType(screening), fits=MappingProxyType(fits),
-        paper_fits=MappingProxyType(paper), table=tuple(rows), cache_key=key,
-        n_screening_failed=scr_db.n_failed, rate_fits=MappingProxyType(rate_fits))
+    return fits, paper, rows, rate_fits
 
 
 def _row(name: str, structure: str, fit: PolynomialFit) -> TableRow:

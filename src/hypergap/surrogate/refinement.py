@@ -1,0 +1,123 @@
+"""Adaptive refinement of the surrogate's database: samples added in a sub-box, the fits redone.
+
+The refinement loop that decides *where* to add samples (the nu-gap between the surrogate's
+and the full model's linearizations along the ascent) lives in
+:mod:`hypergap.analysis.fidelity`; this module provides the two surrogate-side steps it
+repeats (issue #16):
+
+* :func:`sub_box`: the box of the database domain around a point, each side a given fraction
+  of the domain's width (shifted inside the domain at its edges);
+* :func:`refit`: evaluate the original model at new points (an optimized Latin hypercube of
+  :func:`hypergap.surrogate.sampling.latin_hypercube` in the sub-box), append them to the
+  training database and redo the fits with the run's own screening ranking, settings and
+  term selection (:func:`hypergap.surrogate.build.fit_all`), validated on the same held-out
+  database.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
+
+import numpy as np
+
+from hypergap.hashing import content_hash
+from hypergap.model.constants import VARIABLES
+from hypergap.surrogate.build import SurrogateResult, bounds_array, fit_all
+from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, CandidateSet
+from hypergap.surrogate.database import SampleDatabase, build_database
+from hypergap.surrogate.sampling import latin_hypercube
+from hypergap.validation import InputError, check_array, check_range
+
+__all__ = ["refit", "sub_box", "subbox_samples"]
+
+
+def sub_box(bounds, center, fraction: float) -> np.ndarray:
+    """Sub-box of ``bounds`` around ``center``, each side ``fraction`` of the domain width.
+
+    Parameters
+    ----------
+    bounds : mapping or array_like (5, 2)
+        Database domain [SI, rad] (:func:`hypergap.surrogate.build.bounds_array`).
+    center : array_like (5,)
+        Point (alpha, delta_e, mach, phi, altitude) [rad, rad, -, -, m]; clipped to the domain.
+    fraction : float
+        Side of the sub-box relative to the domain (0, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        (5, 2) sub-box, inside the domain (shifted, not shrunk, at its edges).
+    """
+    b = bounds_array(bounds)
+    c = check_array("center", center, shape=(len(VARIABLES),))
+    if not np.all(np.isfinite(c)):
+        raise InputError("center", f"center = {c.tolist()} must be finite")
+    f = check_range("fraction", fraction, 0.0, 1.0, lo_open=True)
+    width = f * (b[:, 1] - b[:, 0])
+    lo = np.clip(np.clip(c, b[:, 0], b[:, 1]) - 0.5 * width, b[:, 0], b[:, 1] - width)
+    return np.stack([lo, lo + width], axis=1)
+
+
+def subbox_samples(box, n: int, *, seed: int, n_outer: int = 10) -> np.ndarray:
+    """``n`` optimized Latin-hypercube points in ``box`` (Jin, Chen & Sudjianto 2005)."""
+    return latin_hypercube(n, box, seed=seed, n_outer=n_outer).points
+
+
+def refit(result: SurrogateResult, func: Callable, new_points, *,
+          candidates: Mapping[str, CandidateSet] | None = None,
+          cache_dir: str | os.PathLike | None = None, cache_key: object = "") -> SurrogateResult:
+    """The surrogate refitted on its training database plus ``new_points``.
+
+    Parameters
+    ----------
+    result : SurrogateResult
+        From :func:`hypergap.surrogate.build.build_surrogate` (or a previous :func:`refit`).
+    func : callable
+        The original model, as given to ``build_surrogate``.
+    new_points : array_like (n, 5)
+        Points to add [SI, rad], inside ``result.bounds``.
+    candidates : mapping, optional
+        Candidate sets (default :data:`~hypergap.surrogate.candidates.DEFAULT_CANDIDATES`,
+        as ``build_surrogate``).
+    cache_dir, cache_key
+        Database cache, as ``build_surrogate``.
+
+    Returns
+    -------
+    SurrogateResult
+        Same settings, screening and held-out database; training database extended.
+    """
+    X = check_array("new_points", new_points, ndim=2)
+    b = bounds_array(result.bounds)
+    if X.shape[1] != len(VARIABLES) or not np.all(np.isfinite(X)):
+        raise InputError("new_points", f"new_points must be finite, shape (n, 5); got "
+                                       f"{X.shape}")
+    outside = (X < b[:, 0] - 1e-12 * np.abs(b[:, 0])) | (X > b[:, 1] + 1e-12 * np.abs(b[:, 1]))
+    if np.any(outside):
+        i, j = (int(v) for v in np.argwhere(outside)[0])
+        raise InputError("new_points", f"new_points[{i}].{VARIABLES[j]} = {X[i, j]:g} is outside "
+                                       f"the database range [{b[j, 0]:g}, {b[j, 1]:g}]")
+    added = build_database(func, X, chunk_size=result.settings.chunk_size, cache_dir=cache_dir,
+                           cache_key=cache_key)
+    tr = result.training
+    rates = None
+    if tr.rates is not None and added.rates is not None:
+        rates = np.vstack([tr.rates, added.rates])
+    train = SampleDatabase(points=np.vstack([tr.points, added.points]),
+                           values=np.vstack([tr.values, added.values]),
+                           valid=np.concatenate([tr.valid, added.valid]),
+                           key=content_hash("hypergap-database-refined/1", tr.key, added.key),
+                           rates=rates)
+    cands = dict(DEFAULT_CANDIDATES if candidates is None else candidates)
+    fits, paper, rows, rate_fits = fit_all(train, result.validation, result.screening,
+                                           result.settings, cands, b)
+    if not rate_fits:  # the added points carry no rates: keep the run's rate fits
+        rate_fits = dict(getattr(result, "rate_fits", {}) or {})
+    return dataclasses.replace(
+        result, training=train, fits=MappingProxyType(fits), paper_fits=MappingProxyType(paper),
+        rate_fits=MappingProxyType(rate_fits),
+        table=tuple(rows), cache_key=content_hash("hypergap-surrogate-refined/1",
+                                                  result.cache_key, added.key))
