@@ -1,0 +1,238 @@
+"""Surrogate fidelity judged by the nu-gap, and its adaptive refinement (issue #16).
+
+At a flight condition (V, h, gamma) both the surrogate's and the full model's flight models
+are trimmed (each its own trim) and linearized with the same states, inputs and outputs; the
+fidelity is Vinnicombe's nu-gap between the two scaled loop plants (Vinnicombe, *Uncertainty
+and Feedback*, 2001, ch. 3; the scaling of :mod:`hypergap.robust.scaling`).  A fit whose
+nu-gap is a sizeable share of the design margin b(P, K) costs the controller that share of its
+robustness: by the robust stability theorem (ibid., Theorem 3.8) a controller with
+b(P_sur, K) > nu stabilizes the full model's plant.  The target is therefore stated relative
+to b at the ascent start: ``nu <= fraction * b``.
+
+Refinement (:func:`refine_surrogate`): while the largest nu along the conditions exceeds the
+target and the budget allows, an optimized Latin hypercube of ``samples_per_round`` points is
+drawn in the sub-box of the database domain centred on the full model's trim (alpha,
+delta_e, Mach, phi, h) at the worst condition (:func:`hypergap.surrogate.refinement.sub_box`),
+the original model is evaluated there, and the fits are redone with the run's screening and
+term selection (:func:`hypergap.surrogate.refinement.refit`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimStatus
+from hypergap.dynamics.linearize import linearize_arrays
+from hypergap.dynamics.trim import solve_trim
+from hypergap.robust import nu_gap, scale_plant
+from hypergap.surrogate.refinement import refit, sub_box, subbox_samples
+from hypergap.validation import InputError, check_range
+
+__all__ = ["FidelityRefinement", "LoopPlants", "ModelGap", "loop_plants", "model_gap",
+           "refine_surrogate"]
+
+
+@dataclass(frozen=True, eq=False)
+class LoopPlants:
+    """Scaled loop plants at many flight conditions (None where no trim).
+
+    Attributes
+    ----------
+    plants : list
+        control.StateSpace (inputs [delta_e, phi], outputs the five CONTROL states, scaled) or
+        None where no trim exists strictly inside the bounds.
+    ok : numpy.ndarray of bool
+    points : numpy.ndarray
+        (N, 5) trim in database coordinates (alpha, delta_e, Mach, phi, h) [rad, rad, -, -, m].
+    """
+
+    plants: list
+    ok: np.ndarray
+    points: np.ndarray
+
+
+def loop_plants(model: FlightModel, velocity, altitude, gamma=0.0, *, bounds: TrimBounds,
+                input_scale, output_scale, guess=None) -> LoopPlants:
+    """One vectorized trim (warm-started from ``guess``) and one vectorized linearization
+    (CONTROL states, the loop plant of :meth:`hypergap.control.LQIController.loop_plant`),
+    scaled by D_u, D_y (:func:`hypergap.robust.scale_plant`)."""
+    sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
+    ok = np.array([st is TrimStatus.OK for st in sol.status], dtype=bool)
+    alpha, delta_e, phi = sol.z.T
+    x = np.stack([sol.altitude, sol.velocity, alpha, alpha + sol.gamma,
+                  np.zeros_like(alpha)], axis=-1)
+    u = np.stack([delta_e, phi], axis=-1)
+    a, b, _, _ = linearize_arrays(model, x, u, states=StateSet.CONTROL, outputs=("V", "h"))
+    du, dy = np.asarray(input_scale, float), np.asarray(output_scale, float)
+    plants = [scale_plant(control.ss(a[k], b[k], np.eye(5), np.zeros((5, 2))), du, dy)
+              if ok[k] else None for k in range(ok.size)]
+    points = np.stack([alpha, delta_e, sol.mach, phi, sol.altitude], axis=-1)
+    return LoopPlants(plants, ok, points)
+
+
+@dataclass(frozen=True, eq=False)
+class ModelGap:
+    """nu-gap between two models' linearizations at the same conditions.
+
+    Attributes
+    ----------
+    nu, nu_upper : numpy.ndarray
+        delta_nu (achieved lower end) and its proven upper bound [-]; NaN where either model
+        has no trim.
+    ok : numpy.ndarray of bool
+        Both trimmed.
+    points : numpy.ndarray
+        (N, 5) the *reference* (full) model's trims in database coordinates.
+    """
+
+    nu: np.ndarray
+    nu_upper: np.ndarray
+    ok: np.ndarray
+    points: np.ndarray
+
+    @property
+    def worst(self) -> int:
+        """Index of the largest nu (among trimmed points)."""
+        return int(np.nanargmax(np.where(self.ok, self.nu_upper, np.nan)))
+
+    @property
+    def max_nu(self) -> float:
+        """Largest proven upper bound of nu over the trimmed points [-]."""
+        return float(np.nanmax(np.where(self.ok, self.nu_upper, np.nan)))
+
+
+def model_gap(model: FlightModel, reference: FlightModel, velocity, altitude, gamma=0.0, *,
+              bounds: TrimBounds, input_scale, output_scale, guess=None,
+              reference_plants: LoopPlants | None = None) -> ModelGap:
+    """delta_nu(P_model, P_reference) at each (V [m/s], h [m], gamma [rad]).
+
+    ``reference_plants`` may be given to reuse the reference model's (expensive) trims and
+    linearizations over refinement rounds.
+    """
+    kw = dict(bounds=bounds, input_scale=input_scale, output_scale=output_scale, guess=guess)
+    mine = loop_plants(model, velocity, altitude, gamma, **kw)
+    ref = reference_plants if reference_plants is not None else \
+        loop_plants(reference, velocity, altitude, gamma, **kw)
+    if ref.ok.size != mine.ok.size:
+        raise InputError("reference_plants", "reference_plants do not match the conditions")
+    ok = mine.ok & ref.ok
+    nu = np.full(ok.size, np.nan)
+    up = np.full(ok.size, np.nan)
+    for k in np.flatnonzero(ok):  # one small dense problem per condition
+        r = nu_gap(mine.plants[k], ref.plants[k])
+        nu[k], up[k] = r.value, r.upper
+    return ModelGap(nu, up, ok, ref.points)
+
+
+@dataclass(frozen=True, eq=False)
+class FidelityRefinement:
+    """Outcome of :func:`refine_surrogate`.
+
+    Attributes
+    ----------
+    before, after : ModelGap
+        nu along the conditions with the initial and with the final surrogate.
+    grid_before, grid_after : ModelGap or None
+        The same on the extra (envelope-grid) conditions, if given.
+    target : float
+        Largest acceptable nu [-].
+    met : bool
+        max nu (upper bound) along the conditions <= target with the final surrogate.
+    rounds : int
+        Refinement rounds done (0: the initial surrogate met the target).
+    samples_added : int
+        Database points added.
+    added_points : numpy.ndarray
+        (samples_added, 5) the points [rad, rad, -, -, m].
+    history : tuple of float
+        max nu after each round (the first entry: before refinement).
+    surrogate : object
+        The final SurrogateResult.
+    """
+
+    before: ModelGap
+    after: ModelGap
+    grid_before: ModelGap | None
+    grid_after: ModelGap | None
+    target: float
+    met: bool
+    rounds: int
+    samples_added: int
+    added_points: np.ndarray
+    history: tuple[float, ...]
+    surrogate: object
+
+
+def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, velocity,
+                     altitude, gamma=0.0, *, target: float, bounds: TrimBounds, input_scale,
+                     output_scale, max_rounds: int, samples_per_round: int,
+                     box_fraction: float = 0.25, seed: int = 0, guess=None,
+                     grid=None, g: float = 9.80665, cache_dir=None,
+                     cache_key: object = "") -> FidelityRefinement:
+    """Refine the surrogate until its nu-gap to the full model meets ``target`` (module doc).
+
+    Parameters
+    ----------
+    result : SurrogateResult
+        The run's surrogate.
+    func : callable
+        The original model as given to ``build_surrogate``.
+    vehicle : VehicleConstants
+        For the surrogate's model file.
+    reference : FlightModel
+        The full model's flight model.
+    velocity, altitude, gamma : array_like
+        Conditions along the ascent [m/s, m, rad].
+    target : float
+        Largest acceptable nu [-] (e.g. 0.25 b(P, K) at the ascent start).
+    bounds, input_scale, output_scale
+        Trim bounds and the robustness scaling (as the gap-margin maps).
+    max_rounds, samples_per_round : int
+        Budget: rounds and points per round.
+    box_fraction : float
+        Sub-box side relative to the database domain.
+    seed : int
+        Seed of the sub-box Latin hypercubes (round k uses seed + k).
+    guess : array_like, optional
+        Trim warm start (N, 3).
+    grid : (velocity, altitude, gamma) arrays, optional
+        Extra conditions (the envelope grid) reported before and after, not refined on.
+    """
+    target = check_range("target", target, 0.0, 1.0, lo_open=True)
+    for name, v, lo in (("max_rounds", max_rounds, 0), ("samples_per_round", samples_per_round,
+                                                        2)):
+        if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < lo:
+            raise InputError(name, f"{name} = {v!r} must be an integer >= {lo}")
+    kw = dict(bounds=bounds, input_scale=input_scale, output_scale=output_scale)
+
+    def flight(res):
+        return FlightModel.from_model_file(res.model_file(vehicle), g=g)
+
+    ref_path = loop_plants(reference, velocity, altitude, gamma, guess=guess, **kw)
+    ref_grid = loop_plants(reference, *grid, **kw) if grid is not None else None
+    current = result
+    before = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
+                       reference_plants=ref_path, **kw)
+    grid_before = model_gap(flight(current), reference, *grid, reference_plants=ref_grid,
+                            **kw) if grid is not None else None
+    gap, history, added, rounds = before, [before.max_nu], [], 0
+    while gap.max_nu > target and rounds < max_rounds:
+        box = sub_box(current.bounds, gap.points[gap.worst], box_fraction)
+        pts = subbox_samples(box, samples_per_round, seed=seed + rounds)
+        current = refit(current, func, pts, cache_dir=cache_dir, cache_key=cache_key)
+        added.append(pts)
+        rounds += 1
+        gap = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
+                        reference_plants=ref_path, **kw)
+        history.append(gap.max_nu)
+    grid_after = (grid_before if rounds == 0 else
+                  model_gap(flight(current), reference, *grid, reference_plants=ref_grid, **kw)
+                  ) if grid is not None else None
+    pts = np.vstack(added) if added else np.zeros((0, 5))
+    return FidelityRefinement(before, gap, grid_before, grid_after, float(target),
+                              bool(gap.max_nu <= target), rounds, int(pts.shape[0]), pts,
+                              tuple(history), current)

@@ -1,0 +1,72 @@
+"""nu-gap fidelity of a surrogate against its original model, and the refinement loop."""
+
+import numpy as np
+import pytest
+
+from hypergap.analysis.fidelity import loop_plants, model_gap, refine_surrogate
+from hypergap.control import Perturbation
+from hypergap.dynamics import TrimBounds
+from hypergap.robust import nu_gap
+from hypergap.surrogate.build import SurrogateSettings, build_surrogate
+from hypergap.units import DEG
+from hypergap.validation import InputError
+
+BOUNDS = TrimBounds(alpha=(-2 * DEG, 8 * DEG), delta_e=(-20 * DEG, 20 * DEG), phi=(0.0, 1.2))
+SCALE = dict(input_scale=[5 * DEG, 0.2], output_scale=[5.0, DEG, 50.0, DEG, DEG])
+V = np.linspace(1990.0, 2300.0, 6)
+H = np.linspace(25_000.0, 27_000.0, 6)
+DB = {"alpha": (-2 * DEG, 8 * DEG), "delta_e": (-20 * DEG, 20 * DEG), "mach": (6.0, 8.0),
+      "phi": (0.0, 1.2), "altitude": (24e3, 28e3)}
+
+
+def test_gap_of_a_model_to_itself_is_zero_and_grows_with_a_perturbation(toy):
+    """delta_nu(P, P) = 0 (a metric); a 2 % and a 10 % lift change give nonzero gaps, the
+    larger one the larger gap (the chordal distance grows with |P1 - P2| for small
+    perturbations, Vinnicombe 2001 ch. 3)."""
+    same = model_gap(toy, toy, V, H, bounds=BOUNDS, **SCALE)
+    assert same.ok.all()
+    np.testing.assert_allclose(same.nu, 0.0, atol=1e-6)  # the H-inf tolerance
+    small = model_gap(Perturbation(CL=1.02).apply(toy), toy, V, H, bounds=BOUNDS, **SCALE)
+    large = model_gap(Perturbation(CL=1.10).apply(toy), toy, V, H, bounds=BOUNDS, **SCALE)
+    assert np.all(small.nu > 1e-4) and np.all(large.nu > small.nu)
+    assert small.max_nu >= np.nanmax(small.nu)  # upper bounds
+    # the pairing is per condition: equal to the direct nu-gap of the two plants
+    lp_a = loop_plants(Perturbation(CL=1.02).apply(toy), V[:1], H[:1], bounds=BOUNDS, **SCALE)
+    lp_b = loop_plants(toy, V[:1], H[:1], bounds=BOUNDS, **SCALE)
+    assert small.nu[0] == pytest.approx(nu_gap(lp_a.plants[0], lp_b.plants[0]).value, abs=1e-9)
+    np.testing.assert_allclose(small.points[:, 4], H)  # database coordinates of the trims
+
+
+def toy_func(toy):
+    def func(x):
+        return toy.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4])
+    return func
+
+
+@pytest.fixture(scope="module")
+def crude(toy):
+    s = SurrogateSettings(n_samples=40, n_validation=30, screening_iterations=16, n_bootstrap=20,
+                          lhs_outer=2, max_terms=4, compare_paper=False, target_vaf=99.99)
+    return build_surrogate(toy_func(toy), DB, s)
+
+
+def test_refinement_respects_the_budget_and_reports_rounds(toy, toy_vehicle, crude):
+    out = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=1e-9,
+                           bounds=BOUNDS, max_rounds=2, samples_per_round=12, seed=5, **SCALE)
+    # a target no fit of <= 4 terms meets: the whole budget is spent and reported
+    assert not out.met and out.rounds == 2 and out.samples_added == 24
+    assert out.added_points.shape == (24, 5) and len(out.history) == 3
+    assert out.surrogate.training.n_points == crude.training.n_points + 24
+    assert out.history[0] == pytest.approx(out.before.max_nu)
+    assert out.history[-1] == pytest.approx(out.after.max_nu)
+    # a target already met: no round
+    easy = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=0.99,
+                            bounds=BOUNDS, max_rounds=3, samples_per_round=12, **SCALE)
+    assert easy.met and easy.rounds == 0 and easy.samples_added == 0
+    assert easy.after is easy.before
+    with pytest.raises(InputError, match="samples_per_round"):
+        refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=0.1,
+                         bounds=BOUNDS, max_rounds=1, samples_per_round=1, **SCALE)
+    with pytest.raises(InputError, match="target"):
+        refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=np.nan,
+                         bounds=BOUNDS, max_rounds=1, samples_per_round=4, **SCALE)
