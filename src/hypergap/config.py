@@ -53,6 +53,15 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
         Option("target_vaf", Kind.FLOAT, 99.9, 50.0, 100.0, "held-out VAF target [%]"),
         Option("screening_iterations", Kind.INT, 64, 8, 4096, "IFFD iterations"),
         Option("max_terms", Kind.INT, 24, 2, 200, "largest number of terms per coefficient"),
+        Option("max_nu_gap_fraction", Kind.FLOAT, 0.25, 0.01, 1.0,
+               "largest nu-gap surrogate vs full model along the ascent, as a fraction of "
+               "b(P, K) at the ascent start [-]"),
+        Option("refinement_rounds", Kind.INT, 3, 0, 20,
+               "budget: largest number of nu-gap refinement rounds"),
+        Option("refinement_samples", Kind.INT, 64, 4, 10000,
+               "budget: database samples added per refinement round"),
+        Option("refinement_box_fraction", Kind.FLOAT, 0.25, 0.01, 1.0,
+               "side of the refinement sub-box relative to the database domain [-]"),
     ),
     "envelope": (
         Option("mach", Kind.FLOAT_PAIR, [6.0, 10.0], 1.5, 25.0, "envelope Mach range [-]"),
@@ -94,6 +103,10 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "Bryson weight: acceptable elevon excursion [deg]", scale=DEG),
         Option("max_phi", Kind.FLOAT, 0.2, 1e-6, 10.0,
                "Bryson weight: acceptable equivalence-ratio excursion [-]"),
+        Option("schedule_safety", Kind.FLOAT, 0.1, 0.0, 0.9,
+               "scheduled controllers: certified gap margin kept, fraction of b(P_i, K_i) [-]"),
+        Option("schedule_points", Kind.INT, 60, 5, 2000,
+               "scheduled controllers: ascent samples where the margin is certified"),
     ),
     "robustness": (
         Option("grid", Kind.INT_PAIR, [41, 41], 2, 401, "map (velocity, altitude) points"),
@@ -109,6 +122,8 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "output scaling D_y of [V m/s, gamma deg, h m, alpha deg, q deg/s]"),
         Option("input_scale", Kind.FLOAT_LIST, [5.0, 0.2], 1e-9, 1e9,
                "input scaling D_u of [delta_e deg, phi]"),
+        Option("nonlinear_hold_s", Kind.FLOAT, 120.0, 1.0, 3600.0,
+               "flight time of each held nonlinear boundary trial [s]"),
     ),
     # requirements checked on the results (met or missed in the report, results.json and the
     # CLI summary); no stage depends on them, so changing one recomputes nothing
