@@ -11,7 +11,7 @@ from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.guidance import ConstantDynamicPressurePhase, CruisePhase, plan_ascent
 from hypergap.robust import ncf_margin, nu_gap, scale_controller
 from hypergap.units import DEG
-from hypergap.validation import InputError
+from hypergap.validation import TrimInfeasible
 
 BOUNDS = TrimBounds(alpha=(-2 * DEG, 8 * DEG), delta_e=(-20 * DEG, 20 * DEG), phi=(0.0, 1.2))
 DU, DY = [5 * DEG, 0.2], [5.0, DEG, 50.0, DEG, DEG]
@@ -58,5 +58,5 @@ def test_every_sample_is_certified_and_the_margins_are_the_direct_ones(toy, asce
 
 def test_missing_first_plant_is_refused(ascent):
     plan, idx, lp, design_at = ascent
-    with pytest.raises(InputError, match="first ascent sample"):
+    with pytest.raises(TrimInfeasible, match="first ascent sample"):
         schedule_ascent(plan.t[idx], [None] + lp.plants[1:], design_at)

@@ -18,6 +18,11 @@ validation_samples = 40
 [surrogate]
 screening_iterations = 8
 target_vaf = 99.0
+refinement_rounds = 1
+refinement_samples = 8
+
+[control]
+schedule_points = 8
 
 [envelope]
 grid = [5, 4]
@@ -34,6 +39,7 @@ velocity_span_mps = 100.0
 altitude_span_m = 400.0
 altitude_precision_m = 5.0
 velocity_precision_mps = 2.0
+nonlinear_hold_s = 20.0
 """
 
 
@@ -79,6 +85,18 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path):
     assert code == 0 and results["failures"] == []
     for key in ("surrogate", "trim_table", "ascent", "robustness", "timings"):
         assert key in results
+    # issue #16 keys (docs/results.md)
+    assert {"max_nu_gap_along_ascent", "target", "met", "refinement_rounds",
+            "samples_added"} <= set(results["surrogate_fidelity"])
+    assert results["surrogate_fidelity"]["refinement_rounds"] <= 1
+    sc = results["scheduled_control"]
+    assert {"design_points", "covered", "min_gap_margin_along_ascent", "max_altitude_error_m",
+            "max_velocity_error_mps"} <= set(sc)
+    assert sc["design_points"][0]["t"] == 0.0
+    for axis in ("altitude", "velocity"):
+        b = results["boundary_validation"][axis]
+        assert {"gap_margin", "linear_stability", "nonlinear"} <= set(b)
+        assert all(len(b[k]) == 2 for k in ("gap_margin", "linear_stability", "nonlinear"))
     for k in ("CL", "CD", "Cm", "CT"):
         assert {"vaf", "rmse", "msr", "terms"} <= set(results["surrogate"][k])
     assert len(results["trim_table"]) == 5

@@ -38,7 +38,13 @@ from hypergap.analysis.closed_loop import closed_loop_poles
 from hypergap.analysis.robustness import Axis, MarginBoundary, along_axis, margin_boundary
 from hypergap.control.simulate import ActuatorLimits, simulate_ascent
 from hypergap.dynamics.trim import TrimBounds, trim
-from hypergap.validation import InputError, as_enum, check_array, check_range
+from hypergap.validation import (
+    InputError,
+    TrimInfeasible,
+    as_enum,
+    check_array,
+    check_range,
+)
 
 __all__ = [
     "AxisBoundary",
@@ -130,8 +136,8 @@ def linear_stability_boundary(plant_at: Callable, controller, design_velocity: f
     _check_search(max_deviation, step, precision)
     design = plant_at(float(design_velocity), float(design_altitude))
     if design is None or stability_abscissa(design, controller, sign) >= 0.0:
-        raise InputError("design_point", "the design point has no trim or its closed loop is "
-                                         "not stable")
+        raise TrimInfeasible("the design point has no trim or its closed loop is not stable",
+                             field="design_point")
 
     def f(d: float) -> float:
         p = plant_at(*along_axis(axis, design_velocity, design_altitude, d))

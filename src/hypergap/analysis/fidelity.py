@@ -171,7 +171,7 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
                      altitude, gamma=0.0, *, target: float, bounds: TrimBounds, input_scale,
                      output_scale, max_rounds: int, samples_per_round: int,
                      box_fraction: float = 0.25, seed: int = 0, guess=None,
-                     grid=None, g: float = 9.80665, cache_dir=None,
+                     grid=None, g: float = 9.80665, earth=None, cache_dir=None,
                      cache_key: object = "") -> FidelityRefinement:
     """Refine the surrogate until its nu-gap to the full model meets ``target`` (module doc).
 
@@ -201,6 +201,8 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         Trim warm start (N, 3).
     grid : (velocity, altitude, gamma) arrays, optional
         Extra conditions (the envelope grid) reported before and after, not refined on.
+    g, earth
+        Gravity [m/s^2] and Earth model of the surrogate's flight models (as ``reference``).
     """
     target = check_range("target", target, 0.0, 1.0, lo_open=True)
     for name, v, lo in (("max_rounds", max_rounds, 0), ("samples_per_round", samples_per_round,
@@ -210,7 +212,8 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
     kw = dict(bounds=bounds, input_scale=input_scale, output_scale=output_scale)
 
     def flight(res):
-        return FlightModel.from_model_file(res.model_file(vehicle), g=g)
+        kw_e = {} if earth is None else {"earth": earth}
+        return FlightModel.from_model_file(res.model_file(vehicle), g=g, **kw_e)
 
     ref_path = loop_plants(reference, velocity, altitude, gamma, guess=guess, **kw)
     ref_grid = loop_plants(reference, *grid, **kw) if grid is not None else None

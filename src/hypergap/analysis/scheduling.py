@@ -16,7 +16,7 @@ import numpy as np
 
 from hypergap.control import LQIController, PathCoverage, SwitchedLQI, cover_path
 from hypergap.robust import ncf_margin, nu_gap_to
-from hypergap.validation import InputError
+from hypergap.validation import InputError, TrimInfeasible
 
 __all__ = ["ScheduledAscent", "schedule_ascent"]
 
@@ -70,13 +70,13 @@ def schedule_ascent(t: Sequence[float], plants: Sequence, design_at: Callable[[i
     if t.ndim != 1 or t.size != len(plants) or np.any(np.diff(t) <= 0):
         raise InputError("t", "t must be increasing with one entry per plant")
     if plants[0] is None:
-        raise InputError("plants", "no plant (trim) at the first ascent sample")
+        raise TrimInfeasible("no plant (trim) at the first ascent sample", field="plants")
     ctrls: dict[int, LQIController] = {}
 
     def certify(i: int):
         if plants[i] is None:
-            raise InputError("plants", f"no plant (trim) at ascent sample {i} (t = {t[i]:.1f} s)"
-                                       f", where a controller is needed")
+            raise TrimInfeasible(f"no plant (trim) at ascent sample {i} (t = {t[i]:.1f} s), "
+                                 f"where a controller is needed", field="plants")
         lqi, k = design_at(i)
         ctrls[i] = lqi
         b = float(ncf_margin(plants[i], k, tol=tol).value)

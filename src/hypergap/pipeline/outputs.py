@@ -51,6 +51,9 @@ class Outputs:
     curve_alphas_deg: np.ndarray
     curve_deltas_deg: np.ndarray
     heating: object = None
+    fidelity: object = None
+    schedule: object = None
+    boundaries: object = None
 
 
 def rebuild_map(stage) -> RobustnessMap:
@@ -301,6 +304,45 @@ def requirement_checks(cfg, results: dict) -> list[dict]:
     return out
 
 
+def _issue16_results(o: Outputs) -> dict:
+    """``surrogate_fidelity``, ``scheduled_control``, ``boundary_validation`` (docs/results.md)."""
+    out = {"surrogate_fidelity": None, "scheduled_control": None, "boundary_validation": None}
+    if o.fidelity is not None:
+        m, a = o.fidelity.meta, o.fidelity.arrays
+        after = a["path_nu_after"]
+        out["surrogate_fidelity"] = {
+            "max_nu_gap_along_ascent": _num(np.nanmax(after)) if np.isfinite(after).any()
+            else None,
+            "max_nu_gap_along_ascent_before": _num(m["history"][0]),
+            "target": m["target"], "target_fraction": m["fraction"],
+            "ncsm_ascent_start": m["ncsm_ascent_start"], "met": m["met"],
+            "refinement_rounds": m["rounds"], "samples_added": m["samples_added"],
+            "budget": {"max_rounds": m["max_rounds"],
+                       "samples_per_round": m["samples_per_round"]},
+            "history": [_num(x) for x in m["history"]],
+            "along_ascent": {"t_s": a["path_t"].tolist(),
+                             "nu_before": [_num(x) for x in a["path_nu_before"]],
+                             "nu_after": [_num(x) for x in after]},
+            "envelope_grid": {"mach": a["grid_mach"].tolist(),
+                              "altitude_m": a["grid_altitude"].tolist(),
+                              "nu_before": [_num(x) for x in a["grid_nu_before"]],
+                              "nu_after": [_num(x) for x in a["grid_nu_after"]]},
+        }
+    if o.schedule is not None:
+        m = o.schedule.meta
+        out["scheduled_control"] = {
+            **{k: m[k] for k in ("design_points", "covered", "min_gap_margin_along_ascent",
+                                 "max_altitude_error_m", "max_velocity_error_mps", "safety",
+                                 "points", "ncsm_design", "completed", "message",
+                                 "meets_requirements")},
+            "controllers": len(m["design_points"]),
+            "lpv_nodes": int(len(o.lpv.nodes_v) * len(o.lpv.nodes_h)),
+        }
+    if o.boundaries is not None:
+        out["boundary_validation"] = dict(o.boundaries.meta)
+    return out
+
+
 def write_outputs(o: Outputs, staging: Path, runner) -> dict:
     """Write every output file into ``staging``; return the results dictionary."""
     figs = staging / "figures"
@@ -308,7 +350,8 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
     mesh_dir = staging / "mesh"
     for d in (figs, tables, mesh_dir):
         d.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(staging / "model.toml", o.surrogate.meta["model_toml"])
+    refined = o.fidelity.meta["model_toml"] if o.fidelity is not None else None
+    atomic_write_text(staging / "model.toml", refined or o.surrogate.meta["model_toml"])
 
     # mesh with Cp at the ascent start (or the first Table 2 point)
     if o.designs:
@@ -346,6 +389,7 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
         "ascent": _ascent_results(o.plan, o.simulation),
         "heating": _heating_results(o.heating),
         "robustness": _robustness_results(o.robustness, maps, o.lpv.envelope),
+        **_issue16_results(o),
         "failures": list(o.failures),
         "timings": {r.name: round(r.seconds, 4) for r in runner.records},
     }

@@ -39,7 +39,7 @@ from hypergap.guidance import stagnation_heating
 from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
 from hypergap.model import FullModel
-from hypergap.pipeline import stages
+from hypergap.pipeline import ascent_robustness, stages
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
@@ -276,6 +276,23 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
                                                                  vehicle_hash, cache))
     model_file = loads_model_file(sur.meta["model_toml"], source="surrogate stage")
     model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
+    # the surrogate judged by the nu-gap along the ascent (issue #16); a refined surrogate
+    # replaces the fitted one for every later stage
+    def fidelity_at():
+        plan0 = stages.make_plan(model, cfg)
+        design0 = stages.design_controller(
+            model, cfg, "ascent start", float(plan0.velocity[0]), float(plan0.altitude[0]),
+            guess=(plan0.alpha[0], plan0.delta_e[0], plan0.phi[0]))
+        return ascent_robustness.fidelity_stage(runner, cfg, full, model, plan0, design0,
+                                                vehicle_hash, cache, key_s)
+
+    fid = _attempt(failures, "surrogate fidelity", fidelity_at)
+    fidelity = None if fid is None else fid[1]
+    if fidelity is not None and fidelity.meta["model_toml"]:
+        model_file = loads_model_file(fidelity.meta["model_toml"],
+                                      source="surrogate fidelity stage")
+        model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
+        key_s = fid[0]
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
@@ -288,7 +305,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         model, lpv_env, cfg.lpv.eps_max, metric=cfg.lpv.metric,
         bounds=stages.trim_bounds(cfg))))
 
-    design_start = design_end = sim = None
+    design_start = design_end = sim = schedule = boundaries = None
     robust = []
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
@@ -310,6 +327,12 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     if design_start is not None:
         sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
             runner, cfg, model, plan, design_start, upstream))
+        st = _attempt(failures, "scheduled control", lambda: ascent_robustness.schedule_stage(
+            runner, cfg, model, plan, upstream))
+        schedule = None if st is None else st[1]
+        st = _attempt(failures, "boundary validation", lambda: ascent_robustness.boundary_stage(
+            runner, cfg, model, design_start, upstream))
+        boundaries = None if st is None else st[1]
     for design in (d for d in (design_start, design_end) if d is not None):
         stage = _attempt(failures, f"robustness ({design.name})", lambda d=design:
                          _robustness_stage(runner, cfg, model, d, plan, upstream))
@@ -321,6 +344,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         trim_rows=trim_rows, full_trim=full_trim, envelope=envelope, lpv=lpv, plan=plan,
         designs=tuple(d for d in (design_start, design_end) if d is not None),
         simulation=sim, robustness=tuple(robust), failures=tuple(failures),
+        fidelity=fidelity, schedule=schedule, boundaries=boundaries,
         curve_condition=(CURVE_MACH, CURVE_ALTITUDE, CURVE_PHI),
         curve_alphas_deg=CURVE_ALPHAS_DEG, curve_deltas_deg=CURVE_DELTAS_DEG,
         heating=heating,

@@ -1,0 +1,194 @@
+"""Stages of issue #16 in ``hypergap run``: surrogate fidelity in the nu-gap, gap-scheduled
+controllers over the whole ascent, and the boundaries checked three ways.
+
+Each ``*_stage`` function runs (or loads from the stage store) one cached stage and returns
+``(key, CachedStage)``; the numerics are library functions of :mod:`hypergap.analysis`
+(see docs/robustness.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hypergap.analysis import Axis
+from hypergap.analysis.boundaries import validate_boundaries
+from hypergap.analysis.fidelity import refine_surrogate
+from hypergap.analysis.scheduling import schedule_ascent
+from hypergap.atmosphere import standard_atmosphere
+from hypergap.control import ActuatorLimits, simulate_ascent
+from hypergap.dynamics import FlightModel
+from hypergap.pipeline import stages
+from hypergap.robust import ncf_margin
+from hypergap.surrogate.modelfile import dumps_model_file
+
+__all__ = ["boundary_stage", "fidelity_stage", "path_indices", "schedule_stage"]
+
+#: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
+#: trim of the full model, central-difference partials).
+FIDELITY_PATH_POINTS = 12
+#: (Mach, altitude) points of the envelope grid where the nu-gap is reported (not refined on).
+FIDELITY_GRID = (3, 3)
+
+
+def path_indices(plan, n: int) -> np.ndarray:
+    """``n`` plan sample indices evenly spread in time (first and last included)."""
+    return np.unique(np.linspace(0, plan.t.size - 1, n).round().astype(int))
+
+
+def _path(plan, idx):
+    cond = tuple(np.asarray(a)[idx] for a in (plan.velocity, plan.altitude,
+                                               plan.flight_path_angle))
+    guess = np.stack([np.asarray(a)[idx] for a in (plan.alpha, plan.delta_e, plan.phi)], -1)
+    return cond, guess
+
+
+def _actuator(cfg) -> ActuatorLimits:
+    env = cfg.envelope
+    return ActuatorLimits(delta_e=env.delta_e_limit, phi=env.phi_limit)
+
+
+def fidelity_stage(runner, cfg, full, model, plan, design, vehicle_hash: str, cache,
+                   upstream: str):
+    """nu(P_surrogate, P_full) along the ascent and on a coarse envelope grid; refinement of
+    the database until ``surrogate.max_nu_gap_fraction`` x b(P, K) at the ascent start is met
+    or the budget (``refinement_rounds`` x ``refinement_samples``) is spent."""
+    sg = cfg.surrogate
+    settings = {"surrogate": cfg.section_settings("surrogate"),
+                "robustness": cfg.section_settings("robustness"),
+                "envelope": cfg.section_settings("envelope"),
+                "points": FIDELITY_PATH_POINTS, "grid": FIDELITY_GRID}
+
+    def compute():
+        res = stages.run_surrogate(cfg, full, cache_dir=cache / "database",
+                                   cache_key=vehicle_hash)
+        plant_at = stages.plant_family(model, cfg, design)
+        b0 = float(ncf_margin(plant_at(design.trim.velocity, design.trim.altitude),
+                              stages.scaled_controller(design, cfg)).value)
+        idx = path_indices(plan, FIDELITY_PATH_POINTS)
+        cond, guess = _path(plan, idx)
+        env = cfg.envelope
+        hh = np.linspace(*env.altitude, FIDELITY_GRID[1])
+        mm = np.linspace(*env.mach, FIDELITY_GRID[0])
+        m2, h2 = np.meshgrid(mm, hh)
+        v2 = m2 * np.asarray(standard_atmosphere(h2).speed_of_sound)
+        db = cfg.database
+
+        def func(x):
+            return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4])
+
+        rb = cfg.robustness
+        out = refine_surrogate(
+            res, func, full.vehicle_constants, FlightModel.from_full_model(full, earth=cfg.run.earth), *cond,
+            target=sg.max_nu_gap_fraction * b0, bounds=stages.trim_bounds(cfg),
+            input_scale=rb.input_scale, output_scale=rb.output_scale,
+            max_rounds=sg.refinement_rounds, samples_per_round=sg.refinement_samples,
+            box_fraction=sg.refinement_box_fraction, seed=cfg.run.seed + 16, guess=guess,
+            grid=(v2.ravel(), h2.ravel(), np.zeros(h2.size)), earth=cfg.run.earth,
+            cache_dir=cache / "database",
+            cache_key=vehicle_hash)
+        refined = None
+        if out.rounds:
+            refined = dumps_model_file(out.surrogate.model_file(
+                full.vehicle_constants, name="hypergap default-vehicle surrogate (nu-refined)",
+                config_hash=cfg.hash))
+        meta = {"target": out.target, "fraction": sg.max_nu_gap_fraction,
+                "ncsm_ascent_start": b0, "met": out.met, "rounds": out.rounds,
+                "samples_added": out.samples_added, "history": list(out.history),
+                "max_rounds": sg.refinement_rounds, "samples_per_round": sg.refinement_samples,
+                "database_samples": int(db.samples), "model_toml": refined,
+                "table": [r.__dict__ for r in out.surrogate.table]}
+        arrays = {"path_t": np.asarray(plan.t)[idx], "path_nu_before": out.before.nu_upper,
+                  "path_nu_after": out.after.nu_upper, "grid_mach": m2.ravel(),
+                  "grid_altitude": h2.ravel(), "grid_nu_before": out.grid_before.nu_upper,
+                  "grid_nu_after": out.grid_after.nu_upper, "added_points": out.added_points}
+        return meta, arrays
+
+    return runner.stage("surrogate fidelity", settings, (upstream,), compute)
+
+
+def schedule_stage(runner, cfg, model, plan, upstream: str):
+    """Gap-scheduled controllers along the ascent (greedy, safety ``control.schedule_safety``),
+    flown nonlinearly with bumpless switching."""
+    c = cfg.control
+    settings = {"control": cfg.section_settings("control"),
+                "robustness": cfg.section_settings("robustness"),
+                "envelope": cfg.section_settings("envelope"),
+                "ascent": cfg.section_settings("ascent")}
+
+    def compute():
+        idx = path_indices(plan, c.schedule_points)
+        (vel, alt, gam), guess = _path(plan, idx)
+        plants = stages.scaled_plants(model, cfg, vel, alt, gam, guess=guess)
+
+        def design_at(j):
+            d = stages.design_controller(model, cfg, f"scheduled {j}", float(vel[j]),
+                                         float(alt[j]), float(gam[j]), guess=tuple(guess[j]))
+            return d.controller, stages.scaled_controller(d, cfg)
+
+        sch = schedule_ascent(np.asarray(plan.t)[idx], plants, design_at,
+                              safety=c.schedule_safety)
+        sim = simulate_ascent(model, plan, sch.switched, actuator=_actuator(cfg))
+        m = sim.metrics
+        di = list(sch.coverage.design_indices)
+        meta = {"design_points": [{"t": float(plan.t[idx[j]]), "velocity": float(vel[j]),
+                                   "altitude": float(alt[j])} for j in di],
+                "covered": bool(sch.coverage.covered),
+                "min_gap_margin_along_ascent": sch.coverage.min_margin,
+                "safety": sch.coverage.safety, "points": int(idx.size),
+                "ncsm_design": [float(b) for b in sch.coverage.ncsm_design],
+                "max_altitude_error_m": m.max_altitude_error,
+                "max_velocity_error_mps": m.max_velocity_error,
+                "completed": bool(m.completed), "message": sim.message,
+                "meets_requirements": m.meets(50.0, 5.0)}
+        arrays = {"path_t": np.asarray(plan.t)[idx], "margin": sch.coverage.certified_margin,
+                  "active": sch.coverage.active, "sim_t": sim.t,
+                  "altitude_error": sim.altitude_error, "velocity_error": sim.velocity_error}
+        return meta, arrays
+
+    return runner.stage("scheduled control", settings, (upstream,), compute)
+
+
+def boundary_stage(runner, cfg, model, design, upstream: str):
+    """(a) gap margin, (b) linear stability, (c) held nonlinear flight, both axes, both
+    directions, for the ascent-start controller."""
+    rb = cfg.robustness
+    settings = {"robustness": cfg.section_settings("robustness"),
+                "control": cfg.section_settings("control"),
+                "envelope": cfg.section_settings("envelope"),
+                "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
+
+    def compute():
+        plant_at = stages.plant_family(model, cfg, design)
+        k = stages.scaled_controller(design, cfg)
+        v0, h0 = design.trim.velocity, design.trim.altitude
+        meta = {"hold_time_s": rb.nonlinear_hold_s}
+        for axis, span, prec in ((Axis.ALTITUDE, rb.altitude_span_m, rb.altitude_precision_m),
+                                 (Axis.VELOCITY, rb.velocity_span_mps,
+                                  rb.velocity_precision_mps)):
+            val = validate_boundaries(
+                plant_at, k, model, design.controller, v0, h0, axis,
+                bounds=stages.trim_bounds(cfg), actuator=_actuator(cfg),
+                max_deviation=2 * span, step=span / 20, precision=prec,
+                hold_time=rb.nonlinear_hold_s,
+                guess=(design.trim.alpha, design.trim.delta_e, design.trim.phi))
+            g = val.gap_margin
+            meta[axis.value] = {
+                "gap_margin": [float(x) if np.isfinite(x) else None
+                               for x in (g.decrease, g.increase)],
+                "linear_stability": val.linear_stability.as_pair(),
+                "nonlinear": val.nonlinear.as_pair(),
+                "search_range": 2 * span,
+                "precision": {"gap_margin": prec, "linear_stability": prec,
+                              "nonlinear": val.nonlinear.precision},
+                "limited_by_trim": {"gap_margin": list(g.limited_by_trim),
+                                    "linear_stability": list(val.linear_stability
+                                                             .limited_by_trim),
+                                    "nonlinear": list(val.nonlinear.limited_by_trim)},
+                "conservatism": val.conservatism(),
+                "gap_inside_linear_stability": val.gap_inside_stability(),
+                "nonlinear_agrees_with_linear": val.nonlinear_agrees(),
+                "simulations": val.nonlinear.evaluations,
+            }
+        return meta, {}
+
+    return runner.stage("boundary validation", settings, (upstream,), compute)
