@@ -77,8 +77,9 @@ def fidelity_stage(runner, cfg, full, model, plan, design, vehicle_hash: str, ca
             return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4])
 
         rb = cfg.robustness
+        reference = FlightModel.from_full_model(full, earth=cfg.run.earth)
         out = refine_surrogate(
-            res, func, full.vehicle_constants, FlightModel.from_full_model(full, earth=cfg.run.earth), *cond,
+            res, func, full.vehicle_constants, reference, *cond,
             target=sg.max_nu_gap_fraction * b0, bounds=stages.trim_bounds(cfg),
             input_scale=rb.input_scale, output_scale=rb.output_scale,
             max_rounds=sg.refinement_rounds, samples_per_round=sg.refinement_samples,
