@@ -329,15 +329,20 @@ def validate_boundaries(plant_at: Callable, k_scaled, model, controller, design_
     ``plant_at`` and ``k_scaled`` are the (scaled) loop plant family and controller of
     :func:`hypergap.analysis.margin_boundary`; ``model`` and ``controller`` (an
     :class:`~hypergap.control.LQIController`) are flown for (c), bracketed around (b).
-    ``nonlinear_precision`` defaults to 10 ``precision`` (each evaluation is a flight).
+    ``nonlinear_precision`` defaults to 10 ``precision`` and the coarse step of (c) is at least
+    ``max_deviation / 8`` (each evaluation is a flight).
     """
     kw = dict(max_deviation=max_deviation, step=step, precision=precision)
     gap = margin_boundary(plant_at, k_scaled, design_velocity, design_altitude, axis, **kw)
     lin = linear_stability_boundary(plant_at, k_scaled, design_velocity, design_altitude, axis,
                                     **kw)
-    nl_prec = min(step, 10.0 * precision) if nonlinear_precision is None else nonlinear_precision
+    # each evaluation of (c) is a flight: a coarse grid (8 steps over the range) beyond the
+    # 0.9 / 1.1 hints around (b), bisection to 10 x the precision of (a) and (b)
+    nl_step = max(step, max_deviation / 8.0)
+    nl_prec = min(nl_step, 10.0 * precision) if nonlinear_precision is None else \
+        nonlinear_precision
     nl = nonlinear_boundary(model, controller, design_velocity, design_altitude, axis,
                             bounds=bounds, actuator=actuator, max_deviation=max_deviation,
-                            step=step, precision=nl_prec, hold_time=hold_time, offset=offset,
-                            hint=(lin.increase, lin.decrease), guess=guess)
+                            step=nl_step, precision=nl_prec, hold_time=hold_time,
+                            offset=offset, hint=(lin.increase, lin.decrease), guess=guess)
     return BoundaryValidation(gap, lin, nl)
