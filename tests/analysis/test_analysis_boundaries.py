@@ -154,3 +154,30 @@ def test_held_reference_and_bad_input():
     with pytest.raises(InputError, match="precision"):
         linear_stability_boundary(first_order(), 2.0, 1000.0, 25000.0, Axis.ALTITUDE,
                                   max_deviation=10.0, step=1.0, precision=2.0)
+
+
+def test_held_nonlinear_loop_converges_with_the_design_gains_and_diverges_without(toy):
+    """Criterion (c) on the toy vehicle (statically unstable short period): the LQI designed
+    at the trim brings the 10 m / 1 m/s offset back (ratio < 1); zero feedback leaves the
+    unstable short period free, so the offset grows (ratio > 1)."""
+    import dataclasses
+
+    from hypergap.analysis.boundaries import DEFAULT_OFFSET, held_divergence
+    from hypergap.control import ActuatorLimits, design_lqi
+    from hypergap.dynamics import StateSet, TrimBounds, trim
+    from hypergap.dynamics.linearize import linearize_arrays
+    from hypergap.units import DEG
+
+    bounds = TrimBounds(alpha=(-2 * DEG, 8 * DEG), delta_e=(-20 * DEG, 20 * DEG),
+                        phi=(0.0, 1.2))
+    tp = trim(toy, 2100.0, 26_000.0, bounds=bounds)
+    assert tp.ok
+    x = np.array([tp.altitude, tp.velocity, tp.alpha, tp.alpha + tp.gamma, 0.0])
+    a, b, c, _ = linearize_arrays(toy, x, np.array([tp.delta_e, tp.phi]),
+                                  states=StateSet.CONTROL)
+    lqi = design_lqi((a, b, c))
+    act = ActuatorLimits(delta_e_rate=None)
+    kw = dict(hold_time=60.0, offset=DEFAULT_OFFSET, actuator=act, abort_altitude_error=2000.0)
+    assert held_divergence(toy, tp, lqi, **kw) < 1.0
+    open_loop = dataclasses.replace(lqi, K_x=0.0 * lqi.K_x, K_z=0.0 * lqi.K_z)
+    assert held_divergence(toy, tp, open_loop, **kw) > 1.0
