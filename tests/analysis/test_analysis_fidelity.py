@@ -56,9 +56,10 @@ def test_refinement_respects_the_budget_and_reports_rounds(toy, toy_vehicle, cru
     # a target no fit of <= 4 terms meets: the whole budget is spent and reported
     assert not out.met and out.rounds == 2 and out.samples_added == 24
     assert out.added_points.shape == (24, 5) and len(out.history) == 3
-    assert out.surrogate.training.n_points == crude.training.n_points + 24
     assert out.history[0] == pytest.approx(out.before.max_nu)
-    assert out.history[-1] == pytest.approx(out.after.max_nu)
+    # the best round's surrogate is kept
+    assert out.after.max_nu == pytest.approx(min(out.history))
+    assert out.surrogate.training.n_points == crude.training.n_points + 12 * out.best_round
     # a target already met: no round
     easy = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=0.99,
                             bounds=BOUNDS, max_rounds=3, samples_per_round=12, **SCALE)

@@ -151,7 +151,10 @@ class FidelityRefinement:
     history : tuple of float
         max nu after each round (the first entry: before refinement).
     surrogate : object
-        The final SurrogateResult.
+        The SurrogateResult of the best round (smallest max nu; the initial one if no round
+        improved it).
+    best_round : int
+        Its round (0: the initial surrogate).
     """
 
     before: ModelGap
@@ -165,6 +168,7 @@ class FidelityRefinement:
     added_points: np.ndarray
     history: tuple[float, ...]
     surrogate: object
+    best_round: int = 0
 
 
 def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, velocity,
@@ -223,6 +227,7 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
     grid_before = model_gap(flight(current), reference, *grid, reference_plants=ref_grid,
                             **kw) if grid is not None else None
     gap, history, added, rounds = before, [before.max_nu], [], 0
+    best = (before.max_nu, 0, before, current)
     while gap.max_nu > target and rounds < max_rounds:
         box = sub_box(current.bounds, gap.points[gap.worst], box_fraction)
         pts = subbox_samples(box, samples_per_round, seed=seed + rounds)
@@ -232,10 +237,14 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         gap = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
                         reference_plants=ref_path, **kw)
         history.append(gap.max_nu)
-    grid_after = (grid_before if rounds == 0 else
+        if gap.max_nu < best[0]:
+            best = (gap.max_nu, rounds, gap, current)
+    # a round may make the fit worse where it matters: the best surrogate is kept
+    _, best_round, gap, current = best
+    grid_after = (grid_before if best_round == 0 else
                   model_gap(flight(current), reference, *grid, reference_plants=ref_grid, **kw)
                   ) if grid is not None else None
     pts = np.vstack(added) if added else np.zeros((0, 5))
     return FidelityRefinement(before, gap, grid_before, grid_after, float(target),
                               bool(gap.max_nu <= target), rounds, int(pts.shape[0]), pts,
-                              tuple(history), current)
+                              tuple(history), current, best_round)

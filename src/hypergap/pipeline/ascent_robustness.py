@@ -88,13 +88,14 @@ def fidelity_stage(runner, cfg, full, model, plan, design, vehicle_hash: str, ca
             cache_dir=cache / "database",
             cache_key=vehicle_hash)
         refined = None
-        if out.rounds:
+        if out.best_round:
             refined = dumps_model_file(out.surrogate.model_file(
                 full.vehicle_constants, name="hypergap default-vehicle surrogate (nu-refined)",
                 config_hash=cfg.hash))
         meta = {"target": out.target, "fraction": sg.max_nu_gap_fraction,
                 "ncsm_ascent_start": b0, "met": out.met, "rounds": out.rounds,
                 "samples_added": out.samples_added, "history": list(out.history),
+                "best_round": out.best_round,
                 "max_rounds": sg.refinement_rounds, "samples_per_round": sg.refinement_samples,
                 "database_samples": int(db.samples), "model_toml": refined,
                 "table": [r.__dict__ for r in out.surrogate.table]}

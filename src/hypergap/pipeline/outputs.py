@@ -317,6 +317,7 @@ def _issue16_results(o: Outputs) -> dict:
             "target": m["target"], "target_fraction": m["fraction"],
             "ncsm_ascent_start": m["ncsm_ascent_start"], "met": m["met"],
             "refinement_rounds": m["rounds"], "samples_added": m["samples_added"],
+            "best_round": m.get("best_round", m["rounds"]),
             "budget": {"max_rounds": m["max_rounds"],
                        "samples_per_round": m["samples_per_round"]},
             "history": [_num(x) for x in m["history"]],
