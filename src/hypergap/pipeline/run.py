@@ -278,15 +278,19 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
     # the surrogate judged by the nu-gap along the ascent (issue #16); a refined surrogate
     # replaces the fitted one for every later stage
-    def fidelity_at():
+    try:
         plan0 = stages.make_plan(model, cfg)
+    except StageFailure:
+        plan0 = None  # the "ascent plan" stage below fails the same way and records it
+
+    def fidelity_at():
         design0 = stages.design_controller(
             model, cfg, "ascent start", float(plan0.velocity[0]), float(plan0.altitude[0]),
             guess=(plan0.alpha[0], plan0.delta_e[0], plan0.phi[0]))
         return ascent_robustness.fidelity_stage(runner, cfg, full, model, plan0, design0,
                                                 vehicle_hash, cache, key_s)
 
-    fid = _attempt(failures, "surrogate fidelity", fidelity_at)
+    fid = None if plan0 is None else _attempt(failures, "surrogate fidelity", fidelity_at)
     fidelity = None if fid is None else fid[1]
     if fidelity is not None and fidelity.meta["model_toml"]:
         model_file = loads_model_file(fidelity.meta["model_toml"],
