@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.units import G0  # standard gravity [m/s^2], US1976 Table 2 (one definition)
 from hypergap.validation import check_range
 
 __all__ = [
@@ -39,7 +40,6 @@ __all__ = [
 # --- defining constants of the standard (Table 2 and Section 1.2) ---------------------------
 R_STAR = 8314.32  #: universal gas constant [J/(kmol K)] (US1976 value)
 M0 = 28.9644  #: sea-level mean molecular weight [kg/kmol]
-G0 = 9.80665  #: standard gravity [m/s^2]
 EARTH_RADIUS = 6_356_766.0  #: effective Earth radius r0 [m]
 GAMMA_AIR = 1.40  #: ratio of specific heats of air used for the speed of sound
 SUTHERLAND_BETA = 1.458e-6  #: Sutherland constant beta [kg/(s m K^0.5)]

@@ -9,7 +9,6 @@ parsed with :mod:`tomllib`, never evaluated.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
@@ -18,13 +17,12 @@ from hypergap.dynamics.model import EarthModel
 from hypergap.geometry.config import parse_vehicle_config
 from hypergap.hashing import content_hash
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
+from hypergap.units import DEG, KPA
 from hypergap.validation import InputError
 
 __all__ = ["RunConfig", "SECTIONS", "load_run_config"]
 
-DEG = math.pi / 180.0
 KM = 1000.0
-KPA = 1000.0
 KW_M2 = 1000.0
 
 #: Declared sections of the run configuration, in file order.

@@ -1,10 +1,11 @@
 """Panel aerodynamics on triangulated surfaces.
 
-:class:`PanelMesh` (mesh I/O and checks), local-inclination surface-pressure methods
+Local-inclination surface-pressure methods
 (tangent wedge, modified Newtonian, Prandtl-Meyer), skin friction from the panels' edge state
 (:func:`flat_plate_skin_friction`, :mod:`hypergap.aero.viscous`) and vectorized load
-integration (:func:`panel_loads`, with quasi-steady pitch rate ``q_hat``).  Frame and signs:
-DESIGN.md section 3 (x aft, y starboard, z up).
+integration (:func:`panel_loads`, with quasi-steady pitch rate ``q_hat``).  The mesh and
+the reference (:class:`PanelMesh`, :class:`Reference`) live in :mod:`hypergap.mesh` and are
+re-exported here.  Frame and signs: docs/architecture.md (x aft, y starboard, z up).
 """
 
 from hypergap.aero.friction import (
@@ -24,9 +25,7 @@ from hypergap.aero.loads import (
     panel_chunk_loads,
     panel_loads,
 )
-from hypergap.aero.mesh import PanelMesh
 from hypergap.aero.pressure import PanelFlag, PanelMethod, panel_pressure_coefficients
-from hypergap.aero.reference import Reference
 from hypergap.aero.viscous import (
     Freestream,
     ViscousSettings,
@@ -35,6 +34,7 @@ from hypergap.aero.viscous import (
     friction_stress,
     running_lengths,
 )
+from hypergap.mesh import PanelMesh, Reference  # re-exported: the aero API takes them
 
 __all__ = [
     "AeroCoefficients",

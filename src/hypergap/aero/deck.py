@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap.aero.loads import panel_loads
-from hypergap.aero.mesh import PanelMesh
 from hypergap.aero.pressure import PanelMethod
-from hypergap.aero.reference import Reference
 from hypergap.aero.viscous import Freestream, ViscousSettings
+from hypergap.mesh.panel_mesh import PanelMesh
+from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError, check_range, readonly
 
 __all__ = ["DECK_COLUMNS", "VISCOUS_DECK_COLUMNS", "AeroDeck", "compute_deck"]

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.aero.mesh import STL_MERGE_RTOL, PanelMesh
-from hypergap.aero.reference import Reference
-from hypergap.aero.topology import DEGENERATE_RTOL, face_geometry
+from hypergap.mesh.panel_mesh import STL_MERGE_RTOL, PanelMesh
+from hypergap.mesh.reference import Reference
+from hypergap.mesh.topology import DEGENERATE_RTOL, face_geometry
 from hypergap.units import FT
 from hypergap.validation import InputError, as_enum
 
@@ -267,7 +267,7 @@ def read_surface(
     if repair:
         fa = np.asarray(faces, dtype=np.int64)
         if fa.size and fa.min() >= 0 and fa.max() < n_v0:
-            from hypergap.aero.topology import merge_vertices
+            from hypergap.mesh.topology import merge_vertices
 
             verts_m, fa_m = merge_vertices(verts, fa, merge_tol)
             cross, twice, _, (e1, e2) = face_geometry(verts_m, np.ascontiguousarray(fa_m.T))

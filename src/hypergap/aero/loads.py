@@ -24,7 +24,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.aero.mesh import PanelMesh
 from hypergap.aero.pressure import (
     N_FLAGS,
     PanelFlag,
@@ -32,7 +31,6 @@ from hypergap.aero.pressure import (
     _pressure_kernel,
     check_conditions,
 )
-from hypergap.aero.reference import Reference
 from hypergap.aero.viscous import (
     Freestream,
     ViscousSettings,
@@ -40,6 +38,8 @@ from hypergap.aero.viscous import (
     friction_stress,
     running_lengths,
 )
+from hypergap.mesh.panel_mesh import PanelMesh
+from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError, check_range, readonly
 
 __all__ = [

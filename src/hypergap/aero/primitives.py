@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hypergap.aero.mesh import PanelMesh
+from hypergap.mesh.panel_mesh import PanelMesh
 from hypergap.validation import InputError, check_range
 
 __all__ = ["diamond_prism", "ellipsoid", "flat_plate", "prism", "wedge_prism"]

@@ -16,7 +16,6 @@ vehicle file and the settings, screens, fits CL, CD, Cm and CT, and writes into 
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -38,10 +37,10 @@ from hypergap.surrogate.build import (
 from hypergap.surrogate.database import evaluate_function
 from hypergap.surrogate.fitting import FitMethod, Selection
 from hypergap.surrogate.modelfile import write_model_file
+from hypergap.units import DEG
 
 __all__ = ["SurrogateOutputs", "handler", "register", "run_surrogate_stage"]
 
-DEG = math.pi / 180.0
 
 
 @dataclass(frozen=True)

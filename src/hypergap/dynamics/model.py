@@ -43,12 +43,12 @@ import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.model.constants import VARIABLES, AeroCoefficients, VehicleConstants
+from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
 
 __all__ = ["DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0", "load_model"]
 
 #: Standard gravity g0 [m/s^2] (US 1976).
-G0 = 9.80665
 #: Effective Earth radius r0 of US 1976 [m] (the radius of its geopotential altitude).
 EARTH_RADIUS = 6356766.0
 

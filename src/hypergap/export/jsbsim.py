@@ -50,7 +50,7 @@ from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, trim
 from hypergap.fileio import atomic_write_text
 from hypergap.surrogate.modelfile import ModelFile
-from hypergap.units import FT, LBF
+from hypergap.units import FT, G0, LBF
 from hypergap.validation import InputError, check_range
 
 __all__ = [
@@ -73,7 +73,6 @@ __all__ = [
 #: Aircraft (and folder) name inside ``DIR/aircraft``.
 AIRCRAFT = "hypergap"
 #: Standard gravity [m/s^2] at the planet's surface.
-G0 = 9.80665
 #: Radius of the exported spherical planet [m] (US Standard Atmosphere 1976 r0).
 PLANET_RADIUS = 6_356_766.0
 #: Gravitational parameter of the exported planet [m^3/s^2], g0 R^2.

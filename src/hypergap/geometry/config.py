@@ -14,11 +14,11 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
-from math import pi
 from pathlib import Path
 
 from hypergap.geometry.cst import CSTCurve
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
+from hypergap.units import DEG
 from hypergap.validation import InputError
 
 __all__ = [
@@ -35,7 +35,6 @@ __all__ = [
     "parse_vehicle_config",
 ]
 
-DEG = pi / 180.0
 
 
 def _cst_options(coef_lo: float | None, coef_hi: float | None) -> tuple[Option, ...]:

@@ -12,7 +12,6 @@ from functools import cached_property
 
 import numpy as np
 
-from hypergap.aero import PanelMesh, Reference
 from hypergap.geometry.assembly import TAG_NAMES, body_surface, wing_surface
 from hypergap.geometry.config import VehicleConfig
 from hypergap.geometry.elevon import HingeSet
@@ -21,6 +20,7 @@ from hypergap.geometry.flowpath import FlowpathStations
 from hypergap.geometry.fuselage import Fuselage
 from hypergap.geometry.massprops import MassProperties, compute_mass_properties
 from hypergap.geometry.wing import WingGeometry
+from hypergap.mesh import PanelMesh, Reference
 from hypergap.validation import check_finite
 
 __all__ = ["Vehicle", "VehicleSummary", "build_vehicle", "EXCLUDED_TAGS"]

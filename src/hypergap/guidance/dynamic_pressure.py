@@ -26,6 +26,7 @@ from hypergap.atmosphere import (
     geopotential_altitude,
     standard_atmosphere,
 )
+from hypergap.units import G0
 from hypergap.validation import InputError, check_range
 
 __all__ = [
@@ -38,7 +39,6 @@ __all__ = [
 ]
 
 GAMMA = 1.4  #: ratio of specific heats used in q = (gamma/2) p M^2
-_G0 = 9.80665  #: standard gravity of US1976 [m/s^2]
 _TOL = 1e-7  #: altitude tolerance of the root [m]
 _MAX_ITER = 80
 
@@ -84,7 +84,7 @@ def _solve_decreasing(log_target: np.ndarray, fun, field: str) -> np.ndarray:
 
 def _hydrostatic_factor(h: np.ndarray) -> np.ndarray:
     """g0 (r0 / (r0 + h))^2 = g0 dH/dh [m/s^2] (US1976 Eq. 18)."""
-    return _G0 * (EARTH_RADIUS / (EARTH_RADIUS + h)) ** 2
+    return G0 * (EARTH_RADIUS / (EARTH_RADIUS + h)) ** 2
 
 
 def altitude_for_dynamic_pressure(q, mach, *, geopotential: bool = False):

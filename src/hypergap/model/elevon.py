@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.aero import PanelMesh
+from hypergap.mesh import PanelMesh
 from hypergap.validation import InputError
 
 __all__ = ["MovingPanels", "split_moving_panels"]

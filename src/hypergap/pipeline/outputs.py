@@ -23,10 +23,12 @@ from hypergap.pipeline import report_page
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1, trim_trends
 from hypergap.pipeline.store import to_json
+from hypergap.units import DEG
+
+RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 
 __all__ = ["Outputs", "finalize", "rebuild_map", "requirement_checks", "write_outputs"]
 
-RAD2DEG = 180.0 / np.pi
 
 
 @dataclass(frozen=True)

@@ -19,10 +19,12 @@ from hypergap.report.model_curves import plot_model_curves
 from hypergap.report.robustness_plots import gap_margin_figure, ncsm_nu_figure, path_margin_figure
 from hypergap.report.surrogate_plots import fit_figure_png
 from hypergap.report.vehicle_views import plot_isometric, plot_three_view
+from hypergap.units import DEG
+
+RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 
 __all__ = ["make_figures", "render"]
 
-RAD2DEG = 180.0 / np.pi
 COEFFS = ("CL", "CD", "Cm", "CT")
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+from hypergap.atmosphere import GAS_CONSTANT_AIR
 from hypergap.validation import InputError, check_range
 
 __all__ = ["CombustionParameters", "EngineFlag", "H2_LOWER_HEATING_VALUE"]
@@ -61,7 +62,9 @@ class CombustionParameters:
         mid value for hot combustion products (Heiser & Pratt 1994, section 5.2 use 1.238 for
         the burner with 1.36 for the compression).
     gas_constant : float
-        Specific gas constant R of air and products (taken equal) [J/(kg K)].
+        Specific gas constant R of air and products (taken equal) [J/(kg K)]; by default
+        the US 1976 value of air, R*/M0 = 8314.32/28.9644 = 287.053
+        (:data:`hypergap.atmosphere.GAS_CONSTANT_AIR`).
     combustor_steps : int
         Number of constant-area heat-addition steps of the stepped ("ladder tube") combustor
         between A3 and A4; each is followed by an isentropic area step [-].
@@ -72,7 +75,7 @@ class CombustionParameters:
     combustion_efficiency: float = 0.9
     gamma_inlet: float = 1.4
     gamma_burner: float = 1.3
-    gas_constant: float = 287.05
+    gas_constant: float = GAS_CONSTANT_AIR
     combustor_steps: int = 4
 
     def __post_init__(self) -> None:

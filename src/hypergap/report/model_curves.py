@@ -17,10 +17,10 @@ from matplotlib.figure import Figure
 from hypergap.fileio import atomic_write_bytes
 from hypergap.model import ModelCurves
 from hypergap.report.figures import ImageFormat, figure_bytes, legend_below, styled
+from hypergap.units import rad2deg
 
 __all__ = ["plot_model_curves"]
 
-_DEG = 180.0 / np.pi
 
 
 @styled
@@ -44,7 +44,7 @@ def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None,
     matplotlib.figure.Figure
     """
     fig = Figure(figsize=(9.0, 7.0), layout="constrained")
-    a = curves.alphas * _DEG
+    a = rad2deg(curves.alphas)
     names = ("CL", "CD", "Cm", "CT")
     for k, name in enumerate(names):
         ax = fig.add_subplot(2, 2, k + 1)
@@ -52,11 +52,11 @@ def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None,
             col = f"C{j % 10}"
             y = np.asarray(getattr(curves, name))[j]
             style = "o" if fitted is not None else "o-"
-            deg = de * _DEG
+            deg = rad2deg(de)
             ax.plot(a, y, style, color=col, ms=3.5,
                     label=f"δe = {deg:+.0f}°" if round(deg) else "δe = 0°")
             if fitted is not None:
-                ax.plot(fitted.alphas * _DEG, np.asarray(getattr(fitted, name))[j], "-",
+                ax.plot(rad2deg(fitted.alphas), np.asarray(getattr(fitted, name))[j], "-",
                         color=col, lw=1.2)
         ax.set_xlabel("α [deg]")
         ax.set_ylabel(name)

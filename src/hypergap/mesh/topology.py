@@ -1,4 +1,4 @@
-"""Topology and geometry checks of triangle surfaces (used by :class:`~hypergap.aero.PanelMesh`).
+"""Topology and geometry checks of triangle surfaces (used by :class:`~hypergap.mesh.PanelMesh`).
 
 Edges are keyed by their sorted vertex pair and counted after one sort: count > 2 is a
 non-manifold edge, 1 an open edge, and a manifold edge traversed the same way by both faces is

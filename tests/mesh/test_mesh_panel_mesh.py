@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hypergap.aero.mesh import PanelMesh
 from hypergap.aero.primitives import diamond_prism, ellipsoid, flat_plate, prism, wedge_prism
+from hypergap.mesh.panel_mesh import PanelMesh
 from hypergap.validation import InputError
 
 CUBE_V = np.array(

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.aero.topology import (
+from hypergap.mesh.topology import (
     check_degenerate,
     check_topology,
     face_geometry,
