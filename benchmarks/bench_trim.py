@@ -17,9 +17,9 @@ import numpy as np
 from benchmarks._harness import Measurement, best_time
 from hypergap.dynamics import FlightModel, StateSet, linearize_envelope, load_model
 from hypergap.lpv import Envelope, build_lpv_grid
-from hypergap.model.constants import VehicleConstants
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
+from hypergap.vocabulary import VehicleConstants
 
 TARGET_S = 5.0
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from hypergap.dynamics import FlightModel, load_model
-from hypergap.model.constants import VehicleConstants
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
+from hypergap.vocabulary import VehicleConstants
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

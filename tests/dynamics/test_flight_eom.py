@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hypergap.dynamics import FlightModel, derivatives, forces
-from hypergap.model.constants import AeroCoefficients, VehicleConstants
 from hypergap.validation import InputError
+from hypergap.vocabulary import AeroCoefficients, VehicleConstants
 
 
 class Constant:

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from hypergap.dynamics import derivatives
 from hypergap.dynamics.eom import eom_jacobian
 from hypergap.dynamics.model import DerivativeMethod, FlightModel
-from hypergap.model.constants import AeroCoefficients
+from hypergap.vocabulary import AeroCoefficients
 
 STEPS = np.array([0.5, 1e-3, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6])  # h, V, alpha, theta, q, de, phi
 POINTS = [

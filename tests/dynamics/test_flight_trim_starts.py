@@ -18,10 +18,10 @@ from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, TrimStatus, derivatives, trim
 from hypergap.dynamics.trim import solve_trim
 from hypergap.dynamics.trim_solver import LATTICE_POINTS, TrimProblem, lattice_starts
-from hypergap.model.constants import VehicleConstants
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
+from hypergap.vocabulary import VehicleConstants
 
 CM0, CM_ALPHA = 0.002, 0.05
 CT0, CT_PHI = 0.05, 0.6

@@ -19,9 +19,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hypergap.export.jsbsim import polynomial_xml
-from hypergap.model.constants import VARIABLES
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
+from hypergap.vocabulary import VARIABLES
 
 PROPS = {"aero/alpha-rad": "alpha", "fcs/elevator-pos-rad": "delta_e", "velocities/mach": "mach",
          "fcs/equivalence-ratio": "phi", "aero/hypergap/altitude-m": "altitude",

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from hypergap.dynamics.model import FlightModel
-from hypergap.model.constants import AeroCoefficients, VehicleConstants
 from hypergap.units import DEG
+from hypergap.vocabulary import AeroCoefficients, VehicleConstants
 
 
 class ToyCoefficients:

@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 from hypergap.cli.surrogate import register, run_surrogate_stage
-from hypergap.model.constants import AeroCoefficients, VehicleConstants
 from hypergap.surrogate.build import SurrogateSettings, bounds_array, build_surrogate
 from hypergap.surrogate.database import build_database, evaluate_function
 from hypergap.surrogate.modelfile import read_model_file
 from hypergap.validation import InputError
+from hypergap.vocabulary import AeroCoefficients, VehicleConstants
 
 DEG = np.pi / 180
 BOUNDS = {"alpha": (-DEG, 7 * DEG), "delta_e": (-10 * DEG, 25 * DEG), "mach": (5.5, 10.5),

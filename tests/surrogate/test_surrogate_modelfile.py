@@ -9,7 +9,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hypergap.model.constants import VehicleConstants
 from hypergap.surrogate.modelfile import (
     ModelFile,
     dumps_model_file,
@@ -19,6 +18,7 @@ from hypergap.surrogate.modelfile import (
 )
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
+from hypergap.vocabulary import VehicleConstants
 
 VEHICLE = VehicleConstants(mass=63500.0, pitch_inertia=8.6e6, reference_area=334.73,
                            reference_length=24.38, capture_area=2.1, thrust_offset=0.5)

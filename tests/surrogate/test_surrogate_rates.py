@@ -13,10 +13,10 @@ import pytest
 
 from hypergap.dynamics import FlightModel
 from hypergap.dynamics.eom import eom_jacobian
-from hypergap.model.constants import AeroCoefficients
 from hypergap.surrogate.build import build_surrogate
 from hypergap.surrogate.database import build_database
 from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
+from hypergap.vocabulary import AeroCoefficients
 
 from .test_surrogate_build import BOUNDS, SMALL, VEHICLE, poly_model
 

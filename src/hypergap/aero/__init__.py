@@ -14,8 +14,8 @@ from hypergap.aero.friction import (
     sutherland_viscosity,
 )
 from hypergap.aero.loads import (
-    AeroCoefficients,
     FrictionInputs,
+    PanelCoefficients,
     PanelLoads,
     coefficients_from_body_vectors,
     freestream_direction,
@@ -37,7 +37,7 @@ from hypergap.aero.viscous import (
 from hypergap.mesh import PanelMesh, Reference  # re-exported: the aero API takes them
 
 __all__ = [
-    "AeroCoefficients",
+    "PanelCoefficients",
     "BoundaryLayerRegime",
     "Freestream",
     "FrictionInputs",

@@ -43,7 +43,7 @@ from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError, check_range, readonly
 
 __all__ = [
-    "AeroCoefficients",
+    "PanelCoefficients",
     "FrictionInputs",
     "PanelLoads",
     "coefficients_from_body_vectors",
@@ -155,8 +155,10 @@ def integrate_loads(cp, normals, areas, centroids, reference: Reference):
 
 
 @dataclass(frozen=True)
-class AeroCoefficients:
-    """Named force and moment coefficients (axes and signs as in the module docstring).
+class PanelCoefficients:
+    """Named force and moment coefficients of a panel-load integration, wind and body axes (axes
+    and signs as in the module docstring).  The flight model's four-coefficient set (CL, CD, Cm,
+    CT) is :class:`hypergap.vocabulary.AeroCoefficients`.
 
     Attributes
     ----------
@@ -175,7 +177,7 @@ class AeroCoefficients:
     Cn: np.ndarray
 
 
-def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> AeroCoefficients:
+def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> PanelCoefficients:
     """Named coefficients from the body-frame vectors of :func:`integrate_loads`.
 
     Parameters
@@ -189,7 +191,7 @@ def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> AeroCoeffi
 
     Returns
     -------
-    AeroCoefficients
+    PanelCoefficients
         CD along the freestream (cos a cos b, -sin b, sin a cos b), CL along (-sin a, 0, cos a),
         Cm = M_y, Cl = -M_x, Cn = -M_z (conventional body axes have x forward, z down).
     """
@@ -198,7 +200,7 @@ def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> AeroCoeffi
     ca, sa = np.cos(alpha), np.sin(alpha)
     cb, sb = np.cos(beta), np.sin(beta)
     cx, cy, cz = f[..., 0], f[..., 1], f[..., 2]
-    return AeroCoefficients(
+    return PanelCoefficients(
         CL=-cx * sa + cz * ca,
         CD=cx * ca * cb - cy * sb + cz * sa * cb,
         Cm=m[..., 1].copy(),
@@ -229,7 +231,7 @@ class PanelLoads:
         Number of integrated panels per :class:`PanelFlag` in each condition.
     valid : numpy.ndarray of bool
         False where any panel pressure was not finite (its flag is ``FAILED``).
-    friction : AeroCoefficients or None
+    friction : PanelCoefficients or None
         The skin-friction part of the coefficients above (already included in them); ``None``
         for an inviscid evaluation (no ``freestream``).
     q_hat : numpy.ndarray
@@ -256,7 +258,7 @@ class PanelLoads:
     method: PanelMethod
     flag_counts: np.ndarray
     valid: np.ndarray
-    friction: AeroCoefficients | None = None
+    friction: PanelCoefficients | None = None
     q_hat: np.ndarray | float = 0.0
     cp: np.ndarray | None = None
     method_flags: np.ndarray | None = None
@@ -569,7 +571,7 @@ def panel_loads(
         beta=out(bf),
         gamma=out(gf),
         method=method,
-        friction=None if not viscid else AeroCoefficients(**{
+        friction=None if not viscid else PanelCoefficients(**{
             k: out(v) for k, v in vars(coefficients_from_body_vectors(
                 coeffs_f[:, :3], coeffs_f[:, 3:], af, bf)).items()}),
         q_hat=out(qf),

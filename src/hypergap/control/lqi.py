@@ -39,6 +39,7 @@ import scipy.linalg
 from hypergap._blas import single_blas_threaded
 from hypergap.units import DEG
 from hypergap.validation import InputError, StageFailure
+from hypergap.vocabulary import CONTROL_STATE_NAMES
 
 __all__ = [
     "CONTROL_STATES",
@@ -52,7 +53,7 @@ __all__ = [
 ]
 
 #: State names of the plant the controller is designed on (``StateSet.CONTROL``).
-CONTROL_STATES: tuple[str, ...] = ("V", "gamma", "h", "alpha", "q")
+CONTROL_STATES: tuple[str, ...] = CONTROL_STATE_NAMES
 #: Default error weights on [V_r - V, h_r - h, x_eV, x_eh] by Bryson's rule, 1/(allowed)^2:
 #: 5 m/s and 50 m (the issue's tracking targets), 50 m and 500 m s for the integrals (the
 #: same errors held for 10 s); see docs/control.md.

@@ -55,15 +55,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap.dynamics.model import EarthModel
-from hypergap.model.constants import AeroCoefficients
 from hypergap.validation import InputError, check_range
+from hypergap.vocabulary import (
+    INPUT_NAMES,
+    STATE_NAMES,
+    AeroCoefficients,
+    Input,
+    State,
+    dynamic_pressure,
+    mach_number,
+)
 
 __all__ = ["Forces", "derivatives", "forces", "eom_jacobian", "STATE_NAMES", "INPUT_NAMES"]
 
-#: Flight-model state names, in order.
-STATE_NAMES: tuple[str, ...] = ("h", "V", "alpha", "theta", "q")
-#: Input names, in order.
-INPUT_NAMES: tuple[str, ...] = ("delta_e", "phi")
 
 
 @dataclass(frozen=True)
@@ -104,7 +108,7 @@ def _split(x, u):
     shape = np.broadcast_shapes(x.shape[:-1], u.shape[:-1])
     x = np.broadcast_to(x, shape + (5,))
     u = np.broadcast_to(u, shape + (2,))
-    v = x[..., 1]
+    v = x[..., State.V]
     check_range("x[V]", v, 0.0, None, lo_open=True, unit="m/s")
     return x, u
 
@@ -121,13 +125,13 @@ def forces(model, x, u) -> Forces:
         Inputs [delta_e, phi] in [rad, -].
     """
     x, u = _split(x, u)
-    h, v, alpha = x[..., 0], x[..., 1], x[..., 2]
+    h, v, alpha = x[..., State.H], x[..., State.V], x[..., State.ALPHA]
     rho, a = model.atmosphere(h)
-    mach = v / a
-    qbar = 0.5 * rho * v * v
+    mach = mach_number(v, a)
+    qbar = dynamic_pressure(rho, v)
     veh = model.vehicle
-    q_hat = x[..., 4] * veh.reference_length / (2.0 * v)
-    c = model.evaluate(alpha, u[..., 0], mach, u[..., 1], h, q_hat=q_hat)
+    q_hat = x[..., State.Q] * veh.reference_length / (2.0 * v)
+    c = model.evaluate(alpha, u[..., Input.DELTA_E], mach, u[..., Input.PHI], h, q_hat=q_hat)
     lift = qbar * veh.reference_area * np.asarray(c.CL)
     drag = qbar * veh.reference_area * np.asarray(c.CD)
     thrust = qbar * veh.capture_area * np.asarray(c.CT)
@@ -169,17 +173,17 @@ def _gravity_terms(model, h, v):
 
 
 def _rates(model, x, lift, drag, thrust, moment) -> np.ndarray:
-    h, v, alpha, theta, q = x[..., 0], x[..., 1], x[..., 2], x[..., 3], x[..., 4]
+    h, v, alpha, theta, q = (x[..., s] for s in State)
     m = model.vehicle.mass
     g, _, inv_r = _gravity_terms(model, h, v)
     gam = theta - alpha
     out = np.empty(np.broadcast_shapes(x.shape[:-1], np.shape(lift)) + (5,))
-    out[..., 0] = v * np.sin(gam)
-    out[..., 1] = (thrust * np.cos(alpha) - drag) / m - g * np.sin(gam)
-    out[..., 2] = -(thrust * np.sin(alpha) + lift) / (m * v) + q \
+    out[..., State.H] = v * np.sin(gam)
+    out[..., State.V] = (thrust * np.cos(alpha) - drag) / m - g * np.sin(gam)
+    out[..., State.ALPHA] = -(thrust * np.sin(alpha) + lift) / (m * v) + q \
         + (g / v - v * inv_r) * np.cos(gam)
-    out[..., 3] = q
-    out[..., 4] = moment / model.vehicle.pitch_inertia
+    out[..., State.THETA] = q
+    out[..., State.Q] = moment / model.vehicle.pitch_inertia
     return out
 
 
@@ -194,14 +198,14 @@ def eom_jacobian(model, x, u) -> tuple[np.ndarray, np.ndarray]:
         Shape (..., 5, 7): d f_i / d z_j with z = [h, V, alpha, theta, q, delta_e, phi].
     """
     x, u = _split(x, u)
-    h, v, alpha, theta, q = x[..., 0], x[..., 1], x[..., 2], x[..., 3], x[..., 4]
-    de, phi = u[..., 0], u[..., 1]
+    h, v, alpha, theta, q = (x[..., s] for s in State)
+    de, phi = u[..., Input.DELTA_E], u[..., Input.PHI]
     veh = model.vehicle
     m, iy = veh.mass, veh.pitch_inertia
     g, dg_dh, inv_r = _gravity_terms(model, h, v)
     rho, a, drho, da = model.atmosphere_derivatives(h)
-    mach = v / a
-    qbar = 0.5 * rho * v * v
+    mach = mach_number(v, a)
+    qbar = dynamic_pressure(rho, v)
     cbar2v = veh.reference_length / (2.0 * v)
     q_hat = q * cbar2v
     c = model.evaluate(alpha, de, mach, phi, h, q_hat=q_hat)

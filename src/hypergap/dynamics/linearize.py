@@ -22,8 +22,9 @@ import control
 import numpy as np
 
 from hypergap._blas import single_blas_threaded
-from hypergap.dynamics.eom import INPUT_NAMES, eom_jacobian
+from hypergap.dynamics.eom import eom_jacobian
 from hypergap.validation import InputError, as_enum
+from hypergap.vocabulary import CONTROL_STATE_NAMES, INPUT_NAMES, STATE_NAMES
 
 __all__ = ["OUTPUT_NAMES", "StateSet", "linearize", "linearize_arrays", "output_matrix",
            "state_transform"]
@@ -40,8 +41,8 @@ _FLIGHT_ROWS = {
 class StateSet(enum.Enum):
     """State vector of a linear model."""
 
-    FLIGHT = ("h", "V", "alpha", "theta", "q")
-    CONTROL = ("V", "gamma", "h", "alpha", "q")
+    FLIGHT = STATE_NAMES
+    CONTROL = CONTROL_STATE_NAMES
 
     @property
     def names(self) -> tuple[str, ...]:

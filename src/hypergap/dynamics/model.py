@@ -42,9 +42,9 @@ from typing import Any
 import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
-from hypergap.model.constants import VARIABLES, AeroCoefficients, VehicleConstants
 from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
+from hypergap.vocabulary import VARIABLES, AeroCoefficients, VehicleConstants
 
 __all__ = ["DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0", "load_model"]
 
@@ -93,7 +93,7 @@ def normalize_domain(domain) -> Mapping[str, tuple[float, float]]:
     Accepted: ``None`` (empty), a mapping from variable names to pairs, an object with a
     ``bounds`` mapping, an object with one attribute per variable (a pair, or an object with
     ``low``/``high`` or ``lo``/``hi``), or an object with ``lower``/``upper`` sequences in the
-    order of :data:`hypergap.model.constants.VARIABLES`.
+    order of :data:`hypergap.vocabulary.VARIABLES`.
     """
     if domain is None:
         return types.MappingProxyType({})

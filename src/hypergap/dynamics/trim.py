@@ -61,6 +61,7 @@ from hypergap.dynamics.trim_types import (
     TrimStatus,
 )
 from hypergap.validation import InputError, check_finite, check_range
+from hypergap.vocabulary import dynamic_pressure, mach_number
 
 __all__ = ["TrimBounds", "TrimPoint", "TrimSolution", "TrimStatus", "solve_trim", "trim"]
 
@@ -268,8 +269,8 @@ def solve_trim(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_
     n = v.size
     z0 = None if guess is None else _start_guess(guess, n)
     rho, a = model.atmosphere(h)  # validates the altitude range
-    mach = v / a
-    qbar = 0.5 * rho * v * v
+    mach = mach_number(v, a)
+    qbar = dynamic_pressure(rho, v)
     lo, hi = (bounds or TrimBounds()).resolve(model).as_arrays()
     lo, hi = np.tile(lo, (n, 1)), np.tile(hi, (n, 1))
     if phi_v is not None:

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap.dynamics.eom import derivatives, eom_jacobian
+from hypergap.vocabulary import State
 
 #: Relative cost decrease below which an accepted step counts as stagnation.
 FTOL = 1e-10
@@ -87,12 +88,12 @@ class TrimProblem:
         """Flight states [h, V, alpha, gamma + alpha, gamma'_c] for ``alpha`` of shape (N, ...)."""
         shape = np.shape(alpha)
         lead = (slice(None),) + (None,) * (len(shape) - 1)
-        x = np.empty(shape + (5,))
-        x[..., 0] = self.altitude[lead]
-        x[..., 1] = self.velocity[lead]
-        x[..., 2] = alpha
-        x[..., 3] = self.gamma[lead] + alpha
-        x[..., 4] = self.gamma_rate[lead]
+        x = np.empty(shape + (len(State),))
+        x[..., State.H] = self.altitude[lead]
+        x[..., State.V] = self.velocity[lead]
+        x[..., State.ALPHA] = alpha
+        x[..., State.THETA] = self.gamma[lead] + alpha
+        x[..., State.Q] = self.gamma_rate[lead]
         return x
 
 

@@ -230,7 +230,7 @@ def aircraft_xml(model_file: ModelFile, trim_point: JsbsimTrim) -> str:
     trim_point : JsbsimTrim
         Sets the initial value of ``fcs/equivalence-ratio``.
     """
-    from hypergap.model.constants import VARIABLES
+    from hypergap.vocabulary import VARIABLES
 
     variables = getattr(model_file, "variables", VARIABLES)
     veh = model_file.vehicle

@@ -1,12 +1,12 @@
 """The full aero-propulsive model (the paper's original model) built from one vehicle geometry."""
 
-from hypergap.model.constants import (
+from hypergap.model.full import FullModel, FullModelResult, ModelCurves
+from hypergap.vocabulary import (
     COEFFICIENT_NAMES,
     VARIABLES,
     AeroCoefficients,
     VehicleConstants,
 )
-from hypergap.model.full import FullModel, FullModelResult, ModelCurves
 
 __all__ = [
     "COEFFICIENT_NAMES",

@@ -35,10 +35,10 @@ from hypergap.aero import (
     running_lengths,
 )
 from hypergap.atmosphere import standard_atmosphere
-from hypergap.model.constants import AeroCoefficients, VehicleConstants
 from hypergap.model.elevon import split_moving_panels
 from hypergap.propulsion import CombustionParameters, ScramjetPerformance, scramjet_performance
 from hypergap.validation import InputError, check_range
+from hypergap.vocabulary import AeroCoefficients, VehicleConstants
 
 __all__ = ["AeroPart", "FullModel", "FullModelResult", "ModelCurves", "Q_HAT_STEP"]
 

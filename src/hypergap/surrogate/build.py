@@ -26,7 +26,6 @@ import numpy as np
 from hypergap import __version__
 from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
-from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, PAPER_EQ20, CandidateSet
 from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_database
 from hypergap.surrogate.fitting import FitMethod, PolynomialFit, Selection, fit_polynomial
@@ -34,6 +33,7 @@ from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.surrogate.screening import ScreeningResult, iffd_analyze, iffd_design
 from hypergap.validation import InputError, check_range
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
 
 __all__ = ["SurrogateResult", "SurrogateSettings", "TableRow", "build_surrogate",
            "bounds_array", "write_table_csv", "write_table_json"]

@@ -1,7 +1,7 @@
 """Candidate term sets for the polynomial fits, including the paper's Eq. 20 structure.
 
 A :class:`CandidateSet` is an ordered set of distinct monomials (integer powers over
-:data:`~hypergap.model.constants.VARIABLES`, negative powers for Mach only).  The defaults follow
+:data:`~hypergap.vocabulary.VARIABLES`, negative powers for Mach only).  The defaults follow
 the issue and the paper's section 2.3 (Liu et al. 2023): linear, quadratic and cross terms of the
 five variables, Mach^-1 and Mach^-2 and their products with alpha, delta_e, phi and h; the thrust
 set adds the products of phi and h*phi with (1, M, alpha, alpha M, alpha^2, M^2) that the paper's
@@ -29,8 +29,8 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES
 from hypergap.validation import InputError
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
 __all__ = ["CandidateSet", "DEFAULT_CANDIDATES", "PAPER_EQ20", "PAPER_EQ20_ADDITIVE_H",
            "aero_candidates", "monomial_name", "thrust_candidates"]

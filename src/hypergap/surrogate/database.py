@@ -1,7 +1,7 @@
 """The sample database: the original (full) model evaluated at the design points.
 
 The function is evaluated in chunks (bounded memory, a progress callback after every chunk);
-its result may be an :class:`~hypergap.model.constants.AeroCoefficients`-like object (fields
+its result may be an :class:`~hypergap.vocabulary.AeroCoefficients`-like object (fields
 ``CL, CD, Cm, CT``, optionally a per-point boolean ``valid``, ``ok`` or ``aero_valid``) or an
 array of shape (n, 4). A point is valid when all four coefficients are finite and the function
 did not flag it; invalid points are kept, flagged and counted, never silently used. A chunk
@@ -25,8 +25,8 @@ import numpy as np
 
 from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
-from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES
 from hypergap.validation import InputError, check_array
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
 __all__ = ["RATE_NAMES", "SampleDatabase", "atomic_write_bytes", "build_database",
            "evaluate_function"]

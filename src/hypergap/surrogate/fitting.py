@@ -39,11 +39,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from hypergap.model.constants import VARIABLES
 from hypergap.surrogate.candidates import CandidateSet, monomial_name
 from hypergap.surrogate.metrics import FitMetrics, fit_metrics
 from hypergap.surrogate.polynomial import MACH_INDEX, Polynomial, monomial_matrix
 from hypergap.validation import InputError, check_array, check_range
+from hypergap.vocabulary import VARIABLES
 
 __all__ = ["FitMethod", "FitStep", "PolynomialFit", "Selection", "fit_polynomial",
            "order_by_ranking"]

@@ -30,15 +30,15 @@ import numpy as np
 
 from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.fileio import atomic_write_text
-from hypergap.model.constants import (
+from hypergap.options import parse_toml, read_toml_text
+from hypergap.surrogate.polynomial import Polynomial
+from hypergap.validation import InputError
+from hypergap.vocabulary import (
     COEFFICIENT_NAMES,
     VARIABLES,
     AeroCoefficients,
     VehicleConstants,
 )
-from hypergap.options import parse_toml, read_toml_text
-from hypergap.surrogate.polynomial import Polynomial
-from hypergap.validation import InputError
 
 __all__ = ["DOMAIN_LIMITS", "FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file",
            "write_model_file", "dumps_model_file", "loads_model_file"]

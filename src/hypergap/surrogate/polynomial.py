@@ -7,7 +7,7 @@ the exact gradient broadcast over any number of flight conditions; the gradient 
 partial derivative of every term (``d/dx x^p = p x^(p-1)``), which the linearization of the
 flight model needs.
 
-The variables and their order are :data:`hypergap.model.constants.VARIABLES`; units are SI and
+The variables and their order are :data:`hypergap.vocabulary.VARIABLES`; units are SI and
 radians (alpha [rad], delta_e [rad], mach [-], phi [-], altitude [m]).
 """
 
@@ -19,7 +19,6 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hypergap.model.constants import VARIABLES
 from hypergap.surrogate.candidates import (  # noqa: F401  (candidate sets live next door)
     DEFAULT_CANDIDATES,
     PAPER_EQ20,
@@ -27,6 +26,7 @@ from hypergap.surrogate.candidates import (  # noqa: F401  (candidate sets live 
     CandidateSet,
 )
 from hypergap.validation import InputError
+from hypergap.vocabulary import VARIABLES
 
 __all__ = ["CandidateSet", "DEFAULT_CANDIDATES", "MACH_INDEX", "PAPER_EQ20",
            "PAPER_EQ20_ADDITIVE_H", "Polynomial", "Term", "monomial_matrix"]
