@@ -151,14 +151,15 @@ class OperatingPoint:
     alpha: float | np.ndarray = 0.0
 
     def __post_init__(self) -> None:
-        check_range("velocity", self.velocity, 0.0, None, lo_open=True, unit="m/s")
+        check_range("velocity", self.velocity, 0.0, np.inf, lo_open=True, hi_open=True,
+                    unit="m/s")
         check_range("alpha", self.alpha, -np.pi / 2, np.pi / 2, unit="rad")
         _ = self.atmosphere  # validates the altitude range now, not on first use
 
     @classmethod
     def from_mach(cls, mach, altitude, alpha=0.0) -> OperatingPoint:
         """The operating point flying at Mach ``mach`` [-] at geometric ``altitude`` [m]."""
-        check_range("mach", mach, 0.0, None, lo_open=True)
+        check_range("mach", mach, 0.0, np.inf, lo_open=True, hi_open=True)
         a = standard_atmosphere(altitude).speed_of_sound
         return cls(altitude=altitude, velocity=np.asarray(mach, dtype=float) * a, alpha=alpha)
 
