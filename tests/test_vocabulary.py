@@ -20,7 +20,7 @@ from hypergap.vocabulary import (
 
 
 def test_indices_name_the_vectors_in_order():
-    # Liu et al. (2023, Eq. 12): x = [h, V, alpha, theta, q], u = [delta_e, phi]; Eq. 28: the
+    # Liu et al. (2023, Eq. 12): x = [h, V, alpha, theta, q], u = [delta_e, phi]; section 4.2: the
     # control-design set [V, gamma, h, alpha, q].
     assert [s.name for s in State] == ["H", "V", "ALPHA", "THETA", "Q"]
     assert [s.name.lower() for s in State] == [n.lower() for n in STATE_NAMES]

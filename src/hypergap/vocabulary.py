@@ -7,7 +7,7 @@ as ``[h, V, alpha, theta, q]`` is written down once (docs/architecture.md, "Voca
 
 * :class:`State` and :class:`Input` index the flight-model vectors x = [h, V, alpha, theta, q]
   and u = [delta_e, phi]; :class:`ControlState` indexes the control-design state set
-  [V, gamma, h, alpha, q] of Liu et al. (2023, Eq. 28) with gamma = theta - alpha.
+  [V, gamma, h, alpha, q] of Liu et al. (2023, section 4.2) with gamma = theta - alpha.
 * :func:`dynamic_pressure` (q = rho V^2 / 2) and :func:`mach_number` (M = V / a) are the one
   computation of each; :class:`OperatingPoint` bundles a US 1976 atmosphere state, V and alpha
   with these derived quantities (after AeroSandbox's ``OperatingPoint``, Sharpe 2021, read for
@@ -77,7 +77,7 @@ class Input(enum.IntEnum):
 
 class ControlState(enum.IntEnum):
     """Indices of the control-design state vector [V, gamma, h, alpha, q] (gamma = theta - alpha)
-    of Liu et al. (2023, Eq. 28)."""
+    of Liu et al. (2023, section 4.2)."""
 
     V = 0  #: airspeed [m/s]
     GAMMA = 1  #: flight-path angle [rad]
@@ -217,8 +217,8 @@ class VehicleConstants:
         for name in ("mass", "pitch_inertia", "reference_area", "reference_length",
                      "capture_area"):
             object.__setattr__(
-                self, name, check_range(f"vehicle.{name}", getattr(self, name), 0.0, None,
-                                        lo_open=True)
+                self, name, check_range(f"vehicle.{name}", getattr(self, name), 0.0, np.inf,
+                                        lo_open=True, hi_open=True)
             )
         object.__setattr__(
             self, "thrust_offset", check_range("vehicle.thrust_offset", self.thrust_offset,

@@ -33,7 +33,8 @@ def rot_xz(phi):
 
 
 def test_freestream_direction_and_inclination_signs():
-    # DESIGN.md sec. 3: the freestream flows along (cos a, 0, sin a), aft and up into the belly
+    # docs/architecture.md (Frames and signs): the freestream flows along (cos a, 0, sin a),
+    # aft and up into the belly
     np.testing.assert_allclose(
         freestream_direction(10 * DEG), [np.cos(0.1745329), 0, 0.1736482], atol=1e-7
     )

@@ -17,7 +17,7 @@ from hypergap.aero import (
 from hypergap.aero.primitives import flat_plate
 from hypergap.validation import InputError
 
-FS = Freestream(pressure=2549.2, temperature=221.552)  # US 1976 at 25 km (DESIGN.md 6)
+FS = Freestream(pressure=2549.2, temperature=221.552)  # US 1976 at 25 km (Table I)
 LAMINAR_FIXED = ViscousSettings(transition_reynolds=np.inf, wall_mode="fixed",
                                 wall_temperature=600.0)
 

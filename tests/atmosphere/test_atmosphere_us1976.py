@@ -68,7 +68,7 @@ def test_top_of_model_86km():
 
 
 def test_design_note_value_25km():
-    # DESIGN.md section 6, quoting the 1976 tables at 25 km geometric.
+    # Table I of the standard at 25 km geometric.
     s = standard_atmosphere(25_000.0)
     assert s.temperature == pytest.approx(221.552, rel=1e-5)
     assert s.pressure == pytest.approx(2549.2, rel=1e-4)

@@ -24,7 +24,7 @@ VEH = VehicleConstants(mass=50000.0, pitch_inertia=5.0e6, reference_area=200.0,
 
 def test_eom_matches_hand_computation_at_25km():
     # US Standard Atmosphere 1976, Table I at Z = 25,000 m geometric: rho = 4.0084e-2 kg/m^3,
-    # T = 221.552 K, so a = sqrt(1.4 * 287.0531 * 221.552) = 298.389 m/s (DESIGN.md section 6).
+    # T = 221.552 K, so a = sqrt(1.4 * 287.0531 * 221.552) = 298.389 m/s (US 1976, Table I).
     rho, a = 4.0084e-2, 298.389
     m = FlightModel(Constant(), VEH)
     h, v, alpha, theta, q = 25000.0, 2000.0, 0.05, 0.08, 0.01

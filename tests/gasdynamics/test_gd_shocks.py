@@ -2,8 +2,8 @@
 
 Reference: Ames Research Staff, "Equations, Tables, and Charts for Compressible Flow",
 NACA Report 1135, 1953 (gamma = 1.4): supersonic-flow table (normal shock), oblique-shock
-charts and the closed form for maximum deflection; the M = 2, 10 deg values are those quoted
-from NACA 1135 in DESIGN.md section 6.  Table values carry 4 to 5 significant digits; tolerances
+charts and the closed form for maximum deflection; the M = 2, 10 deg values are those
+of NACA 1135.  Table values carry 4 to 5 significant digits; tolerances
 below are the table's rounding.
 """
 

@@ -76,7 +76,7 @@ def test_gap_metric_variant_and_uniform(winged_cone):
     for nodes in (g.nodes_v, g.nodes_h):                     # uniform spacing
         np.testing.assert_allclose(np.diff(nodes), np.diff(nodes)[0])
     # the nu-gap never exceeds the gap metric (Vinnicombe, Uncertainty and Feedback, 2001,
-    # ch. 3; DESIGN.md section 4: 0 <= nu <= delta_g <= 1)
+    # ch. 3: 0 <= nu <= delta_g <= 1)
     nu = plant_distance(g.scaled(g.plant(0, 0)), g.scaled(g.plant(0, 1)), GapKind.NU)
     assert nu <= g.gaps_h[0, 0] + 1e-6
 

@@ -88,7 +88,7 @@ def test_ncf_margins_sweep_equals_single_calls():
 def test_unitary_scaling_invariance_and_unit_dependence():
     # The chordal distance is invariant under unitary input/output transformations
     # (Vinnicombe 2001, sec. 3.1) but not under general scalings, hence the fixed scaling
-    # across the envelope (DESIGN.md sec. 4; Skogestad & Postlethwaite 2005, sec. 1.4).
+    # across the envelope (Skogestad & Postlethwaite 2005, sec. 1.4).
     P1 = random_plant(7, 3, 2, 2)
     P2 = perturb(P1, 8, 0.2)
     th = 0.7

@@ -102,7 +102,7 @@ def test_ncfmargin_positive_feedback_sign():
 def test_bopt_first_order_closed_form(a):
     # P = 1/(s - a): both Riccati equations read 2 a X - X^2 + 1 = 0, X = Z = a + sqrt(a^2+1),
     # b_opt = (1 + X Z)^-1/2 (Glover & McFarlane 1989; Zhou, Doyle & Glover 1996, ch. 18).
-    # a = -1 gives cos(pi/8) = 0.92388 (DESIGN.md sec. 6).
+    # a = -1 gives cos(pi/8) = 0.92388 (closed form above).
     X = a + np.sqrt(a * a + 1)
     b = R.optimal_ncf_margin(tf(1, [1, -a]))
     assert float(b) == pytest.approx(1 / np.sqrt(1 + X * X), rel=1e-10)
@@ -158,7 +158,7 @@ def test_nu_gap_first_order_lags(k1, k2):
 def test_nu_gap_integrator_vs_lag(eps):
     # P1 = 1/s (pole on the axis), P2 = 1/(s + eps): kappa = eps / sqrt((w^2+1)(w^2+1+eps^2)),
     # peak eps/sqrt(1 + eps^2) at w = 0 (derived from Vinnicombe 2001, Def. 3.1).  A grid or a
-    # phase-unwrapping winding test breaks on the pole at s = 0 (DESIGN.md sec. 5).
+    # phase-unwrapping winding test breaks on the pole at s = 0.
     r = R.nu_gap(tf(1, [1, 0]), tf(1, [1, eps]))
     assert r.winding_ok
     assert_bracket(r, eps / np.sqrt(1 + eps * eps))

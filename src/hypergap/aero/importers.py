@@ -5,9 +5,9 @@ by :func:`read_cart3d_tri` (the ASCII format of Aftosmis, "Cart3D v1.3 surface t
 documentation: a line ``nVerts nTris``, then nVerts lines of x y z, nTris lines of three
 1-based vertex indices, and optionally nTris component ids).
 
-Every file is brought into the body frame of DESIGN.md section 3 (x aft from the nose, y
-starboard, z up) [m] by a stated :class:`Frame` and :class:`LengthUnit`.  Both frame changes are
-proper rotations (determinant +1), so the winding and the outward normals are kept.
+Every file is brought into the body frame of docs/architecture.md, Frames and signs (x aft from the
+nose, y starboard, z up) [m] by a stated :class:`Frame` and :class:`LengthUnit`.  Both frame changes
+are proper rotations (determinant +1), so the winding and the outward normals are kept.
 
 Bad meshes are refused by :class:`PanelMesh` (open, non-manifold, degenerate, inconsistently
 wound or inward), with the count and the first offending face or edge.  ``repair=True``

@@ -1,10 +1,10 @@
 """Load integration and the vectorized :func:`panel_loads` driver.
 
-Frame and signs (DESIGN.md section 3): body frame x aft from the nose, y starboard, z up.  The
-freestream flows along v = (cos a cos b, -sin b, sin a cos b) (for b = 0: (cos a, 0, sin a), aft
-and up into the belly).  The pressure force is F = -q sum Cp_i n_i A_i with outward normals n_i
-(integrating p - p_inf, so open or partially excluded surfaces add no spurious force), and
-M = sum (r_i - r_ref) x F_i.
+Frame and signs (docs/architecture.md, Frames and signs): body frame x aft from the nose, y
+starboard, z up.  The freestream flows along v = (cos a cos b, -sin b, sin a cos b) (for b = 0: (cos
+a, 0, sin a), aft and up into the belly).  The pressure force is F = -q sum Cp_i n_i A_i with
+outward normals n_i (integrating p - p_inf, so open or partially excluded surfaces add no spurious
+force), and M = sum (r_i - r_ref) x F_i.
 
 Coefficients returned by :func:`panel_loads`:
 
@@ -450,13 +450,13 @@ def panel_loads(
     :func:`hypergap.aero.pressure.panel_pressure_coefficients` and :func:`load_weights`;
     the geometry weights are computed once, then one matrix product per chunk.
 
-    Rotation (DESIGN.md section 3): the body turns at omega = (0, q, 0) in this frame (+y is
-    nose up: a point ahead of the moment point, r_x < 0, moves up).  A panel at r (from the
-    moment point) moves at omega x r, so the air it sees moves at V_inf d - omega x r
-    = V_inf (d - (2 q_hat / c) (r_z, 0, -r_x)): panels aft of the moment point see the flow
-    turned upward (more windward), the nose sees it turned downward, giving Cm_q < 0.  Each
-    panel's inclination, local Mach number M |u| and dynamic pressure (|u|^2 q_inf) follow
-    from its own relative velocity u; the friction running length stays the freestream one.
+    Rotation (docs/architecture.md, Frames and signs): the body turns at omega = (0, q, 0) in this
+    frame (+y is nose up: a point ahead of the moment point, r_x < 0, moves up).  A panel at r (from
+    the moment point) moves at omega x r, so the air it sees moves at V_inf d - omega x r =
+    V_inf (d - (2 q_hat / c) (r_z, 0, -r_x)): panels aft of the moment point see the flow turned
+    upward (more windward), the nose sees it turned downward, giving Cm_q < 0.  Each panel's
+    inclination, local Mach number M |u| and dynamic pressure (|u|^2 q_inf) follow from its own
+    relative velocity u; the friction running length stays the freestream one.
     """
     if not isinstance(mesh, PanelMesh):
         raise InputError("mesh", f"mesh must be a PanelMesh, got {type(mesh).__name__}")

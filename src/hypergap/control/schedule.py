@@ -2,7 +2,7 @@
 
 Each grid plant gets its own :func:`hypergap.control.lqi.design_lqi`; between grid points the
 gains K_x, K_z are interpolated bilinearly in the normalized scheduling variables
-dV = (2V - (V_max + V_min))/(V_max - V_min) and dh likewise (DESIGN.md section 4, paper
+dV = (2V - (V_max + V_min))/(V_max - V_min) and dh likewise (docs/architecture.md, paper
 Eq. 24).  Bilinear interpolation is invariant under this affine map, so interpolating in
 (dV, dh) equals interpolating in (V, h); outside the grid the gains are held at the edge.
 The paper's analysis uses the fixed design-point gains (:class:`LQIController`); the

@@ -1,4 +1,5 @@
-"""Longitudinal equations of motion (DESIGN.md section 4) and their exact Jacobian.
+"""Longitudinal equations of motion and their exact Jacobian (docs/architecture.md,
+Flight-model equations).
 
 States x = [h, V, alpha, theta, q] (geometric altitude [m], airspeed [m/s], angle of attack [rad],
 pitch angle [rad], pitch rate [rad/s]); inputs u = [delta_e, phi] (elevon [rad], fuel

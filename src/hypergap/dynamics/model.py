@@ -20,8 +20,8 @@ Derivatives of the coefficients (needed by trim and linearization) are taken
 
 Rate dependence: a coefficient object that has ``rate_derivatives(alpha, delta_e, mach, phi,
 altitude) -> ndarray (4, ...)`` (dC/dq_hat) also accepts ``q_hat=`` in ``evaluate`` (and in
-``gradient``); q_hat = q c_bar / (2 V) (DESIGN.md section 3).  A model file of format 2 is such an
-object.  Others are rate-independent (dC/dq_hat = 0).
+``gradient``); q_hat = q c_bar / (2 V) (docs/architecture.md, Frames and signs).  A model file
+of format 2 is such an object.  Others are rate-independent (dC/dq_hat = 0).
 
 Earth model (:class:`EarthModel`): ``FLAT`` is the paper's constant-g flat Earth; ``SPHERICAL`` is
 a non-rotating sphere of radius R_E with inverse-square gravity g(h) = mu / (R_E + h)^2
@@ -128,7 +128,7 @@ def normalize_domain(domain) -> Mapping[str, tuple[float, float]]:
 
 @dataclass(frozen=True, eq=False)
 class FlightModel:
-    """A rigid-body longitudinal flight model (DESIGN.md section 4).
+    """A rigid-body longitudinal flight model (docs/architecture.md, Flight-model equations).
 
     Parameters
     ----------

@@ -3,8 +3,8 @@
 Rodrigues' rotation formula (e.g. Goldstein, "Classical Mechanics", 3rd ed., Sec. 4.9):
 ``v' = v cos d + (u x v) sin d + u (u . v)(1 - cos d)`` for a unit axis u through a point a and
 ``v = p - a``.  Each hinge axis is oriented with a positive y component, so that a positive
-deflection (right-hand rotation) moves the trailing edge down on both wings (DESIGN.md
-section 3: delta_e positive trailing edge down).  Vectorized over many deflections.
+deflection (right-hand rotation) moves the trailing edge down on both wings (docs/architecture.md,
+Frames and signs: delta_e positive trailing edge down).  Vectorized over many deflections.
 """
 
 from __future__ import annotations

@@ -11,7 +11,8 @@ Station numbering follows the paper (Liu et al. 2023, section 2):
 * 4  combustor exit (``combustor_exit_area`` = A4);
 * 5  internal nozzle exit plane (``nozzle_exit_area`` = A5 = A_e).
 
-Points are in the body/mesh frame of DESIGN.md section 3 (x aft from the nose, z up) [m];
+Points are in the body/mesh frame of docs/architecture.md, Frames and signs (x aft from the
+nose, z up) [m];
 angles are measured from the body x axis [rad], positive for a surface that turns the flow
 downward-into-the-body, i.e. a compression ramp on the underside has a positive angle.
 """

@@ -13,7 +13,8 @@ and reports with the first offending face or edge and how many there are:
 Signed volume by the divergence theorem, V = (1/6) sum v0 . (v1 x v2) (e.g. Zhang & Chen,
 "Efficient feature extraction for 2D/3D objects in mesh representation", ICIP 2001).
 
-Frame: the body frame of DESIGN.md section 3 (x aft from the nose, y starboard, z up) [m].
+Frame: the body frame of docs/architecture.md, Frames and signs (x aft from the nose,
+y starboard, z up) [m].
 """
 
 from __future__ import annotations

@@ -5,10 +5,10 @@ for a published curve fit.  The format (``format = "hypergap-model/2"``; version
 which have no rate variable, still load) is documented with a full example in
 ``docs/model-file.md``.
 
-Version 2 adds the rate variable ``q_hat = q c_bar / (2 V)`` (DESIGN.md section 3): a term may
-carry ``q_hat = 1`` in its powers (quasi-steady rate derivatives are linear in q_hat, so the
-allowed power range is [0, 1]).  Each coefficient is then C = P(x) + q_hat * P_q(x) with P_q the
-rate derivative dC/dq_hat (e.g. Cm_q, CL_q), a polynomial in the five flight variables.
+Version 2 adds the rate variable ``q_hat = q c_bar / (2 V)`` (docs/architecture.md, Frames and
+signs): a term may carry ``q_hat = 1`` in its powers (quasi-steady rate derivatives are linear in
+q_hat, so the allowed power range is [0, 1]).  Each coefficient is then C = P(x) + q_hat * P_q(x)
+with P_q the rate derivative dC/dq_hat (e.g. Cm_q, CL_q), a polynomial in the five flight variables.
 
 Reading uses :mod:`tomllib` only (the file is never evaluated as code); unknown formats, keys
 or variables are refused with the line number and the name.
