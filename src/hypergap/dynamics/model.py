@@ -407,17 +407,10 @@ def _full_model_rates(result):
 
 
 def _full_model_limits() -> dict:
-    """Input ranges accepted by :class:`hypergap.model.FullModel` (its module constants)."""
-    from hypergap.model import full
+    """Input ranges accepted by :class:`hypergap.model.FullModel` (``model.full.INPUT_LIMITS``)."""
+    from hypergap.model.full import INPUT_LIMITS
 
-    out = {}
-    for var, name, sym in (("alpha", "ALPHA_LIMIT", True), ("delta_e", "DELTA_E_LIMIT", True),
-                           ("mach", "MACH_RANGE", False), ("phi", "PHI_RANGE", False),
-                           ("altitude", "ALTITUDE_RANGE", False)):
-        val = getattr(full, name, None)
-        if val is not None:
-            out[var] = (-float(val), float(val)) if sym else (float(val[0]), float(val[1]))
-    return out
+    return {var: (float(lo), float(hi)) for var, (lo, hi) in INPUT_LIMITS.items()}
 
 
 def load_model(path, *, g: float = G0, earth=EarthModel.FLAT, **kw) -> FlightModel:

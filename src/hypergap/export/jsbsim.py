@@ -46,12 +46,12 @@ import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, trim
 from hypergap.fileio import atomic_write_text
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.units import FT, G0, LBF
 from hypergap.validation import InputError, check_range
+from hypergap.vocabulary import OperatingPoint
 
 __all__ = [
     "AIRCRAFT",
@@ -157,7 +157,7 @@ def trim_for_jsbsim(model_file: ModelFile, mach: float = 6.0, altitude: float = 
     """
     mach = check_range("mach", mach, 1.0, 30.0, lo_open=True)
     altitude = check_range("altitude", altitude, 0.0, 80_000.0, unit="m")
-    v = mach * float(standard_atmosphere(altitude).speed_of_sound)
+    v = float(OperatingPoint.from_mach(mach, altitude).velocity)
     g_eff = effective_gravity(v, altitude)
     model = FlightModel.from_model_file(model_file, g=g_eff)
     point = trim(model, v, altitude, 0.0, bounds=bounds)

@@ -18,8 +18,10 @@ normals, areas and centroids are rebuilt per condition from ``Vehicle.deflected_
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
@@ -40,7 +42,7 @@ from hypergap.propulsion import CombustionParameters, ScramjetPerformance, scram
 from hypergap.validation import InputError, check_range
 from hypergap.vocabulary import AeroCoefficients, VehicleConstants
 
-__all__ = ["AeroPart", "FullModel", "FullModelResult", "ModelCurves", "Q_HAT_STEP"]
+__all__ = ["AeroPart", "FullModel", "FullModelResult", "INPUT_LIMITS", "ModelCurves", "Q_HAT_STEP"]
 
 #: Accepted ranges of the conditions (SI, rad).
 ALPHA_LIMIT = np.pi / 6.0
@@ -48,6 +50,12 @@ DELTA_E_LIMIT = np.pi / 6.0
 MACH_RANGE = (1.5, 25.0)
 PHI_RANGE = (0.0, 10.0)
 ALTITUDE_RANGE = (0.0, 86000.0)
+#: The same ranges by variable (the order of :data:`hypergap.vocabulary.VARIABLES`), read-only:
+#: what a flight model's finite-difference stencil may not leave (``FlightModel.from_full_model``).
+INPUT_LIMITS: Mapping[str, tuple[float, float]] = MappingProxyType({
+    "alpha": (-ALPHA_LIMIT, ALPHA_LIMIT), "delta_e": (-DELTA_E_LIMIT, DELTA_E_LIMIT),
+    "mach": MACH_RANGE, "phi": PHI_RANGE, "altitude": ALTITUDE_RANGE,
+})
 
 #: condition x panel elements per chunk (bounds temporaries to a few tens of MiB)
 _CHUNK = 1 << 17
