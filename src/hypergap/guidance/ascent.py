@@ -540,7 +540,7 @@ def plan_ascent(model, phases: Sequence[Phase] | None = None, *, thrust_margin: 
             shortfall=float(over[i]), shortfall_unit="-")
     return AscentPlan(
         t=t, velocity=v, altitude=h, altitude_geopotential=geopotential_altitude(h),
-        mach=mach, dynamic_pressure=0.5 * np.asarray(standard_atmosphere(h).density) * v**2,
+        mach=mach, dynamic_pressure=dynamic_pressure(mach, h),
         flight_path_angle=gam, flight_path_angle_rate=gdot, acceleration=acc,
         alpha=tr.alpha, delta_e=tr.delta_e, phi=tr.phi, theta=gam + tr.alpha,
         pitch_rate=gdot, phase_index=np.concatenate(idx), phases=phases,

@@ -22,6 +22,7 @@ import numpy as np
 
 from hypergap.atmosphere import (
     EARTH_RADIUS,
+    GAMMA_AIR,
     MAX_ALTITUDE,
     geopotential_altitude,
     standard_atmosphere,
@@ -38,7 +39,7 @@ __all__ = [
     "speed_of_sound_gradient",
 ]
 
-GAMMA = 1.4  #: ratio of specific heats used in q = (gamma/2) p M^2
+GAMMA = GAMMA_AIR  #: ratio of specific heats used in q = (gamma/2) p M^2 (US 1976's 1.40)
 _TOL = 1e-7  #: altitude tolerance of the root [m]
 _MAX_ITER = 80
 

@@ -40,7 +40,7 @@ from hypergap.atmosphere import standard_atmosphere
 from hypergap.model.elevon import split_moving_panels
 from hypergap.propulsion import CombustionParameters, ScramjetPerformance, scramjet_performance
 from hypergap.validation import InputError, check_range
-from hypergap.vocabulary import AeroCoefficients, VehicleConstants
+from hypergap.vocabulary import AeroCoefficients, VehicleConstants, dynamic_pressure
 
 __all__ = ["AeroPart", "FullModel", "FullModelResult", "INPUT_LIMITS", "ModelCurves", "Q_HAT_STEP"]
 
@@ -417,7 +417,7 @@ class FullModel:
         g_in, r_gas = self.combustion.gamma_inlet, self.combustion.gas_constant
         t_inf = np.asarray(atm.temperature, dtype=float)
         v = m * np.sqrt(g_in * r_gas * t_inf)
-        q = 0.5 * np.asarray(atm.pressure, dtype=float) / (r_gas * t_inf) * v**2
+        q = dynamic_pressure(np.asarray(atm.pressure, dtype=float) / (r_gas * t_inf), v)
         k = self.vehicle_constants
         s, c = k.reference_area, k.reference_length
 
