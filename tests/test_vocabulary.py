@@ -57,14 +57,12 @@ def test_dynamic_pressure_is_gamma_half_p_mach_squared(h, mach):
         assert float(op.velocity) == pytest.approx(mach * a, rel=1e-12)
 
 
-def test_arrays_broadcast_and_freestream_direction():
-    # docs/architecture.md (Frames and signs): the freestream flows along (cos a, 0, sin a).
+def test_arrays_broadcast():
     alpha = np.array([-0.1, 0.0, 0.2])
     op = OperatingPoint(altitude=np.array([20e3, 25e3, 30e3]), velocity=2000.0, alpha=alpha)
-    d = op.freestream_direction
-    assert d.shape == (3, 3)
-    assert np.allclose(d, np.stack([np.cos(alpha), 0 * alpha, np.sin(alpha)], -1), atol=1e-15)
-    assert np.shape(op.dynamic_pressure) == (3,)
+    assert np.shape(op.dynamic_pressure) == (3,) and np.shape(op.mach) == (3,)
+    # density falls with altitude (US 1976), so q does at fixed V
+    assert np.all(np.diff(op.dynamic_pressure) < 0.0)
     # q and M of the free functions agree with the definitions
     assert dynamic_pressure(0.04, 2000.0) == pytest.approx(0.5 * 0.04 * 2000.0**2, rel=1e-15)
     assert mach_number(2000.0, 300.0) == pytest.approx(2000.0 / 300.0, rel=1e-15)

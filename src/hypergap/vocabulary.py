@@ -178,12 +178,6 @@ class OperatingPoint:
         """M = V / a [-]."""
         return mach_number(self.velocity, self.atmosphere.speed_of_sound)
 
-    @property
-    def freestream_direction(self) -> np.ndarray:
-        """Unit freestream direction (cos alpha, 0, sin alpha) in the body frame (x aft, z up),
-        shape (..., 3) (docs/architecture.md, "Frames and signs")."""
-        a = np.asarray(self.alpha, dtype=float)
-        return np.stack(np.broadcast_arrays(np.cos(a), np.zeros_like(a), np.sin(a)), axis=-1)
 
 
 @dataclass(frozen=True)
