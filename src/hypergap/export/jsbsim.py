@@ -46,12 +46,12 @@ import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, TrimBounds, trim
 from hypergap.fileio import atomic_write_text
 from hypergap.surrogate.modelfile import ModelFile
-from hypergap.units import FT, LBF
+from hypergap.units import FT, G0, LBF
 from hypergap.validation import InputError, check_range
+from hypergap.vocabulary import OperatingPoint
 
 __all__ = [
     "AIRCRAFT",
@@ -73,7 +73,6 @@ __all__ = [
 #: Aircraft (and folder) name inside ``DIR/aircraft``.
 AIRCRAFT = "hypergap"
 #: Standard gravity [m/s^2] at the planet's surface.
-G0 = 9.80665
 #: Radius of the exported spherical planet [m] (US Standard Atmosphere 1976 r0).
 PLANET_RADIUS = 6_356_766.0
 #: Gravitational parameter of the exported planet [m^3/s^2], g0 R^2.
@@ -158,7 +157,7 @@ def trim_for_jsbsim(model_file: ModelFile, mach: float = 6.0, altitude: float = 
     """
     mach = check_range("mach", mach, 1.0, 30.0, lo_open=True)
     altitude = check_range("altitude", altitude, 0.0, 80_000.0, unit="m")
-    v = mach * float(standard_atmosphere(altitude).speed_of_sound)
+    v = float(OperatingPoint.from_mach(mach, altitude).velocity)
     g_eff = effective_gravity(v, altitude)
     model = FlightModel.from_model_file(model_file, g=g_eff)
     point = trim(model, v, altitude, 0.0, bounds=bounds)
@@ -231,7 +230,7 @@ def aircraft_xml(model_file: ModelFile, trim_point: JsbsimTrim) -> str:
     trim_point : JsbsimTrim
         Sets the initial value of ``fcs/equivalence-ratio``.
     """
-    from hypergap.model.constants import VARIABLES
+    from hypergap.vocabulary import VARIABLES
 
     variables = getattr(model_file, "variables", VARIABLES)
     veh = model_file.vehicle
