@@ -77,7 +77,10 @@ def test_non_finite_vehicle_length_blames_the_length(tmp_path):
     with pytest.raises(InputError) as info:
         load_vehicle_config(p)
     assert info.value.field == "fuselage.length"
-    assert "line 15" in str(info.value)
+    # the message names the line of the file where the key stands (found, not hard-coded)
+    lines = VEHICLE.splitlines()
+    line = 1 + next(i for i, x in enumerate(lines) if x.startswith("length = 30.0 "))
+    assert f"line {line}" in str(info.value)
 
 
 def test_check_finite_and_range_refuse_inf_where_bounded():
