@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks._harness import Measurement, best_time, peak_traced_mib
-from hypergap.control import ActuatorLimits, design_lqi, simulate_ascent
 from hypergap.dynamics import load_model
 from hypergap.dynamics.linearize import StateSet, linearize_arrays
+from hypergap.flightcontrol import ActuatorLimits, design_lqi, simulate_ascent
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,

@@ -19,9 +19,9 @@ from hypergap.analysis import Axis
 from hypergap.analysis.boundaries import linear_stability_boundary, nonlinear_boundary
 from hypergap.analysis.fidelity import loop_plants, model_gap
 from hypergap.analysis.scheduling import schedule_ascent
-from hypergap.control import ActuatorLimits, Perturbation, design_lqi, simulate_ascent
 from hypergap.dynamics import StateSet, TrimBounds, load_model, trim
 from hypergap.dynamics.linearize import linearize_arrays
+from hypergap.flightcontrol import ActuatorLimits, Perturbation, design_lqi, simulate_ascent
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,

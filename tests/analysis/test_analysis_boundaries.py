@@ -163,9 +163,9 @@ def test_held_nonlinear_loop_converges_with_the_design_gains_and_diverges_withou
     import dataclasses
 
     from hypergap.analysis.boundaries import DEFAULT_OFFSET, held_divergence
-    from hypergap.control import ActuatorLimits, design_lqi
     from hypergap.dynamics import StateSet, TrimBounds, trim
     from hypergap.dynamics.linearize import linearize_arrays
+    from hypergap.flightcontrol import ActuatorLimits, design_lqi
     from hypergap.units import DEG
 
     bounds = TrimBounds(alpha=(-2 * DEG, 8 * DEG), delta_e=(-20 * DEG, 20 * DEG),

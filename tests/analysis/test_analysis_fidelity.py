@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from hypergap.analysis.fidelity import loop_plants, model_gap, refine_surrogate
-from hypergap.control import Perturbation
 from hypergap.dynamics import TrimBounds
+from hypergap.flightcontrol import Perturbation
 from hypergap.robust import nu_gap
 from hypergap.surrogate.build import SurrogateSettings, build_surrogate
 from hypergap.units import DEG

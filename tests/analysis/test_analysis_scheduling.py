@@ -5,9 +5,9 @@ import pytest
 
 from hypergap.analysis.fidelity import loop_plants
 from hypergap.analysis.scheduling import schedule_ascent
-from hypergap.control import design_lqi, simulate_ascent
 from hypergap.dynamics import StateSet, TrimBounds
 from hypergap.dynamics.linearize import linearize_arrays
+from hypergap.flightcontrol import design_lqi, simulate_ascent
 from hypergap.guidance import ConstantDynamicPressurePhase, CruisePhase, plan_ascent
 from hypergap.robust import ncf_margin, nu_gap, scale_controller
 from hypergap.units import DEG

@@ -216,7 +216,7 @@ def test_earth_model_options_refused_by_name():
 
 def test_perturbed_model_keeps_the_earth_and_the_damping():
     # control.Perturbation wraps the coefficients; the Earth model and CM(q) must survive
-    from hypergap.control import Perturbation
+    from hypergap.flightcontrol import Perturbation
 
     model = load_model(EXAMPLES / "winged_cone.toml", earth="spherical")
     pm = Perturbation(CL=1.1, CD=0.9).apply(model)

@@ -1,9 +1,10 @@
 """hypergap's LQI flies JSBSim: the first 30 s of the ascent, JSBSim stepped from Python.
 
-The controller, plan and law are hypergap's own (the pipeline's stage functions and the law of
-hypergap.control.simulate); JSBSim integrates the exported aircraft.  Each JSBSim step (120 Hz)
-reads the measured [h, V, alpha, theta = gamma + alpha, q], evaluates the law (integrators by
-forward Euler at the same step) and writes fcs/elevator-pos-rad and fcs/equivalence-ratio.
+The controller, plan and law are hypergap's own (the pipeline's stage functions and the law
+of hypergap.flightcontrol.simulate); JSBSim integrates the exported aircraft.  Each JSBSim step
+(120 Hz) reads the measured [h, V, alpha, theta = gamma + alpha, q], evaluates the law
+(integrators by forward Euler at the same step) and writes fcs/elevator-pos-rad and
+fcs/equivalence-ratio.
 Requirements: those the run's report checks our own simulation against, max |h error| < 50 m
 and max |V error| < 5 m/s (hypergap.pipeline.report_page).
 """
@@ -17,9 +18,9 @@ import numpy as np
 import pytest
 
 from hypergap.config import load_run_config
-from hypergap.control.simulate import _law, _Reference
 from hypergap.dynamics import FlightModel
 from hypergap.export.jsbsim import effective_gravity, export_jsbsim
+from hypergap.flightcontrol.simulate import _law, _Reference
 from hypergap.pipeline import stages
 from hypergap.surrogate.modelfile import read_model_file
 from hypergap.units import FT

@@ -10,8 +10,8 @@ sys.path.insert(0, str(Path(__file__).parents[1] / "guidance"))
 
 from toy_vehicle import toy_model  # noqa: E402
 
-from hypergap.control import ActuatorLimits, design_lqi, simulate_ascent  # noqa: E402
 from hypergap.dynamics.linearize import StateSet, linearize_arrays  # noqa: E402
+from hypergap.flightcontrol import ActuatorLimits, design_lqi, simulate_ascent  # noqa: E402
 from hypergap.guidance import (  # noqa: E402
     ConstantDynamicPressurePhase,
     CruisePhase,

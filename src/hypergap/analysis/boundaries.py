@@ -21,7 +21,7 @@ held), three deviations are found by the same outward bracketing and Brent refin
     (e = [h, V, alpha, theta, q] - trim, s = the offset's scale); otherwise it has converged.
     The criterion is two-valued (+1 / -1), so Brent's refinement is bisection; the first trials
     are placed at 0.9 and 1.1 times the linear-stability boundary (when given) to keep the
-    simulations few.  The flights reuse :func:`hypergap.control.simulate_ascent` with a
+    simulations few.  The flights reuse :func:`hypergap.flightcontrol.simulate_ascent` with a
     constant reference (:class:`HeldReference`).
 """
 
@@ -36,8 +36,8 @@ import numpy as np
 from hypergap.analysis._bracket import bracket_roots
 from hypergap.analysis.closed_loop import closed_loop_poles
 from hypergap.analysis.robustness import Axis, MarginBoundary, along_axis, margin_boundary
-from hypergap.control.simulate import ActuatorLimits, simulate_ascent
 from hypergap.dynamics.trim import TrimBounds, trim
+from hypergap.flightcontrol.simulate import ActuatorLimits, simulate_ascent
 from hypergap.validation import (
     InputError,
     TrimInfeasible,
@@ -150,7 +150,7 @@ def linear_stability_boundary(plant_at: Callable, controller, design_velocity: f
 
 @dataclass(frozen=True)
 class HeldReference:
-    """A constant reference: the plan interface of :func:`hypergap.control.simulate_ascent`
+    """A constant reference: the plan interface of :func:`hypergap.flightcontrol.simulate_ascent`
     (``t``, ``states``, ``inputs``, ``delta_e``, ``duration``, ``phi_max``) held at one trim."""
 
     t: np.ndarray
@@ -328,7 +328,7 @@ def validate_boundaries(plant_at: Callable, k_scaled, model, controller, design_
 
     ``plant_at`` and ``k_scaled`` are the (scaled) loop plant family and controller of
     :func:`hypergap.analysis.margin_boundary`; ``model`` and ``controller`` (an
-    :class:`~hypergap.control.LQIController`) are flown for (c), bracketed around (b).
+    :class:`~hypergap.flightcontrol.LQIController`) are flown for (c), bracketed around (b).
     ``nonlinear_precision`` defaults to 10 ``precision`` and the coarse step of (c) is at least
     ``max_deviation / 8`` (each evaluation is a flight).
     """

@@ -58,7 +58,7 @@ class LoopPlants:
 def loop_plants(model: FlightModel, velocity, altitude, gamma=0.0, *, bounds: TrimBounds,
                 input_scale, output_scale, guess=None) -> LoopPlants:
     """One vectorized trim (warm-started from ``guess``) and one vectorized linearization
-    (CONTROL states, the loop plant of :meth:`hypergap.control.LQIController.loop_plant`),
+    (CONTROL states, the loop plant of :meth:`hypergap.flightcontrol.LQIController.loop_plant`),
     scaled by D_u, D_y (:func:`hypergap.robust.scale_plant`)."""
     sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
     ok = np.array([st is TrimStatus.OK for st in sol.status], dtype=bool)

@@ -1,10 +1,10 @@
 """Gap-margin scheduled controllers along a planned ascent (issue #16): certify, switch, fly.
 
 The path samples' plants P_j (scaled loop plants, the same as the gap-margin maps) are given;
-:func:`schedule_ascent` designs a controller where :func:`hypergap.control.cover_path` asks
+:func:`schedule_ascent` designs a controller where :func:`hypergap.flightcontrol.cover_path` asks
 for one, certifies it with b(P_i, K_i) and the proven upper bounds of delta_nu(P_i, P_j)
 (batch: :func:`hypergap.robust.nu_gap_to`), and returns the switched controller
-(:class:`hypergap.control.SwitchedLQI`, bumpless transfer) with the coverage.
+(:class:`hypergap.flightcontrol.SwitchedLQI`, bumpless transfer) with the coverage.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.control import LQIController, PathCoverage, SwitchedLQI, cover_path
+from hypergap.flightcontrol import LQIController, PathCoverage, SwitchedLQI, cover_path
 from hypergap.robust import ncf_margin, nu_gap_to
 from hypergap.validation import InputError, TrimInfeasible
 
@@ -62,7 +62,7 @@ def schedule_ascent(t: Sequence[float], plants: Sequence, design_at: Callable[[i
         ``design_at(j) -> (LQIController, K_scaled)``: the controller designed at sample j and
         its scaled K(s) (the units of ``plants``).
     safety : float
-        Safety fraction of :func:`hypergap.control.cover_path`.
+        Safety fraction of :func:`hypergap.flightcontrol.cover_path`.
     tol : float
         Relative tolerance of the H-infinity norms behind b and nu.
     """

@@ -15,8 +15,8 @@ from hypergap.analysis.boundaries import validate_boundaries
 from hypergap.analysis.fidelity import refine_surrogate
 from hypergap.analysis.scheduling import schedule_ascent
 from hypergap.atmosphere import standard_atmosphere
-from hypergap.control import ActuatorLimits, simulate_ascent
 from hypergap.dynamics import FlightModel
+from hypergap.flightcontrol import ActuatorLimits, simulate_ascent
 from hypergap.pipeline import stages
 from hypergap.robust import ncf_margin
 from hypergap.surrogate.modelfile import dumps_model_file

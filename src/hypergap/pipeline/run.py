@@ -31,9 +31,9 @@ import numpy as np
 
 from hypergap import __version__
 from hypergap.config import RunConfig
-from hypergap.control import AscentSimulation, TrackingMetrics
 from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
+from hypergap.flightcontrol import AscentSimulation, TrackingMetrics
 from hypergap.geometry import build_vehicle, parse_vehicle_config
 from hypergap.guidance import stagnation_heating
 from hypergap.hashing import content_hash

@@ -23,7 +23,6 @@ from hypergap.analysis import (
 )
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import RunConfig
-from hypergap.control import ActuatorLimits, LQIController, design_lqi, simulate_ascent
 from hypergap.dynamics import (
     FlightModel,
     ModalAnalysis,
@@ -38,6 +37,7 @@ from hypergap.dynamics import (
 )
 from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
+from hypergap.flightcontrol import ActuatorLimits, LQIController, design_lqi, simulate_ascent
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,

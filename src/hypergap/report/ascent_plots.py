@@ -27,11 +27,11 @@ def ascent_figure(sim, plan=None, *, actuator=None, title: str = "Ascent trackin
 
     Parameters
     ----------
-    sim : hypergap.control.AscentSimulation
+    sim : hypergap.flightcontrol.AscentSimulation
         The simulated ascent.
     plan : hypergap.guidance.AscentPlan, optional
         Draws the phase junctions and the trim schedule.
-    actuator : hypergap.control.ActuatorLimits, optional
+    actuator : hypergap.flightcontrol.ActuatorLimits, optional
         Draws the delta_e and phi limits.
     title : str
         Figure title.

@@ -1,6 +1,6 @@
 """Gain-scheduled LQI: fixed-point LQI designs on a (V, h) grid, gains interpolated.
 
-Each grid plant gets its own :func:`hypergap.control.lqi.design_lqi`; between grid points the
+Each grid plant gets its own :func:`hypergap.flightcontrol.lqi.design_lqi`; between grid points the
 gains K_x, K_z are interpolated bilinearly in the normalized scheduling variables
 dV = (2V - (V_max + V_min))/(V_max - V_min) and dh likewise (docs/architecture.md, paper
 Eq. 24).  Bilinear interpolation is invariant under this affine map, so interpolating in
@@ -18,8 +18,8 @@ import control
 import numpy as np
 
 from hypergap._blas import single_blas_threaded
-from hypergap.control.lqi import CONTROL_STATES, LQIController, design_lqi
 from hypergap.dynamics.linearize import StateSet, output_matrix, state_transform
+from hypergap.flightcontrol.lqi import CONTROL_STATES, LQIController, design_lqi
 from hypergap.validation import InputError, check_array
 
 __all__ = ["ScheduledLQI", "design_lqi_schedule", "schedule_from_lpv_grid"]

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from hypergap.control import (
+from hypergap.dynamics.linearize import StateSet, linearize_arrays
+from hypergap.flightcontrol import (
     ActuatorLimits,
     Perturbation,
     design_lqi,
     simulate_ascent,
 )
-from hypergap.dynamics.linearize import StateSet, linearize_arrays
 from hypergap.guidance import CruisePhase, plan_ascent
 from hypergap.units import DEG
 from hypergap.validation import InputError
@@ -128,7 +128,7 @@ def test_simulation_input_validation(toy, cruise):
 
 
 def test_scheduled_controller_flies_the_plan(toy, toy_plant_and_plan):
-    from hypergap.control import design_lqi_schedule, trimmed_plant
+    from hypergap.flightcontrol import design_lqi_schedule, trimmed_plant
 
     _, plan = toy_plant_and_plan
     sched = design_lqi_schedule(lambda v, h: trimmed_plant(toy, v, h),

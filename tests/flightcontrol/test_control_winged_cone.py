@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hypergap.control import design_lqi, simulate_ascent
 from hypergap.dynamics import load_model
 from hypergap.dynamics.eom import derivatives
 from hypergap.dynamics.linearize import StateSet, linearize_arrays
+from hypergap.flightcontrol import design_lqi, simulate_ascent
 from hypergap.guidance import (
     AscentInfeasible,
     ConstantDynamicPressurePhase,

@@ -5,9 +5,9 @@ from __future__ import annotations
 import control
 
 from hypergap._blas import single_blas_threaded
-from hypergap.control.lqi import LQIController, design_lqi
 from hypergap.dynamics.linearize import StateSet, linearize, linearize_arrays, make_statespace
 from hypergap.dynamics.trim import trim
+from hypergap.flightcontrol.lqi import LQIController, design_lqi
 from hypergap.validation import TrimInfeasible, check_range
 
 __all__ = ["design_lqi_on_plan", "plan_plant", "trimmed_plant"]

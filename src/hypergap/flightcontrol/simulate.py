@@ -30,9 +30,9 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 from hypergap._blas import single_blas_threaded
-from hypergap.control.metrics import TrackingMetrics, tracking_metrics
 from hypergap.dynamics.eom import derivatives
 from hypergap.dynamics.model import FlightModel
+from hypergap.flightcontrol.metrics import TrackingMetrics, tracking_metrics
 from hypergap.model.constants import AeroCoefficients
 from hypergap.units import DEG
 from hypergap.validation import InputError, check_array, check_range
@@ -230,7 +230,7 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
         From :func:`hypergap.guidance.plan_ascent`.
     controller : LQIController, ScheduledLQI or SwitchedLQI
         Anything with ``gains_at(velocity, altitude) -> (K_x, K_z)``, or a switched controller
-        with ``segments(t_end)`` and ``bumpless(...)`` (:class:`hypergap.control.SwitchedLQI`:
+        with ``segments(t_end)`` and ``bumpless(...)`` (:class:`hypergap.flightcontrol.SwitchedLQI`:
         flown segment by segment, the integrator states reset at each switch so that the
         command is continuous).
     actuator : ActuatorLimits, optional

@@ -14,7 +14,7 @@ is too coarsely sampled there: the next design point is the next sample and the 
 reported as broken.
 
 **Switching with bumpless transfer.**  The LQI law is u = u_r - K_p x_p - K_I x_e - K_z r
-(:mod:`hypergap.control.simulate`).  At a switch from controller a to b at time t_s the
+(:mod:`hypergap.flightcontrol.simulate`).  At a switch from controller a to b at time t_s the
 incoming controller's integrator state is reset so that the command is continuous,
 
     K_I^b x_e^+ = K_I^a x_e^- + (K_p^a - K_p^b) x_p + (K_z^a - K_z^b) r,
@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.control.lqi import LQIController
+from hypergap.flightcontrol.lqi import LQIController
 from hypergap.validation import InputError, check_array, check_range
 
 __all__ = ["PathCoverage", "SwitchedLQI", "cover_path"]

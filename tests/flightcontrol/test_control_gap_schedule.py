@@ -5,14 +5,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hypergap.control import (
+from hypergap.dynamics.linearize import StateSet, linearize_arrays
+from hypergap.flightcontrol import (
     ActuatorLimits,
     SwitchedLQI,
     cover_path,
     design_lqi,
     simulate_ascent,
 )
-from hypergap.dynamics.linearize import StateSet, linearize_arrays
 from hypergap.guidance import CruisePhase, plan_ascent
 from hypergap.validation import InputError
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from hypergap.control import (
+from hypergap.flightcontrol import (
     LQIController,
     augmented_system,
     design_lqi,
@@ -206,7 +206,7 @@ def test_schedule_interpolates_gains():
 
 
 def test_design_on_plan_and_trimmed_plant(toy, toy_plant_and_plan):
-    from hypergap.control import design_lqi_on_plan, plan_plant, trimmed_plant
+    from hypergap.flightcontrol import design_lqi_on_plan, plan_plant, trimmed_plant
 
     (a, _, _), plan = toy_plant_and_plan
     k = design_lqi_on_plan(toy, plan)
@@ -226,9 +226,9 @@ def test_schedule_from_lpv_grid_like(toy):
     # an object with the LPVGrid fields; FLIGHT-state models are transformed to CONTROL
     from types import SimpleNamespace
 
-    from hypergap.control import schedule_from_lpv_grid, trimmed_plant
     from hypergap.dynamics import trim
     from hypergap.dynamics.linearize import StateSet, linearize_arrays
+    from hypergap.flightcontrol import schedule_from_lpv_grid, trimmed_plant
 
     vs, hs = np.array([1950.0, 2050.0]), np.array([23.5e3, 24.5e3])
     a = np.empty((2, 2, 5, 5))

@@ -3,9 +3,9 @@
 Liu et al. (2023), section 4.2; see docs/control.md.
 """
 
-from hypergap.control.design import design_lqi_on_plan, plan_plant, trimmed_plant
-from hypergap.control.gap_schedule import PathCoverage, SwitchedLQI, cover_path
-from hypergap.control.lqi import (
+from hypergap.flightcontrol.design import design_lqi_on_plan, plan_plant, trimmed_plant
+from hypergap.flightcontrol.gap_schedule import PathCoverage, SwitchedLQI, cover_path
+from hypergap.flightcontrol.lqi import (
     CONTROL_STATES,
     DEFAULT_Q,
     DEFAULT_R,
@@ -14,9 +14,13 @@ from hypergap.control.lqi import (
     design_lqi,
     plant_matrices,
 )
-from hypergap.control.metrics import TrackingMetrics
-from hypergap.control.schedule import ScheduledLQI, design_lqi_schedule, schedule_from_lpv_grid
-from hypergap.control.simulate import (
+from hypergap.flightcontrol.metrics import TrackingMetrics
+from hypergap.flightcontrol.schedule import (
+    ScheduledLQI,
+    design_lqi_schedule,
+    schedule_from_lpv_grid,
+)
+from hypergap.flightcontrol.simulate import (
     ActuatorLimits,
     AscentSimulation,
     Perturbation,
