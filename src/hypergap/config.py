@@ -9,7 +9,6 @@ parsed with :mod:`tomllib`, never evaluated.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from importlib import resources
@@ -20,13 +19,12 @@ from hypergap.geometry.config import parse_vehicle_config
 from hypergap.hashing import content_hash
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
 from hypergap.surrogate.fitting import FitMethod, Selection
+from hypergap.units import DEG, KPA
 from hypergap.validation import InputError
 
 __all__ = ["RunConfig", "SECTIONS", "load_run_config"]
 
-DEG = math.pi / 180.0
 KM = 1000.0
-KPA = 1000.0
 KW_M2 = 1000.0
 
 #: Declared sections of the run configuration, in file order.
@@ -63,6 +61,15 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                doc="least-squares solver (trust-region: scipy 'trf', as the paper)"),
         Option("selection", Kind.STR, "ranked", choices=tuple(m.value for m in Selection),
                doc="term selection (ranked: IFFD order, the paper's way)"),
+        Option("max_nu_gap_fraction", Kind.FLOAT, 0.25, 0.01, 1.0,
+               "largest nu-gap surrogate vs full model along the ascent, as a fraction of "
+               "b(P, K) at the ascent start [-]"),
+        Option("refinement_rounds", Kind.INT, 3, 0, 20,
+               "budget: largest number of nu-gap refinement rounds"),
+        Option("refinement_samples", Kind.INT, 64, 4, 10000,
+               "budget: database samples added per refinement round"),
+        Option("refinement_box_fraction", Kind.FLOAT, 0.25, 0.01, 1.0,
+               "side of the refinement sub-box relative to the database domain [-]"),
     ),
     "envelope": (
         Option("mach", Kind.FLOAT_PAIR, [6.0, 10.0], 1.5, 25.0, "envelope Mach range [-]"),
@@ -104,6 +111,10 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "Bryson weight: acceptable elevon excursion [deg]", scale=DEG),
         Option("max_phi", Kind.FLOAT, 0.2, 1e-6, 10.0,
                "Bryson weight: acceptable equivalence-ratio excursion [-]"),
+        Option("schedule_safety", Kind.FLOAT, 0.1, 0.0, 0.9,
+               "scheduled controllers: certified gap margin kept, fraction of b(P_i, K_i) [-]"),
+        Option("schedule_points", Kind.INT, 60, 5, 2000,
+               "scheduled controllers: ascent samples where the margin is certified"),
     ),
     "robustness": (
         Option("grid", Kind.INT_PAIR, [41, 41], 2, 401, "map (velocity, altitude) points"),
@@ -119,6 +130,8 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "output scaling D_y of [V m/s, gamma deg, h m, alpha deg, q deg/s]"),
         Option("input_scale", Kind.FLOAT_LIST, [5.0, 0.2], 1e-9, 1e9,
                "input scaling D_u of [delta_e deg, phi]"),
+        Option("nonlinear_hold_s", Kind.FLOAT, 120.0, 1.0, 3600.0,
+               "flight time of each held nonlinear boundary trial [s]"),
     ),
     # requirements checked on the results (met or missed in the report, results.json and the
     # CLI summary); no stage depends on them, so changing one recomputes nothing

@@ -19,11 +19,11 @@ from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, derivatives, linearize, load_model, trim
 from hypergap.dynamics.eom import eom_jacobian
 from hypergap.dynamics.model import EARTH_RADIUS, G0, EarthModel
-from hypergap.model.constants import VehicleConstants
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.units import FT, SLUG
 from hypergap.validation import InputError
+from hypergap.vocabulary import VehicleConstants
 
 from .conftest import EXAMPLES, rich_model_file
 
@@ -216,7 +216,7 @@ def test_earth_model_options_refused_by_name():
 
 def test_perturbed_model_keeps_the_earth_and_the_damping():
     # control.Perturbation wraps the coefficients; the Earth model and CM(q) must survive
-    from hypergap.control import Perturbation
+    from hypergap.flightcontrol import Perturbation
 
     model = load_model(EXAMPLES / "winged_cone.toml", earth="spherical")
     pm = Perturbation(CL=1.1, CD=0.9).apply(model)

@@ -5,9 +5,9 @@ by :func:`read_cart3d_tri` (the ASCII format of Aftosmis, "Cart3D v1.3 surface t
 documentation: a line ``nVerts nTris``, then nVerts lines of x y z, nTris lines of three
 1-based vertex indices, and optionally nTris component ids).
 
-Every file is brought into the body frame of DESIGN.md section 3 (x aft from the nose, y
-starboard, z up) [m] by a stated :class:`Frame` and :class:`LengthUnit`.  Both frame changes are
-proper rotations (determinant +1), so the winding and the outward normals are kept.
+Every file is brought into the body frame of docs/architecture.md, Frames and signs (x aft from the
+nose, y starboard, z up) [m] by a stated :class:`Frame` and :class:`LengthUnit`.  Both frame changes
+are proper rotations (determinant +1), so the winding and the outward normals are kept.
 
 Bad meshes are refused by :class:`PanelMesh` (open, non-manifold, degenerate, inconsistently
 wound or inward), with the count and the first offending face or edge.  ``repair=True``
@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.aero.mesh import STL_MERGE_RTOL, PanelMesh
-from hypergap.aero.reference import Reference
-from hypergap.aero.topology import DEGENERATE_RTOL, face_geometry
+from hypergap.mesh.panel_mesh import STL_MERGE_RTOL, PanelMesh
+from hypergap.mesh.reference import Reference
+from hypergap.mesh.topology import DEGENERATE_RTOL, face_geometry
 from hypergap.units import FT
 from hypergap.validation import InputError, as_enum
 
@@ -267,7 +267,7 @@ def read_surface(
     if repair:
         fa = np.asarray(faces, dtype=np.int64)
         if fa.size and fa.min() >= 0 and fa.max() < n_v0:
-            from hypergap.aero.topology import merge_vertices
+            from hypergap.mesh.topology import merge_vertices
 
             verts_m, fa_m = merge_vertices(verts, fa, merge_tol)
             cross, twice, _, (e1, e2) = face_geometry(verts_m, np.ascontiguousarray(fa_m.T))

@@ -1,10 +1,10 @@
 """Load integration and the vectorized :func:`panel_loads` driver.
 
-Frame and signs (DESIGN.md section 3): body frame x aft from the nose, y starboard, z up.  The
-freestream flows along v = (cos a cos b, -sin b, sin a cos b) (for b = 0: (cos a, 0, sin a), aft
-and up into the belly).  The pressure force is F = -q sum Cp_i n_i A_i with outward normals n_i
-(integrating p - p_inf, so open or partially excluded surfaces add no spurious force), and
-M = sum (r_i - r_ref) x F_i.
+Frame and signs (docs/architecture.md, Frames and signs): body frame x aft from the nose, y
+starboard, z up.  The freestream flows along v = (cos a cos b, -sin b, sin a cos b) (for b = 0: (cos
+a, 0, sin a), aft and up into the belly).  The pressure force is F = -q sum Cp_i n_i A_i with
+outward normals n_i (integrating p - p_inf, so open or partially excluded surfaces add no spurious
+force), and M = sum (r_i - r_ref) x F_i.
 
 Coefficients returned by :func:`panel_loads`:
 
@@ -24,7 +24,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.aero.mesh import PanelMesh
 from hypergap.aero.pressure import (
     N_FLAGS,
     PanelFlag,
@@ -32,7 +31,6 @@ from hypergap.aero.pressure import (
     _pressure_kernel,
     check_conditions,
 )
-from hypergap.aero.reference import Reference
 from hypergap.aero.viscous import (
     Freestream,
     ViscousSettings,
@@ -40,10 +38,12 @@ from hypergap.aero.viscous import (
     friction_stress,
     running_lengths,
 )
+from hypergap.mesh.panel_mesh import PanelMesh
+from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError, check_range, readonly
 
 __all__ = [
-    "AeroCoefficients",
+    "PanelCoefficients",
     "FrictionInputs",
     "PanelLoads",
     "coefficients_from_body_vectors",
@@ -155,8 +155,10 @@ def integrate_loads(cp, normals, areas, centroids, reference: Reference):
 
 
 @dataclass(frozen=True)
-class AeroCoefficients:
-    """Named force and moment coefficients (axes and signs as in the module docstring).
+class PanelCoefficients:
+    """Named force and moment coefficients of a panel-load integration, wind and body axes (axes
+    and signs as in the module docstring).  The flight model's four-coefficient set (CL, CD, Cm,
+    CT) is :class:`hypergap.vocabulary.AeroCoefficients`.
 
     Attributes
     ----------
@@ -175,7 +177,7 @@ class AeroCoefficients:
     Cn: np.ndarray
 
 
-def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> AeroCoefficients:
+def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> PanelCoefficients:
     """Named coefficients from the body-frame vectors of :func:`integrate_loads`.
 
     Parameters
@@ -189,7 +191,7 @@ def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> AeroCoeffi
 
     Returns
     -------
-    AeroCoefficients
+    PanelCoefficients
         CD along the freestream (cos a cos b, -sin b, sin a cos b), CL along (-sin a, 0, cos a),
         Cm = M_y, Cl = -M_x, Cn = -M_z (conventional body axes have x forward, z down).
     """
@@ -198,7 +200,7 @@ def coefficients_from_body_vectors(force, moment, alpha, beta=0.0) -> AeroCoeffi
     ca, sa = np.cos(alpha), np.sin(alpha)
     cb, sb = np.cos(beta), np.sin(beta)
     cx, cy, cz = f[..., 0], f[..., 1], f[..., 2]
-    return AeroCoefficients(
+    return PanelCoefficients(
         CL=-cx * sa + cz * ca,
         CD=cx * ca * cb - cy * sb + cz * sa * cb,
         Cm=m[..., 1].copy(),
@@ -229,7 +231,7 @@ class PanelLoads:
         Number of integrated panels per :class:`PanelFlag` in each condition.
     valid : numpy.ndarray of bool
         False where any panel pressure was not finite (its flag is ``FAILED``).
-    friction : AeroCoefficients or None
+    friction : PanelCoefficients or None
         The skin-friction part of the coefficients above (already included in them); ``None``
         for an inviscid evaluation (no ``freestream``).
     q_hat : numpy.ndarray
@@ -256,7 +258,7 @@ class PanelLoads:
     method: PanelMethod
     flag_counts: np.ndarray
     valid: np.ndarray
-    friction: AeroCoefficients | None = None
+    friction: PanelCoefficients | None = None
     q_hat: np.ndarray | float = 0.0
     cp: np.ndarray | None = None
     method_flags: np.ndarray | None = None
@@ -448,13 +450,13 @@ def panel_loads(
     :func:`hypergap.aero.pressure.panel_pressure_coefficients` and :func:`load_weights`;
     the geometry weights are computed once, then one matrix product per chunk.
 
-    Rotation (DESIGN.md section 3): the body turns at omega = (0, q, 0) in this frame (+y is
-    nose up: a point ahead of the moment point, r_x < 0, moves up).  A panel at r (from the
-    moment point) moves at omega x r, so the air it sees moves at V_inf d - omega x r
-    = V_inf (d - (2 q_hat / c) (r_z, 0, -r_x)): panels aft of the moment point see the flow
-    turned upward (more windward), the nose sees it turned downward, giving Cm_q < 0.  Each
-    panel's inclination, local Mach number M |u| and dynamic pressure (|u|^2 q_inf) follow
-    from its own relative velocity u; the friction running length stays the freestream one.
+    Rotation (docs/architecture.md, Frames and signs): the body turns at omega = (0, q, 0) in this
+    frame (+y is nose up: a point ahead of the moment point, r_x < 0, moves up).  A panel at r (from
+    the moment point) moves at omega x r, so the air it sees moves at V_inf d - omega x r =
+    V_inf (d - (2 q_hat / c) (r_z, 0, -r_x)): panels aft of the moment point see the flow turned
+    upward (more windward), the nose sees it turned downward, giving Cm_q < 0.  Each panel's
+    inclination, local Mach number M |u| and dynamic pressure (|u|^2 q_inf) follow from its own
+    relative velocity u; the friction running length stays the freestream one.
     """
     if not isinstance(mesh, PanelMesh):
         raise InputError("mesh", f"mesh must be a PanelMesh, got {type(mesh).__name__}")
@@ -569,7 +571,7 @@ def panel_loads(
         beta=out(bf),
         gamma=out(gf),
         method=method,
-        friction=None if not viscid else AeroCoefficients(**{
+        friction=None if not viscid else PanelCoefficients(**{
             k: out(v) for k, v in vars(coefficients_from_body_vectors(
                 coeffs_f[:, :3], coeffs_f[:, 3:], af, bf)).items()}),
         q_hat=out(qf),

@@ -3,7 +3,7 @@
 The gap-margin maps and boundaries (paper section 4.2) compare the loop plant P_j at each
 flight condition with the design plant P_i under the controller K_i.  Each plant is the level
 (or path-rate) trim there, linearized on the ``StateSet.CONTROL`` states, seen through the
-controller's measurements (:func:`hypergap.control.lqi.loop_plant`) and scaled once for all
+controller's measurements (:func:`hypergap.flightcontrol.lqi.loop_plant`) and scaled once for all
 plants (y_hat = y / D_y, u_hat = u / D_u; Skogestad & Postlethwaite 2005, sec. 1.4), since the
 nu-gap depends on units.
 """
@@ -16,13 +16,13 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from hypergap.control import LQIController
-from hypergap.control.lqi import loop_plant
 from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimPoint, TrimStatus
 from hypergap.dynamics import linearize as linearize_point
 from hypergap.dynamics import trim as trim_point
 from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
+from hypergap.flightcontrol import LQIController
+from hypergap.flightcontrol.lqi import loop_plant
 from hypergap.robust import scale_controller, scale_plant
 
 __all__ = ["PlantScaling", "grid_plants", "plant_family", "scaled_controller", "scaled_plants"]

@@ -20,8 +20,8 @@ Derivatives of the coefficients (needed by trim and linearization) are taken
 
 Rate dependence: a coefficient object that has ``rate_derivatives(alpha, delta_e, mach, phi,
 altitude) -> ndarray (4, ...)`` (dC/dq_hat) also accepts ``q_hat=`` in ``evaluate`` (and in
-``gradient``); q_hat = q c_bar / (2 V) (DESIGN.md section 3).  A model file of format 2 is such an
-object.  Others are rate-independent (dC/dq_hat = 0).
+``gradient``); q_hat = q c_bar / (2 V) (docs/architecture.md, Frames and signs).  A model file
+of format 2 is such an object.  Others are rate-independent (dC/dq_hat = 0).
 
 Earth model (:class:`EarthModel`): ``FLAT`` is the paper's constant-g flat Earth; ``SPHERICAL`` is
 a non-rotating sphere of radius R_E with inverse-square gravity g(h) = mu / (R_E + h)^2
@@ -42,13 +42,13 @@ from typing import Any
 import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
-from hypergap.model.constants import VARIABLES, AeroCoefficients, VehicleConstants
+from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
+from hypergap.vocabulary import VARIABLES, AeroCoefficients, VehicleConstants
 
 __all__ = ["DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0", "load_model"]
 
 #: Standard gravity g0 [m/s^2] (US 1976).
-G0 = 9.80665
 #: Effective Earth radius r0 of US 1976 [m] (the radius of its geopotential altitude).
 EARTH_RADIUS = 6356766.0
 
@@ -93,7 +93,7 @@ def normalize_domain(domain) -> Mapping[str, tuple[float, float]]:
     Accepted: ``None`` (empty), a mapping from variable names to pairs, an object with a
     ``bounds`` mapping, an object with one attribute per variable (a pair, or an object with
     ``low``/``high`` or ``lo``/``hi``), or an object with ``lower``/``upper`` sequences in the
-    order of :data:`hypergap.model.constants.VARIABLES`.
+    order of :data:`hypergap.vocabulary.VARIABLES`.
     """
     if domain is None:
         return types.MappingProxyType({})
@@ -128,7 +128,7 @@ def normalize_domain(domain) -> Mapping[str, tuple[float, float]]:
 
 @dataclass(frozen=True, eq=False)
 class FlightModel:
-    """A rigid-body longitudinal flight model (DESIGN.md section 4).
+    """A rigid-body longitudinal flight model (docs/architecture.md, Flight-model equations).
 
     Parameters
     ----------
@@ -407,17 +407,10 @@ def _full_model_rates(result):
 
 
 def _full_model_limits() -> dict:
-    """Input ranges accepted by :class:`hypergap.model.FullModel` (its module constants)."""
-    from hypergap.model import full
+    """Input ranges accepted by :class:`hypergap.model.FullModel` (``model.full.INPUT_LIMITS``)."""
+    from hypergap.model.full import INPUT_LIMITS
 
-    out = {}
-    for var, name, sym in (("alpha", "ALPHA_LIMIT", True), ("delta_e", "DELTA_E_LIMIT", True),
-                           ("mach", "MACH_RANGE", False), ("phi", "PHI_RANGE", False),
-                           ("altitude", "ALTITUDE_RANGE", False)):
-        val = getattr(full, name, None)
-        if val is not None:
-            out[var] = (-float(val), float(val)) if sym else (float(val[0]), float(val[1]))
-    return out
+    return {var: (float(lo), float(hi)) for var, (lo, hi) in INPUT_LIMITS.items()}
 
 
 def load_model(path, *, g: float = G0, earth=EarthModel.FLAT, **kw) -> FlightModel:

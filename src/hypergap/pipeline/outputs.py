@@ -17,24 +17,26 @@ import numpy as np
 
 from hypergap.aero import panel_loads
 from hypergap.config import RunConfig
-from hypergap.control import AscentSimulation
 from hypergap.dynamics import TrimTable
 from hypergap.fileio import atomic_write_text
+from hypergap.flightcontrol import AscentSimulation
 from hypergap.geometry import Vehicle
 from hypergap.guidance import AscentPlan, HeatingHistory
 from hypergap.lpv import LPVGrid
 from hypergap.model import FullModel
 from hypergap.pipeline import report_page
+from hypergap.pipeline.ascent_robustness import StageTables
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.results import build_results, requirement_checks
 from hypergap.pipeline.stages import DesignPoint, RobustnessStudy, TrimRow, TrimRows
 from hypergap.pipeline.store import to_json
 from hypergap.pipeline.surrogate_stage import SurrogateStage, write_table1
 from hypergap.surrogate.modelfile import ModelFile, dumps_model_file
+from hypergap.units import DEG
 
 __all__ = ["Outputs", "finalize", "requirement_checks", "write_outputs"]
 
-RAD2DEG = 180.0 / np.pi
+RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 
 
 @dataclass(frozen=True)
@@ -43,7 +45,9 @@ class Outputs:
 
     ``vehicle``, ``full``, ``surrogate`` and ``full_trim`` are None in a model-file run
     (``[run] model``), which has no geometry; ``plan``, ``simulation`` and the designs are
-    missing when their stage could not complete (see ``failures``).
+    missing when their stage could not complete (see ``failures``); ``fidelity``,
+    ``schedule`` and ``boundaries`` are the stages of issue #16
+    (:mod:`hypergap.pipeline.ascent_robustness`; ``fidelity`` is None in a model-file run).
     """
 
     cfg: RunConfig
@@ -61,6 +65,9 @@ class Outputs:
     robustness: tuple[RobustnessStudy, ...]
     failures: tuple[dict, ...]
     heating: HeatingHistory | None = None
+    fidelity: StageTables | None = None
+    schedule: StageTables | None = None
+    boundaries: StageTables | None = None
 
     @property
     def maps(self) -> tuple:
@@ -82,8 +89,11 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
     tables = staging / "tables"
     for d in (figs, tables):
         d.mkdir(parents=True, exist_ok=True)
+    # the model every later stage used: the given file, else the nu-refined surrogate (#16)
+    # when the fidelity stage refined it, else the fitted one
+    refined = o.fidelity.meta["model_toml"] if o.fidelity is not None else None
     atomic_write_text(staging / "model.toml", o.cfg.model_text if o.cfg.model_path
-                      else dumps_model_file(o.model_file))
+                      else refined or dumps_model_file(o.model_file))
     surface = None if o.vehicle is None else _write_mesh(o, staging / "mesh")
     _write_tables(o, tables)
     figures = report_page.make_figures(o, figs, surface)

@@ -11,6 +11,7 @@ import numpy as np
 from hypergap import __version__, paper
 from hypergap.aero import PanelMesh
 from hypergap.fileio import atomic_write_bytes
+from hypergap.pipeline.report_whole_ascent import whole_ascent_section
 from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1
 from hypergap.pipeline.surrogate_stage import fit_figures
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
@@ -21,10 +22,12 @@ from hypergap.report.html import Figure, HtmlReport, Table
 from hypergap.report.model_curves import plot_model_curves
 from hypergap.report.robustness_plots import gap_margin_figure, ncsm_nu_figure, path_margin_figure
 from hypergap.report.vehicle_views import plot_isometric, plot_three_view
+from hypergap.units import DEG
+
+RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 
 __all__ = ["Surface", "make_figures", "render"]
 
-RAD2DEG = 180.0 / np.pi
 COEFFS = ("CL", "CD", "Cm", "CT")
 NO_GEOMETRY = ("Not available for a model-file run ([run] model / --model): the model file has "
                "no geometry, full model or surrogate database.")
@@ -215,7 +218,8 @@ def render(o, results: dict, figures: dict, surface: Surface | None) -> str:
             sec.paragraph(f"{f['stage']}: {f['reason']} ({f['kind']})", css="warn")
     _summary(rep.section("Summary"), results)
     for section in (_vehicle_section, _surrogate_section, _trim_section, _lpv_section,
-                    _ascent_section, _robustness_section, _run_section):
+                    _ascent_section, _robustness_section, whole_ascent_section,
+                    _run_section):
         section(rep, o, results, figures)
     return rep.render()
 

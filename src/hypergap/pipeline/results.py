@@ -21,10 +21,11 @@ from hypergap.pipeline.stages import (
     trim_trends,
 )
 from hypergap.pipeline.surrogate_stage import SurrogateStage
+from hypergap.units import DEG
 
 __all__ = ["build_results", "requirement_checks"]
 
-RAD2DEG = 180.0 / np.pi
+RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 SCHEMA = "hypergap-results/1"
 
 
@@ -281,6 +282,46 @@ def _vehicle_results(o) -> dict:
                                            "thrust_offset")}}
 
 
+def _issue16_results(o) -> dict:
+    """``surrogate_fidelity``, ``scheduled_control``, ``boundary_validation`` (docs/results.md)."""
+    out = {"surrogate_fidelity": None, "scheduled_control": None, "boundary_validation": None}
+    if o.fidelity is not None:
+        m, a = o.fidelity.meta, o.fidelity.arrays
+        after = a["path_nu_after"]
+        out["surrogate_fidelity"] = {
+            "max_nu_gap_along_ascent": _num(np.nanmax(after)) if np.isfinite(after).any()
+            else None,
+            "max_nu_gap_along_ascent_before": _num(m["history"][0]),
+            "target": m["target"], "target_fraction": m["fraction"],
+            "ncsm_ascent_start": m["ncsm_ascent_start"], "met": m["met"],
+            "refinement_rounds": m["rounds"], "samples_added": m["samples_added"],
+            "best_round": m.get("best_round", m["rounds"]),
+            "budget": {"max_rounds": m["max_rounds"],
+                       "samples_per_round": m["samples_per_round"]},
+            "history": [_num(x) for x in m["history"]],
+            "along_ascent": {"t_s": a["path_t"].tolist(),
+                             "nu_before": [_num(x) for x in a["path_nu_before"]],
+                             "nu_after": [_num(x) for x in after]},
+            "envelope_grid": {"mach": a["grid_mach"].tolist(),
+                              "altitude_m": a["grid_altitude"].tolist(),
+                              "nu_before": [_num(x) for x in a["grid_nu_before"]],
+                              "nu_after": [_num(x) for x in a["grid_nu_after"]]},
+        }
+    if o.schedule is not None:
+        m = o.schedule.meta
+        out["scheduled_control"] = {
+            **{k: m[k] for k in ("design_points", "covered", "min_gap_margin_along_ascent",
+                                 "max_altitude_error_m", "max_velocity_error_mps", "safety",
+                                 "points", "ncsm_design", "completed", "message",
+                                 "meets_requirements")},
+            "controllers": len(m["design_points"]),
+            "lpv_nodes": int(len(o.lpv.nodes_v) * len(o.lpv.nodes_h)),
+        }
+    if o.boundaries is not None:
+        out["boundary_validation"] = dict(o.boundaries.meta)
+    return out
+
+
 def build_results(o, timings: dict) -> dict:
     """The ``results.json`` dictionary of a run's :class:`~hypergap.pipeline.outputs.Outputs`
     (``timings``: stage name -> seconds)."""
@@ -300,6 +341,7 @@ def build_results(o, timings: dict) -> dict:
         "ascent": _ascent_results(o.plan, o.simulation),
         "heating": _heating_results(o.heating),
         "robustness": _robustness_results(o.robustness, o.lpv.envelope),
+        **_issue16_results(o),
         "failures": list(o.failures),
         "timings": dict(timings),
     }

@@ -31,15 +31,15 @@ import numpy as np
 
 from hypergap import __version__
 from hypergap.config import RunConfig
-from hypergap.control import AscentSimulation
 from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
+from hypergap.flightcontrol import AscentSimulation
 from hypergap.geometry import build_vehicle, parse_vehicle_config
 from hypergap.guidance import stagnation_heating
 from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
 from hypergap.model import FullModel
-from hypergap.pipeline import stages
+from hypergap.pipeline import ascent_robustness, stages
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
@@ -182,6 +182,30 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
                                                                         cache))
         model_file = sur.model_file
     model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
+    # the surrogate judged by the nu-gap along the ascent (issue #16); a refined surrogate
+    # replaces the fitted one for every later stage
+    # (a model-file run has no full model to judge it against: no fidelity stage)
+    plan0 = None
+    if full is not None:
+        try:
+            plan0 = stages.make_plan(model, cfg)
+        except StageFailure:
+            plan0 = None  # the "ascent plan" stage below fails the same way and records it
+
+    def fidelity_at():
+        design0 = stages.design_controller(
+            model, cfg, "ascent start", float(plan0.velocity[0]), float(plan0.altitude[0]),
+            guess=(plan0.alpha[0], plan0.delta_e[0], plan0.phi[0]))
+        return ascent_robustness.fidelity_stage(runner, cfg, full, model, plan0, design0,
+                                                cache, key_s)
+
+    fid = None if plan0 is None else _attempt(failures, "surrogate fidelity", fidelity_at)
+    fidelity = None if fid is None else fid[1]
+    if fidelity is not None and fidelity.meta["model_toml"]:
+        model_file = loads_model_file(fidelity.meta["model_toml"],
+                                      source="surrogate fidelity stage")
+        model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
+        key_s = fid[0]
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
@@ -194,7 +218,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         model, lpv_env, cfg.lpv.eps_max, metric=cfg.lpv.metric,
         bounds=stages.trim_bounds(cfg))))
 
-    design_start = design_end = sim = None
+    design_start = design_end = sim = schedule = boundaries = None
     robust = []
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
@@ -216,6 +240,12 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     if design_start is not None:
         sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
             runner, cfg, model, plan, design_start, upstream))
+        st = _attempt(failures, "scheduled control", lambda: ascent_robustness.schedule_stage(
+            runner, cfg, model, plan, upstream))
+        schedule = None if st is None else st[1]
+        st = _attempt(failures, "boundary validation", lambda: ascent_robustness.boundary_stage(
+            runner, cfg, model, design_start, upstream))
+        boundaries = None if st is None else st[1]
     for design in (d for d in (design_start, design_end) if d is not None):
         study = _attempt(failures, f"robustness ({design.name})", lambda d=design:
                          _robustness_stage(runner, cfg, model, d, plan, upstream))
@@ -226,7 +256,8 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,
         trim_rows=trim_rows, full_trim=full_trim, envelope=envelope, lpv=lpv, plan=plan,
         designs=tuple(d for d in (design_start, design_end) if d is not None),
-        simulation=sim, robustness=tuple(robust), failures=tuple(failures), heating=heating,
+        simulation=sim, robustness=tuple(robust), failures=tuple(failures),
+        fidelity=fidelity, schedule=schedule, boundaries=boundaries, heating=heating,
     )
     return _finish(outputs, out, runner, t_start)
 

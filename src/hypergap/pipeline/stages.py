@@ -30,7 +30,6 @@ from hypergap.analysis.plant_family import (
 )
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import RunConfig
-from hypergap.control import ActuatorLimits, LQIController, design_lqi, simulate_ascent
 from hypergap.dynamics import (
     FlightModel,
     ModalAnalysis,
@@ -42,6 +41,7 @@ from hypergap.dynamics import (
     trim,
     trim_envelope,
 )
+from hypergap.flightcontrol import ActuatorLimits, LQIController, design_lqi, simulate_ascent
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,

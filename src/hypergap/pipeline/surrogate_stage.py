@@ -18,7 +18,6 @@ from hypergap.config import RunConfig
 from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.model import FullModel
-from hypergap.model.constants import COEFFICIENT_NAMES, VARIABLES
 from hypergap.pipeline.runner import Runner
 from hypergap.records import Record
 from hypergap.report.surrogate_plots import fit_figure_png
@@ -32,6 +31,7 @@ from hypergap.surrogate.build import (
 )
 from hypergap.surrogate.fitting import FitMethod, Selection
 from hypergap.surrogate.modelfile import ModelFile
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
 __all__ = ["ScreeningSummary", "SurrogateStage", "fit_figures", "fit_full_model",
            "run_surrogate_stage", "surrogate_bounds", "surrogate_settings", "vehicle_hash",
@@ -56,7 +56,7 @@ class ScreeningSummary(Record):
     coefficient : str
         CL, CD, Cm or CT.
     ranking : tuple of int
-        Variable indices (:data:`~hypergap.model.constants.VARIABLES` order), most important
+        Variable indices (:data:`~hypergap.vocabulary.VARIABLES` order), most important
         first.
     main_effects, quadratic_effects, importance : numpy.ndarray
         Per variable [coefficient units].
