@@ -61,8 +61,9 @@ def test_boundaries_from_typed_results():
 def test_table_points_of_the_default_envelope_are_the_papers_table2():
     # Liu et al. 2023, Table 2: Mach 6 / 25 km ... Mach 10 / 29 km, 1 km and Mach 1 apart
     pts = table_points(load_run_config())
-    assert [(m, h) for m, h, _ in pts] == pytest.approx(
-        [(6.0, 25e3), (7.0, 26e3), (8.0, 27e3), (9.0, 28e3), (10.0, 29e3)], abs=1e-9)
+    # flattened: pytest.approx does not compare nested tuples
+    assert [x for m, h, _ in pts for x in (m, h)] == pytest.approx(
+        [6.0, 25e3, 7.0, 26e3, 8.0, 27e3, 9.0, 28e3, 10.0, 29e3], abs=1e-9)
     assert pts[0][2] == pytest.approx((2.1645, 14.4488, 0.391))
     other = table_points(load_run_config(overrides={"envelope.mach": [13.0, 17.0],
                                                     "database.mach": [5.0, 18.0]}))
