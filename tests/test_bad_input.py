@@ -90,6 +90,22 @@ def test_check_finite_and_range_refuse_inf_where_bounded():
         check_range("x", math.inf, 0.0, 1.0)
 
 
+@pytest.mark.parametrize("value", [math.inf, -math.inf, [1.0, math.inf]])
+def test_check_range_refuses_inf_on_an_unbounded_side(value):
+    # an open side means "any finite value": +inf passed an upper bound of None before
+    with pytest.raises(InputError, match=r"^x.*outside the allowed range \[0, inf\)"):
+        check_range("x", value, 0.0)
+    with pytest.raises(InputError, match=r"outside the allowed range \(-inf, inf\)"):
+        check_range("x", value)
+
+
+@pytest.mark.parametrize("value", [[1.0, True], [[2.0], [False]], (3, np.True_)])
+def test_check_range_refuses_booleans_inside_lists(value):
+    # np.asarray([True, 2.0]) is [1.0, 2.0]: the flag must be named, not converted
+    with pytest.raises(InputError, match=r"holds the boolean"):
+        check_range("x", value, 0.0)
+
+
 # ---------------------------------------------------------------------------------------------
 # 2. Files and paths that cannot be read: one line, exit 2, no traceback
 # ---------------------------------------------------------------------------------------------

@@ -99,6 +99,12 @@ def _as_float_array(name: str, value) -> np.ndarray:
     if isinstance(value, bool | np.bool_ | str | bytes | np.str_ | np.bytes_) or value is None:
         raise InputError(name, f"{name} = {value!r} must be a number, not "
                                f"{type(value).__name__}")
+    if isinstance(value, list | tuple):
+        # np.asarray([True, 2.0]) is [1.0, 2.0]: a flag inside a list would pass as a number
+        flag = _first_bool(value)
+        if flag is not None:
+            raise InputError(name, f"{name} = {value!r} must hold numbers only; it holds the "
+                                   f"boolean {flag!r}")
     try:
         arr = np.asarray(value)
     except ValueError as exc:  # ragged nested sequences
@@ -110,9 +116,21 @@ def _as_float_array(name: str, value) -> np.ndarray:
     return arr.astype(float, copy=False)
 
 
+def _first_bool(items):
+    """The first boolean inside nested lists/tuples ``items``, or ``None``."""
+    for item in items:
+        if isinstance(item, bool | np.bool_):
+            return item
+        if isinstance(item, list | tuple):
+            found = _first_bool(item)
+            if found is not None:
+                return found
+    return None
+
+
 def _bound_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
-    left = "(" if lo_open else "["
-    right = ")" if hi_open else "]"
+    left = "(" if lo_open or lo is None else "["
+    right = ")" if hi_open or hi is None else "]"
     lo_s = "-inf" if lo is None else _fmt(lo)
     hi_s = "inf" if hi is None else _fmt(hi)
     return f"{left}{lo_s}, {hi_s}{right}"
@@ -135,7 +153,9 @@ def check_range(
     name : str
         Field name used in the error message.
     value : float or array_like
-        Value(s) to check. NaN is always rejected.
+        Value(s) to check. NaN is always rejected; so is infinity on an unbounded side
+        (``None`` means "any finite value"). Only a closed bound at infinity
+        (``hi=np.inf, hi_open=False``) admits an infinite value.
     lo, hi : float or None
         Bounds; ``None`` means unbounded.
     lo_open, hi_open : bool
@@ -151,11 +171,17 @@ def check_range(
     Raises
     ------
     InputError
-        If any entry is NaN or outside the range, or the value is not a number (booleans and
-        strings are refused, not converted).
+        If any entry is NaN, infinite or outside the range, or the value is not a number
+        (booleans and strings are refused, not converted, also inside lists).
     """
     arr = _as_float_array(name, value)
     bad = np.isnan(arr)
+    # an unbounded side (None) means "any finite value"; infinity is admitted only by an
+    # explicit closed bound at infinity (e.g. transition_reynolds = inf: never transition)
+    if hi is None:
+        bad |= arr == np.inf
+    if lo is None:
+        bad |= arr == -np.inf
     if lo is not None:
         bad |= (arr <= lo) if lo_open else (arr < lo)
     if hi is not None:
@@ -165,6 +191,8 @@ def check_range(
         u = f" {unit}" if unit else ""
         if arr.ndim == 0:
             msg = f"{name} = {_fmt(float(arr))}{u} is outside the allowed range {rng}{u}"
+            if not np.isfinite(arr):
+                msg += " (it must be finite)"
         else:
             first = float(arr[bad].ravel()[0])
             msg = (

@@ -209,7 +209,7 @@ def chordal_distance(P1, P2, omega) -> np.ndarray:
         ``kappa`` in [0, 1], same shape as ``omega``.
     """
     om = np.asarray(omega, dtype=float)
-    check_range("omega", om, 0.0, None)
+    check_range("omega", om, 0.0, np.inf)  # inf allowed: the D term
     a = plant_data(P1, "P1")
     b = plant_data(P2, "P2")
     check_compatible(a, b)
