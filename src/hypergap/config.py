@@ -146,6 +146,13 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "smallest acceptable fraction of ascent points with a positive gap margin "
                "b(P, K) - delta_nu, at each design point [-]"),
     ),
+    # the level-flight trim of `hypergap export jsbsim CONFIG` (no stage of `hypergap run`
+    # reads it); the flags --mach and --altitude-km override it
+    "export": (
+        Option("mach", Kind.FLOAT, 6.0, 1.5, 25.0, "JSBSim export: trim Mach number [-]"),
+        Option("altitude_km", Kind.FLOAT, 25.0, 0.0, 80.0,
+               "JSBSim export: trim geometric altitude [km]", scale=KM),
+    ),
 }
 
 
@@ -163,6 +170,7 @@ AscentSection = _section_class("AscentSection", SECTIONS["ascent"])
 ControlSection = _section_class("ControlSection", SECTIONS["control"])
 RobustnessSection = _section_class("RobustnessSection", SECTIONS["robustness"])
 RequirementsSection = _section_class("RequirementsSection", SECTIONS["requirements"])
+ExportSection = _section_class("ExportSection", SECTIONS["export"])
 
 
 @dataclass(frozen=True)
@@ -171,7 +179,7 @@ class RunConfig:
 
     Attributes
     ----------
-    run, database, surrogate, envelope, lpv, ascent, control, robustness, requirements
+    run, database, surrogate, envelope, lpv, ascent, control, robustness, requirements, export
         One frozen section each; field names are the TOML keys (values converted to SI).
     vehicle_path : pathlib.Path or None
         Resolved vehicle TOML (None: the packaged default vehicle).
@@ -197,6 +205,7 @@ class RunConfig:
     control: ControlSection
     robustness: RobustnessSection
     requirements: RequirementsSection
+    export: ExportSection
     vehicle_path: Path | None
     source: str
     text: str
@@ -229,6 +238,7 @@ _CLASSES = {
     "control": ControlSection,
     "robustness": RobustnessSection,
     "requirements": RequirementsSection,
+    "export": ExportSection,
 }
 
 

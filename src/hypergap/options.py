@@ -317,17 +317,31 @@ def parse_value(opt: Option, value, *, name: str, where: str = ""):
 _FLAG_PARSERS = {Kind.INT: int, Kind.FLOAT: float}
 
 
-def add_flag(parser, flag: str, opt: Option, *, dotted: str, help: str | None = None) -> None:
-    """Add a command-line flag that overrides the configuration key ``dotted``.
+def add_flag(parser, flag: str, opt: Option, *, dotted: str | None, help: str | None = None,
+             metavar: str | None = None) -> None:
+    """Add a command-line flag declared by ``opt``.
 
-    The flag is read as text and checked by :func:`flag_value` with the key's declaration,
-    so a flag and its configuration key share one type, range and unit (one declaration per
-    option).  Only scalar numeric options (:attr:`Kind.INT`, :attr:`Kind.FLOAT`) are flags.
+    A numeric flag (:attr:`Kind.INT`, :attr:`Kind.FLOAT`) overrides the configuration key
+    ``dotted``: it is read as text and checked by :func:`flag_value` with the key's
+    declaration, so a flag and its configuration key share one type, range and unit (one
+    declaration per option); its argparse default is None (not given).  A text flag
+    (:attr:`Kind.STR`) takes the declared choices; one that overrides a configuration key also
+    defaults to None (the key's value holds), one with no key (``dotted`` None, e.g. ``--out``)
+    defaults to the declared default.
     """
-    if opt.kind not in _FLAG_PARSERS:
-        raise TypeError(f"{dotted}: only integer and number options can be flags")
     doc = help or opt.doc
-    parser.add_argument(flag, default=None, metavar=opt.kind.name,
+    if opt.kind is Kind.STR:
+        also = f"; overrides {dotted}" if dotted else ""
+        parser.add_argument(flag, default=None if dotted else opt.default,
+                            metavar=metavar if metavar or opt.choices else "TEXT",
+                            choices=list(opt.choices) or None,
+                            help=f"{doc}{also} (default {opt.default})".replace("%", "%%"))
+        return
+    if opt.kind not in _FLAG_PARSERS:
+        raise TypeError(f"{dotted}: only integer, number and text options can be flags")
+    if dotted is None:
+        raise TypeError(f"{flag}: a numeric flag overrides a configuration key (dotted)")
+    parser.add_argument(flag, default=None, metavar=metavar or opt.kind.name,
                         help=f"{doc}; overrides {dotted}, allowed {_range_text(opt)} "
                              f"(default {opt.default})".replace("%", "%%"))
 

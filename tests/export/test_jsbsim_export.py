@@ -60,6 +60,23 @@ def state(fdm):
             fdm["velocities/q-rad_sec"])
 
 
+def hold_trim(root: Path, seconds: float = 2.0):
+    """Fly the trim of ``root`` in JSBSim for ``seconds`` and check the issue #18 bounds:
+    |dh| < 2 m, |dV| < 0.5 m/s, |d alpha| < 0.1 deg.  Returns (h0, V0, alpha0) and the
+    history of :func:`state`."""
+    fdm, _ = load(root)
+    h0, v0, a0, _ = state(fdm)
+    hist = []
+    while fdm.get_sim_time() < seconds - 1e-9:
+        assert fdm.run()
+        hist.append(state(fdm))
+    hist = np.array(hist)
+    assert np.max(np.abs(hist[:, 0] - h0)) < 2.0
+    assert np.max(np.abs(hist[:, 1] - v0)) < 0.5
+    assert np.max(np.abs(hist[:, 2] - a0)) < math.radians(0.1)
+    return (h0, v0, a0), hist
+
+
 def test_files_and_trim_json(exported):
     for rel in ("aircraft/hypergap/hypergap.xml", "aircraft/hypergap/trim.xml", "trim.json",
                 "output.xml"):
@@ -108,16 +125,7 @@ def test_functions_are_the_polynomials(exported):
 
 def test_trim_holds_in_jsbsim(exported):
     # Issue #18 bounds over 2 s: |dh| < 2 m, |dV| < 0.5 m/s, |d alpha| < 0.1 deg.
-    fdm, _ = load(exported)
-    h0, v0, a0, _ = state(fdm)
-    hist = []
-    while fdm.get_sim_time() < 2.0 - 1e-9:
-        assert fdm.run()
-        hist.append(state(fdm))
-    hist = np.array(hist)
-    assert np.max(np.abs(hist[:, 0] - h0)) < 2.0
-    assert np.max(np.abs(hist[:, 1] - v0)) < 0.5
-    assert np.max(np.abs(hist[:, 2] - a0)) < math.radians(0.1)
+    (h0, v0, a0), hist = hold_trim(exported)
     # and much tighter than the bounds (measured 0.06 m, 6 mm/s, 0.008 deg): the residual is
     # the curvature term V t / r that the flat trim does not see
     v_over_r = v0 / (PLANET_RADIUS + h0)
@@ -193,9 +201,10 @@ def test_effective_gravity_limits():
 @pytest.mark.parametrize(
     "args, needle",
     [
-        ([], "--model FILE is required"),
-        (["run.toml"], "not supported yet"),
+        (["run.toml"], "does not exist"),
         (["--model", str(MODEL), "--mach", "nan"], "--mach"),
+        (["--model", str(MODEL), "--mach", "30"], "[1.5, 25]"),
+        (["--model", str(MODEL), "--altitude-km", "inf"], "--altitude-km"),
         (["--model", str(MODEL), "--mach", "15"], "does not trim"),
         (["--model", "/nonexistent/model.toml"], "model.toml"),
     ],
@@ -212,3 +221,115 @@ def test_export_refuses_a_non_model(tmp_path):
 
     with pytest.raises(InputError, match="ModelFile"):
         export_jsbsim({"CL": 1}, tmp_path)
+
+
+# --- hypergap export jsbsim CONFIG: the pipeline's surrogate stage, exported ------------------
+
+#: A small run configuration (few database samples: the fit is coarse, but it is a model, and
+#: the checks below hold for any model): the trim condition comes from its [export] table.
+SMALL_RUN = """\
+[database]
+samples = 60
+validation_samples = 20
+
+[surrogate]
+screening_iterations = 8
+max_terms = 12
+
+[export]
+mach = 6.5
+altitude_km = 26.0
+"""
+
+
+@pytest.fixture(scope="module")
+def config_export(tmp_path_factory):
+    d = tmp_path_factory.mktemp("cfg")
+    cfg = d / "small.toml"
+    cfg.write_text(SMALL_RUN)
+    rc = main(["export", "jsbsim", str(cfg), "--out", str(d / "jsb"), "--cache",
+               str(d / "cache"), "--quiet"])
+    assert rc == 0
+    return d, cfg
+
+
+def _trim(root: Path) -> dict:
+    return json.loads((root / "trim.json").read_text())
+
+
+def test_config_route_trims_at_the_configured_condition(config_export):
+    d, _ = config_export
+    t = _trim(d / "jsb")
+    # the configured numbers pass through a float parse and a km -> m scaling only
+    assert t["mach"] == pytest.approx(6.5, rel=1e-15)
+    assert t["altitude_m"] == pytest.approx(26_000.0, rel=1e-15)
+    assert not (d / "jsb" / ".cache").exists()       # --cache was used, not OUT/.cache
+
+
+def test_config_route_shares_the_surrogate_stage_and_its_cache(config_export, capsys):
+    d, cfg = config_export
+    cache = str(d / "cache")
+    # `hypergap surrogate` (the stage `hypergap run` runs) finds the stage export computed
+    capsys.readouterr()
+    assert main(["surrogate", str(cfg), "--out", str(d / "sur"), "--cache", cache,
+                 "--no-plots", "--verbose"]) == 0
+    assert "surrogate: cached" in capsys.readouterr().err
+    # a flag overrides the [export] table, and the trim condition is not part of the key
+    assert main(["export", "jsbsim", str(cfg), "--mach", "7", "--out", str(d / "jsb7"),
+                 "--cache", cache, "--verbose"]) == 0
+    assert "surrogate: cached" in capsys.readouterr().err
+    assert _trim(d / "jsb7")["mach"] == pytest.approx(7.0, rel=1e-15)
+    # the surrogate command's model file, exported with --model at the same condition, gives
+    # the same trim: one model (the TOML round trip is exact, so only the Newton iteration's
+    # last-digit noise is allowed: rel 1e-9)
+    assert main(["export", "jsbsim", "--model", str(d / "sur" / "model.toml"), "--mach", "6.5",
+                 "--altitude-km", "26", "--out", str(d / "jsb2"), "--quiet"]) == 0
+    a, b = _trim(d / "jsb"), _trim(d / "jsb2")
+    for key in ("velocity_mps", "alpha_rad", "delta_e_rad", "phi", "gravity_mps2"):
+        assert a[key] == pytest.approx(b[key], rel=1e-9, abs=1e-12), key
+
+
+def test_config_route_trim_is_an_equilibrium_in_jsbsim(config_export):
+    # JSBSim (an independent simulator) at trim.xml with the trim controls: the only rate left
+    # is the stated Earth-model difference, the turning of the local horizontal: alpha-dot =
+    # V/(R + h) (docs/jsbsim.md), and h-dot = 0.  Not the 2-s hold of the --model test: the
+    # vehicle is open-loop unstable (the default run's own model drifts 0.07 deg in alpha in
+    # 2 s and departs within 10 s), and this coarse 60-sample fit more so (0.105 deg in 2 s).
+    d, _ = config_export
+    fdm, t = load(d / "jsb")
+    assert fdm.run()
+    v_over_r = t["velocity_mps"] / (PLANET_RADIUS + t["altitude_m"])
+    # one JSBSim step (120 Hz): measured 8e-5 relative; 1e-3 leaves room for the step's
+    # pitch acceleration (measured 6e-6 rad/s^2, i.e. 5e-8 rad/s per step)
+    assert fdm["aero/alphadot-rad_sec"] == pytest.approx(v_over_r, rel=1e-3)
+    assert abs(fdm["velocities/h-dot-fps"] * FT) < 1e-3          # [m/s]; measured 4e-7
+    assert abs(fdm["accelerations/qdot-rad_sec2"]) < 1e-4        # measured 6e-6
+
+
+def test_the_printed_jsbsim_command_flies_as_written(tmp_path):
+    # the README's two commands, as a user types them: a relative --out, then the `jsbsim`
+    # executable (PyPI jsbsim, the test extra) with the command the export printed
+    import os
+    import shlex
+    import shutil
+    import subprocess
+    import sys
+
+    env = dict(os.environ)
+    src = str(Path(__file__).resolve().parents[2] / "src")
+    env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    proc = subprocess.run([sys.executable, "-m", "hypergap", "export", "jsbsim", "--model",
+                           str(MODEL), "--out", "jsb"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    line = next(x for x in proc.stdout.splitlines() if x.startswith("fly it: "))
+    argv = shlex.split(line[len("fly it: "):])
+    assert argv[0] == "jsbsim" and shutil.which("jsbsim"), "the jsbsim executable"
+    run = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stderr[-2000:]
+    with open(tmp_path / "jsb" / "hypergap.csv") as f:
+        header = f.readline().strip().split(",")
+    rows = np.loadtxt(tmp_path / "jsb" / "hypergap.csv", delimiter=",", skiprows=1)
+    h = rows[:, header.index("/fdm/jsbsim/position/h-sl-meters")]
+    assert rows[-1, header.index("Time")] == pytest.approx(2.0, abs=0.05)  # --end=2, 20 Hz
+    assert np.max(np.abs(h - h[0])) < 2.0                      # issue #18's altitude bound

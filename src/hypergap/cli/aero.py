@@ -33,6 +33,7 @@ from hypergap.aero.importers import (
 from hypergap.aero.pressure import PanelMethod
 from hypergap.aero.viscous import Freestream, ViscousSettings
 from hypergap.atmosphere import MAX_ALTITUDE
+from hypergap.cli.common import add_out
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
 from hypergap.geometry.config import SECTIONS
 from hypergap.options import Kind, Option, add_flag, flag_value, parse_section, parse_value
@@ -138,7 +139,7 @@ def register(sub) -> None:
         "DIR/deck.json.  Bad meshes are refused with where the defect is, unless --repair.",
     )
     p.add_argument("mesh", help="surface file: .stl, .obj, .vtk, .vtu (meshio) or .tri (Cart3D)")
-    p.add_argument("--out", default="aero-out", metavar="DIR", help="output folder")
+    add_out(p, "aero")
     p.add_argument("--frame", default=Frame.HYPERGAP.value, choices=[f.value for f in Frame],
                    help="axes of the file (hypergap = OpenVSP: x aft, y starboard, z up)")
     p.add_argument("--units", default=LengthUnit.M.value, choices=[u.value for u in LengthUnit],
@@ -154,8 +155,10 @@ def register(sub) -> None:
     p.add_argument("--alpha-deg", default="-2,0,2,4,6,8",
                    help="angles of attack [deg], comma-separated, in (-90, 90)")
     p.add_argument("--gamma", type=float, default=1.4, help="ratio of specific heats")
-    p.add_argument("--method", default=PanelMethod.TANGENT_WEDGE_PM.value,
-                   choices=[m.value for m in PanelMethod], help="surface-pressure method")
+    p.add_argument("--method", default=PanelMethod.TANGENT_WEDGE_PM.value, metavar="METHOD",
+                   choices=[m.value for m in PanelMethod],
+                   help="surface-pressure method: " + ", ".join(m.value for m in PanelMethod)
+                   + f" (default {PanelMethod.TANGENT_WEDGE_PM.value})")
     _add_options(p)
     p.add_argument("--repair", action="store_true",
                    help="merge duplicate vertices, drop degenerate faces and re-wind faces "

@@ -1,6 +1,8 @@
-"""``hypergap geometry [CONFIG] --out DIR``: build a vehicle and write its mesh and pictures.
+"""``hypergap geometry [VEHICLE] --out DIR``: build a vehicle and write its mesh and pictures.
 
-Writes ``vehicle.stl``, ``vehicle.vtu`` (face tags as cell data ``tag`` with the tag names as
+The vehicle is built by the pipeline's geometry stage
+(:func:`hypergap.pipeline.run.geometry_stage`, the one ``hypergap run`` runs).  Writes
+``vehicle.stl``, ``vehicle.vtu`` (face tags as cell data ``tag`` with the tag names as
 field data; opens in ParaView), ``three_view.png``, ``isometric.png``, ``summary.json`` and
 ``manifest.json``.  The files are written into ``DIR/.staging`` and moved into ``DIR`` one by
 one with :func:`os.replace` once all of them exist (:func:`hypergap.pipeline.manifest.finalize`),
@@ -19,11 +21,14 @@ from pathlib import Path
 import numpy as np
 
 from hypergap import __version__
+from hypergap.cli.common import add_out, add_verbosity, verbosity
 from hypergap.fileio import atomic_write_text
-from hypergap.geometry import build_vehicle, load_vehicle_config
+from hypergap.geometry import load_vehicle_config
 from hypergap.geometry.quadrature import vehicle_quadrature
 from hypergap.pipeline.manifest import finalize
-from hypergap.pipeline.store import to_json
+from hypergap.pipeline.run import geometry_stage
+from hypergap.pipeline.runner import Runner, Verbosity
+from hypergap.pipeline.store import StageStore, to_json
 from hypergap.report.vehicle_views import plot_isometric, plot_three_view
 from hypergap.validation import InputError, check_range
 
@@ -35,14 +40,17 @@ def register(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "geometry",
         help="build the parametric vehicle and write mesh files, pictures and a summary",
-        description="Build the vehicle described by CONFIG (default: the packaged default "
-        "vehicle) and write vehicle.stl, vehicle.vtu (with face tags), three_view.png, "
-        "isometric.png, summary.json and manifest.json into DIR.",
+        description="Build the vehicle described by VEHICLE (default: the packaged default "
+        "vehicle) with the pipeline's geometry stage and write vehicle.stl, vehicle.vtu (with "
+        "face tags), three_view.png, isometric.png, summary.json and manifest.json into DIR.",
     )
-    p.add_argument("config", nargs="?", default=None, help="vehicle TOML file")
-    p.add_argument("--out", default="geometry", metavar="DIR", help="output directory")
+    p.add_argument("config", nargs="?", default=None, metavar="VEHICLE",
+                   help="vehicle TOML file (docs/geometry.md; default: the packaged default "
+                        "vehicle)")
+    add_out(p, "geometry")
     p.add_argument("--delta-e", type=float, default=0.0, metavar="DEG",
                    help="elevon deflection of the written mesh [deg], positive TE down")
+    add_verbosity(p)
     p.set_defaults(handler=handler)
     return p
 
@@ -70,7 +78,11 @@ def handler(args: argparse.Namespace) -> int:
     """Run the subcommand; returns the exit status."""
     delta = check_range("--delta-e", args.delta_e, -30.0, 30.0, unit="deg")
     config = load_vehicle_config(args.config)
-    vehicle = build_vehicle(config)
+    level = verbosity(args)
+    out = Path(args.out)
+    # the geometry stage is timed, not stored: the store (created on first write) stays empty
+    vehicle = geometry_stage(Runner(StageStore(out / ".cache" / "stages"), verbosity=level),
+                             config)
     summary = vehicle.summary().to_dict()
     q = vehicle_quadrature(vehicle)
     summary["quadrature"] = {
@@ -81,7 +93,6 @@ def handler(args: argparse.Namespace) -> int:
     check_summary_finite(summary, str(args.config or "default vehicle"))
     summary["delta_e_deg"] = delta
     mesh = vehicle.mesh(math.radians(delta))
-    out = Path(args.out)
     staging = out / ".staging"
     if staging.exists():  # left by an interrupted command (the folder lock excludes a live one)
         shutil.rmtree(staging)
@@ -96,6 +107,8 @@ def handler(args: argparse.Namespace) -> int:
         "command": "geometry", "hypergap_version": __version__,
         "python": sys.version.split()[0], "config_source": str(args.config or "default vehicle"),
         "delta_e_deg": delta})
+    if level == Verbosity.QUIET:
+        return 0
     print(f"hypergap geometry: {mesh.n_faces} faces, volume {vehicle.volume:.4g} m^3, "
           f"planform {vehicle.planform_area:.4g} m^2, capture {vehicle.flowpath.capture_area:.4g}"
           f" m^2 -> {out}/")

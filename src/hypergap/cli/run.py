@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from hypergap.cli import ExitStatus
+from hypergap.cli.common import add_out, add_verbosity, verbosity
 from hypergap.config import load_run_config
 from hypergap.pipeline.run import run_pipeline
 from hypergap.pipeline.runner import Verbosity
@@ -24,23 +25,20 @@ def register(sub) -> None:
     )
     p.add_argument("config", nargs="?", default=None,
                    help="run configuration TOML (default: the built-in default run)")
-    p.add_argument("--out", default="hypergap-out", help="output folder (default hypergap-out)")
+    add_out(p, "run")
     p.add_argument("--model", default=None, metavar="FILE",
                    help="run on this coefficient model file (docs/model-file.md) instead of "
                         "the vehicle's surrogate: the geometry and surrogate stages are "
                         "skipped (the [run] model key; relative to the working directory)")
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--quiet", action="store_true", help="print errors only")
-    g.add_argument("--verbose", action="store_true", help="print every stage and sub-step")
+    add_verbosity(p)
     p.set_defaults(handler=_handle)
 
 
 def _handle(args: argparse.Namespace) -> int:
     cfg = load_run_config(args.config, overrides={"run.model": args.model})
-    level = Verbosity.QUIET if args.quiet else (Verbosity.VERBOSE if args.verbose
-                                                 else Verbosity.NORMAL)
+    level = verbosity(args)
     summary = run_pipeline(cfg, args.out, verbosity=level)
-    if level is not Verbosity.QUIET:
+    if level > Verbosity.QUIET:
         print_requirements(summary.results.get("requirements", ()))
     if summary.ok:
         return ExitStatus.OK

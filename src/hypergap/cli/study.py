@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from hypergap.cli.common import add_out
 from hypergap.study import load_study_config, run_study
 
 
@@ -18,8 +19,7 @@ def register(sub) -> None:
         "study.csv, study.json, study.html and DIR/samples (resumable). See docs/study.md.",
     )
     p.add_argument("study", help="study TOML file")
-    p.add_argument("--out", default="hypergap-study", help="output folder (default "
-                                                           "hypergap-study)")
+    add_out(p, "study")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", type=int, default=None,
                    help="local cluster size (default: one single-threaded worker per core)")

@@ -354,7 +354,8 @@ OUTPUT_PROPERTIES = (
 
 
 def output_xml(rate_hz: float = 20.0) -> str:
-    """A JSBSim output directive: ``hypergap.csv`` in the working folder at ``rate_hz``."""
+    """A JSBSim output directive: ``hypergap.csv`` at ``rate_hz``, written into the ``--root``
+    folder (JSBSim resolves the directive file and its output relative to it)."""
     props = "\n".join(f"  <property>{p}</property>" for p in OUTPUT_PROPERTIES)
     return (f'<?xml version="1.0"?>\n<output name="hypergap.csv" type="CSV" '
             f'rate="{rate_hz:g}">\n{props}\n</output>\n')

@@ -34,7 +34,7 @@ from hypergap.config import RunConfig
 from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
 from hypergap.flightcontrol import AscentSimulation
-from hypergap.geometry import build_vehicle, parse_vehicle_config
+from hypergap.geometry import Vehicle, VehicleConfig, build_vehicle, parse_vehicle_config
 from hypergap.guidance import stagnation_heating
 from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
@@ -49,7 +49,8 @@ from hypergap.pipeline.surrogate_stage import run_surrogate_stage, vehicle_hash
 from hypergap.surrogate.modelfile import loads_model_file
 from hypergap.validation import InputError, StageFailure
 
-__all__ = ["RunSummary", "failure_record", "run_pipeline", "vehicle_and_full_model"]
+__all__ = ["RunSummary", "failure_record", "geometry_stage", "run_pipeline",
+           "vehicle_and_full_model"]
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -297,8 +298,15 @@ def vehicle_and_full_model(runner: Runner, cfg: RunConfig):
         vehicle_data = tomllib.loads(cfg.vehicle_text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError("run.vehicle", f"{source}: invalid TOML: {exc}") from exc
-    vehicle_cfg = parse_vehicle_config(vehicle_data, path=source, text=cfg.vehicle_text)
-    vehicle = _required("geometry", lambda: runner.timed(
-        "geometry", lambda: build_vehicle(vehicle_cfg)))
+    vehicle = geometry_stage(runner, parse_vehicle_config(vehicle_data, path=source,
+                                                          text=cfg.vehicle_text))
     full = _required("full model", lambda: runner.timed("full model", lambda: FullModel(vehicle)))
     return vehicle, full
+
+
+def geometry_stage(runner: Runner, vehicle_cfg: VehicleConfig) -> Vehicle:
+    """The geometry stage: the vehicle of a validated vehicle configuration (timed; a
+    StageFailure is tagged ``geometry``); ``hypergap run`` and ``hypergap geometry`` both
+    run it."""
+    return _required("geometry", lambda: runner.timed(
+        "geometry", lambda: build_vehicle(vehicle_cfg)))

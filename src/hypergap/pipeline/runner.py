@@ -150,10 +150,13 @@ class Runner:
         return key, result
 
     def timed(self, name: str, func: Callable[[], object]):
-        """Run an uncached step (cheap, or producing objects) and record its time."""
+        """Run an uncached step (cheap, or producing objects) and record its time (printed
+        when verbose, as every step of a verbose run is, cached or not)."""
         t0 = time.perf_counter()
         value = func()
-        self.records.append(StageRecord(name, "", time.perf_counter() - t0, False))
+        seconds = time.perf_counter() - t0
+        self.records.append(StageRecord(name, "", seconds, False))
+        self.log(f"  {name}: {seconds:.2f} s", Verbosity.VERBOSE)
         return value
 
 
