@@ -5,12 +5,15 @@ subcommands that run the pipeline's own stages (issue #13)."""
 from __future__ import annotations
 
 import io
+import math
 import re
 from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from rich.console import Console
 
 import hypergap
@@ -20,7 +23,7 @@ from hypergap.pipeline.runner import Runner, Verbosity
 from hypergap.pipeline.store import StageStore
 from hypergap.records import Record
 from hypergap.surrogate.build import TableRow
-from hypergap.validation import StageFailure
+from hypergap.validation import InputError, StageFailure
 
 #: Minimal positional arguments of each subcommand (parsing only: nothing is read or run).
 POSITIONALS = {"geometry": [], "aero": ["mesh.stl"], "surrogate": [], "export": ["jsbsim"],
@@ -160,3 +163,31 @@ def test_geometry_verbose_prints_the_stage_time(tmp_path, capsys):
     assert "hypergap geometry:" in captured.out
     assert main(["geometry", "--out", str(tmp_path / "g"), "--quiet"]) == 0
     assert capsys.readouterr().out == ""
+
+
+# --- export's trim flags share the [export] keys' declarations (hypothesis) ----------------
+
+_MACH = st.floats(allow_nan=True, allow_infinity=True, width=64)
+_ALT = st.floats(allow_nan=True, allow_infinity=True, width=64)
+
+
+@settings(max_examples=40, deadline=None, database=None)
+@given(mach=_MACH, altitude_km=_ALT)
+def test_export_trim_flags_are_the_config_keys(mach, altitude_km):
+    from hypergap.cli.export import _overrides
+    from hypergap.config import load_run_config
+
+    args = hypergap.cli.build_parser().parse_args(
+        ["export", "jsbsim", f"--mach={mach!r}", f"--altitude-km={altitude_km!r}"])
+    ok_mach = math.isfinite(mach) and 1.5 <= mach <= 25.0     # [export] mach range
+    ok_alt = math.isfinite(altitude_km) and 0.0 <= altitude_km <= 80.0
+    if ok_mach and ok_alt:
+        cfg = load_run_config(None, overrides=_overrides(args))
+        # the km -> m scaling and back: exact to a rounding of the product
+        assert cfg.export.mach == mach
+        assert cfg.export.altitude == pytest.approx(altitude_km * 1e3, rel=1e-15, abs=1e-12)
+    else:
+        flag = "--mach" if not ok_mach else "--altitude-km"
+        with pytest.raises(InputError) as exc:
+            load_run_config(None, overrides=_overrides(args))
+        assert exc.value.field == flag and flag in str(exc.value)
