@@ -10,13 +10,13 @@ from hypergap.analysis import Axis, MarginBoundary
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import load_run_config
 from hypergap.pipeline.results import _boundary, _dynamic_pressure_change, _sensitivity
-from hypergap.pipeline.stages import bryson_weights, table_points, trim_trends
+from hypergap.pipeline.stages import control_weights, table_points, trim_trends
 
 
-def test_bryson_weights_are_inverse_squares():
+def test_control_weights_are_bryson_inverse_squares():
     # Bryson & Ho (1975), section 5.4: Q_ii = 1 / x_i,max^2, R_jj = 1 / u_j,max^2
     cfg = load_run_config()
-    q, r = bryson_weights(cfg)
+    q, r = control_weights(cfg)
     c = cfg.control
     np.testing.assert_allclose(np.diag(q), [c.max_velocity_error_mps**-2,
                                             c.max_altitude_error_m**-2,
@@ -103,3 +103,29 @@ def test_finalize_replaces_the_previous_set_of_outputs(tmp_path):
     assert (out / "notes.txt").read_text() == "the user's own file"
     assert not staging.exists()
     assert json.loads((out / "results.json").read_text()) == {"x": 2}
+
+
+def test_table2_trims_the_papers_points_at_mach_times_us1976_speed_of_sound():
+    # V = M a(h) with a from US Standard Atmosphere 1976 (a = 298.39 m/s at 25 km geometric,
+    # 301.05 m/s at 29 km, NOAA-S/T 76-1562 Table I); each row trimmed strictly inside the
+    # bounds (status OK), and the vectorized sequence agrees with one scalar trim per point to
+    # 1e-8 rad (the trim tolerance is a scaled residual of 1e-9, docs/dynamics.md)
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "guidance"))
+    from toy_vehicle import toy_model
+
+    from hypergap.dynamics import trim
+    from hypergap.pipeline.stages import table2, trim_bounds
+
+    model, cfg = toy_model(), load_run_config()
+    rows = table2(model, cfg, modes=False)
+    assert [r.mach for r in rows] == pytest.approx([6.0, 7.0, 8.0, 9.0, 10.0], abs=1e-12)
+    assert rows[0].point.velocity == pytest.approx(6.0 * 298.39, rel=2e-5)
+    assert rows[-1].point.velocity == pytest.approx(10.0 * 301.05, rel=2e-5)
+    for r in rows:
+        assert r.point.ok and r.modes is None and r.paper is not None
+        one = trim(model, r.point.velocity, r.altitude, bounds=trim_bounds(cfg))
+        assert np.allclose([r.point.alpha, r.point.delta_e, r.point.phi],
+                           [one.alpha, one.delta_e, one.phi], atol=1e-8)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimPoint, TrimStatus
+from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimPoint
 from hypergap.dynamics import linearize as linearize_point
 from hypergap.dynamics import trim as trim_point
 from hypergap.dynamics.linearize import linearize_arrays
@@ -25,7 +25,8 @@ from hypergap.flightcontrol import LQIController
 from hypergap.flightcontrol.lqi import loop_plant
 from hypergap.robust import scale_controller, scale_plant
 
-__all__ = ["PlantScaling", "grid_plants", "plant_family", "scaled_controller", "scaled_plants"]
+__all__ = ["PlantScaling", "grid_plants", "loop_plant_at", "plant_family", "scaled_controller",
+           "scaled_plants"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,15 @@ class PlantScaling:
 def scaled_controller(controller: LQIController, scaling: PlantScaling) -> control.StateSpace:
     """K(s) in the scaled units of the plant family."""
     return scale_controller(controller.as_system(), scaling.inputs, scaling.outputs)
+
+
+def loop_plant_at(model: FlightModel, point: TrimPoint, controller: LQIController,
+                  scaling: PlantScaling) -> control.StateSpace:
+    """The scaled loop plant of ``controller`` about the trim ``point``: linearized on the
+    ``StateSet.CONTROL`` states with outputs [V, h], seen through the controller's
+    measurements and scaled by ``scaling``."""
+    lin = linearize_point(model, point, states=StateSet.CONTROL, outputs=("V", "h"))
+    return scale_plant(controller.loop_plant(lin), scaling.inputs, scaling.outputs)
 
 
 def plant_family(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
@@ -71,8 +81,7 @@ def plant_family(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
         plant = None
         if tp.ok:
             last[0] = (tp.alpha, tp.delta_e, tp.phi)
-            lin = linearize_point(model, tp, states=StateSet.CONTROL, outputs=("V", "h"))
-            plant = scale_plant(controller.loop_plant(lin), scaling.inputs, scaling.outputs)
+            plant = loop_plant_at(model, tp, controller, scaling)
         cache[key] = plant
         return plant
 
@@ -85,12 +94,9 @@ def scaled_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
     ``guess``, (n, 3) alpha, delta_e, phi), one vectorized linearization; None where no trim
     exists strictly inside ``bounds``."""
     sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
-    ok = np.array([st is TrimStatus.OK for st in sol.status])
-    alpha, delta_e, phi = sol.z.T
-    x = np.stack([sol.altitude, sol.velocity, alpha, alpha + sol.gamma,
-                  np.zeros_like(alpha)], axis=-1)
-    u = np.stack([delta_e, phi], axis=-1)
-    a, b, _, _ = linearize_arrays(model, x, u, states=StateSet.CONTROL, outputs=("V", "h"))
+    ok = sol.ok
+    a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
+                                  outputs=("V", "h"))
     return [scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs) if ok[k]
             else None for k in range(ok.size)]
 

@@ -3,7 +3,13 @@
 Liu et al. (2023), section 4.2; see docs/control.md.
 """
 
-from hypergap.flightcontrol.design import design_lqi_on_plan, plan_plant, trimmed_plant
+from hypergap.flightcontrol.design import (
+    design_lqi_at_trim,
+    design_lqi_on_plan,
+    plan_plant,
+    trim_or_raise,
+    trimmed_plant,
+)
 from hypergap.flightcontrol.gap_schedule import PathCoverage, SwitchedLQI, cover_path
 from hypergap.flightcontrol.lqi import (
     CONTROL_STATES,
@@ -11,6 +17,7 @@ from hypergap.flightcontrol.lqi import (
     DEFAULT_R,
     LQIController,
     augmented_system,
+    bryson_weights,
     design_lqi,
     plant_matrices,
 )
@@ -40,13 +47,16 @@ __all__ = [
     "SwitchedLQI",
     "TrackingMetrics",
     "augmented_system",
+    "bryson_weights",
     "cover_path",
     "design_lqi",
+    "design_lqi_at_trim",
     "design_lqi_on_plan",
     "design_lqi_schedule",
     "plan_plant",
     "schedule_from_lpv_grid",
     "plant_matrices",
     "simulate_ascent",
+    "trim_or_raise",
     "trimmed_plant",
 ]

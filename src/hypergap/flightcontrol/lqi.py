@@ -38,7 +38,7 @@ import scipy.linalg
 
 from hypergap._blas import single_blas_threaded
 from hypergap.units import DEG
-from hypergap.validation import InputError, StageFailure
+from hypergap.validation import InputError, StageFailure, check_range
 from hypergap.vocabulary import CONTROL_STATE_NAMES
 
 __all__ = [
@@ -47,6 +47,7 @@ __all__ = [
     "DEFAULT_R",
     "LQIController",
     "augmented_system",
+    "bryson_weights",
     "design_lqi",
     "lqi_gains",
     "loop_plant",
@@ -55,12 +56,42 @@ __all__ = [
 
 #: State names of the plant the controller is designed on (``StateSet.CONTROL``).
 CONTROL_STATES: tuple[str, ...] = CONTROL_STATE_NAMES
-#: Default error weights on [V_r - V, h_r - h, x_eV, x_eh] by Bryson's rule, 1/(allowed)^2:
-#: 5 m/s and 50 m (the issue's tracking targets), 50 m and 500 m s for the integrals (the
-#: same errors held for 10 s); see docs/control.md.
-DEFAULT_Q = np.diag([1.0 / 5.0**2, 1.0 / 50.0**2, 1.0 / 50.0**2, 1.0 / 500.0**2])
-#: Default input weights on [d delta_e [rad], d phi [-]]: 1/(5 deg)^2 and 1/0.2^2.
-DEFAULT_R = np.diag([1.0 / (5.0 * DEG) ** 2, 1.0 / 0.2**2])
+def bryson_weights(max_errors, max_inputs) -> tuple[np.ndarray, np.ndarray]:
+    """LQI weights by Bryson's rule, Q = diag(1/e_max^2), R = diag(1/u_max^2).
+
+    Bryson & Ho, *Applied Optimal Control* (1975), section 5.4: each error and input is
+    weighted by the inverse square of its largest acceptable value.
+
+    Parameters
+    ----------
+    max_errors : sequence of 4 floats
+        Acceptable [V_r - V [m/s], h_r - h [m], x_eV [m], x_eh [m s]], each > 0.
+    max_inputs : sequence of 2 floats
+        Acceptable [d delta_e [rad], d phi [-]], each > 0.
+
+    Returns
+    -------
+    Q, R : numpy.ndarray
+        (4, 4) and (2, 2) diagonal weights.
+    """
+    e = check_range("max_errors", np.asarray(max_errors, dtype=float), 0.0, np.inf,
+                    lo_open=True, hi_open=True)
+    u = check_range("max_inputs", np.asarray(max_inputs, dtype=float), 0.0, np.inf,
+                    lo_open=True, hi_open=True)
+    if e.shape != (4,) or u.shape != (2,):
+        raise InputError("max_errors", f"Bryson's rule needs 4 errors and 2 inputs, got "
+                                       f"{e.shape} and {u.shape}")
+    return np.diag(1.0 / e**2), np.diag(1.0 / u**2)
+
+
+#: The library's own default weights (for :func:`design_lqi` called without Q, R: tests,
+#: benchmarks, scripts), by Bryson's rule on tight tracking errors: 5 m/s and 50 m (the
+#: issue's tracking targets), 50 m and 500 m s for the integrals (the same errors held for
+#: 10 s), 5 deg of elevon and 0.2 of equivalence ratio; see docs/control.md.  ``hypergap run``
+#: does not use them: it designs with the ``[control]`` options of the run configuration
+#: (their declaration in :mod:`hypergap.config` is the one default there), which are looser
+#: so that the NCSM comes near the paper's 0.1.
+DEFAULT_Q, DEFAULT_R = bryson_weights((5.0, 50.0, 50.0, 500.0), (5.0 * DEG, 0.2))
 
 
 def _ctrl_names(sys) -> tuple[list[str] | None, list[str] | None]:

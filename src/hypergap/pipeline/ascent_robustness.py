@@ -15,10 +15,11 @@ from types import MappingProxyType
 import numpy as np
 
 from hypergap.analysis import Axis
+from hypergap.analysis.ascent_path import path_samples
 from hypergap.analysis.boundaries import validate_boundaries
 from hypergap.analysis.fidelity import refine_surrogate
+from hypergap.analysis.plant_family import scaled_controller, scaled_plants
 from hypergap.analysis.scheduling import schedule_ascent
-from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel
 from hypergap.flightcontrol import ActuatorLimits, simulate_ascent
 from hypergap.pipeline import stages
@@ -26,9 +27,9 @@ from hypergap.pipeline.surrogate_stage import fit_full_model, vehicle_hash
 from hypergap.records import FORMAT_KEY, Record, StaleRecord
 from hypergap.robust import ncf_margin
 from hypergap.surrogate.modelfile import dumps_model_file
+from hypergap.vocabulary import OperatingPoint
 
-__all__ = ["StageTables", "boundary_stage", "fidelity_stage", "path_indices",
-           "schedule_stage"]
+__all__ = ["StageTables", "boundary_stage", "fidelity_stage", "schedule_stage"]
 
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
@@ -75,21 +76,9 @@ class StageTables(Record):
         return cls({k: v for k, v in meta.items() if k != FORMAT_KEY}, dict(arrays))
 
 
-def path_indices(plan, n: int) -> np.ndarray:
-    """``n`` plan sample indices evenly spread in time (first and last included)."""
-    return np.unique(np.linspace(0, plan.t.size - 1, n).round().astype(int))
-
-
-def _path(plan, idx):
-    cond = tuple(np.asarray(a)[idx] for a in (plan.velocity, plan.altitude,
-                                               plan.flight_path_angle))
-    guess = np.stack([np.asarray(a)[idx] for a in (plan.alpha, plan.delta_e, plan.phi)], -1)
-    return cond, guess
-
-
 def _scaled_controller(design, cfg):
     """K(s) of ``design`` in the scaled units of the run's plant family."""
-    return stages.scaled_controller(design.controller, stages.plant_scaling(cfg))
+    return scaled_controller(design.controller, stages.plant_scaling(cfg))
 
 
 def _actuator(cfg) -> ActuatorLimits:
@@ -112,13 +101,12 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
         plant_at = stages.design_plant_family(model, cfg, design)
         b0 = float(ncf_margin(plant_at(design.trim.velocity, design.trim.altitude),
                               _scaled_controller(design, cfg)).value)
-        idx = path_indices(plan, FIDELITY_PATH_POINTS)
-        cond, guess = _path(plan, idx)
+        path = path_samples(plan, FIDELITY_PATH_POINTS)
         env = cfg.envelope
         hh = np.linspace(*env.altitude, FIDELITY_GRID[1])
         mm = np.linspace(*env.mach, FIDELITY_GRID[0])
         m2, h2 = np.meshgrid(mm, hh)
-        v2 = m2 * np.asarray(standard_atmosphere(h2).speed_of_sound)
+        v2 = OperatingPoint.from_mach(m2, h2).velocity
         db = cfg.database
 
         def func(x):
@@ -127,11 +115,11 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
         rb = cfg.robustness
         reference = FlightModel.from_full_model(full, earth=cfg.run.earth)
         out = refine_surrogate(
-            res, func, full.vehicle_constants, reference, *cond,
+            res, func, full.vehicle_constants, reference, *path.conditions,
             target=sg.max_nu_gap_fraction * b0, bounds=stages.trim_bounds(cfg),
             input_scale=rb.input_scale, output_scale=rb.output_scale,
             max_rounds=sg.refinement_rounds, samples_per_round=sg.refinement_samples,
-            box_fraction=sg.refinement_box_fraction, seed=cfg.run.seed + 16, guess=guess,
+            box_fraction=sg.refinement_box_fraction, seed=cfg.run.seed + 16, guess=path.guess,
             grid=(v2.ravel(), h2.ravel(), np.zeros(h2.size)), earth=cfg.run.earth,
             cache_dir=cache / "database",
             cache_key=vehicle_hash(cfg))
@@ -147,7 +135,7 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                 "max_rounds": sg.refinement_rounds, "samples_per_round": sg.refinement_samples,
                 "database_samples": int(db.samples), "model_toml": refined,
                 "table": [r.__dict__ for r in out.surrogate.table]}
-        arrays = {"path_t": np.asarray(plan.t)[idx], "path_nu_before": out.before.nu_upper,
+        arrays = {"path_t": path.t, "path_nu_before": out.before.nu_upper,
                   "path_nu_after": out.after.nu_upper, "grid_mach": m2.ravel(),
                   "grid_altitude": h2.ravel(), "grid_nu_before": out.grid_before.nu_upper,
                   "grid_nu_after": out.grid_after.nu_upper, "added_points": out.added_points}
@@ -166,17 +154,17 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
                 "ascent": cfg.section_settings("ascent")}
 
     def compute():
-        idx = path_indices(plan, c.schedule_points)
-        (vel, alt, gam), guess = _path(plan, idx)
-        plants = stages.scaled_plants(model, stages.trim_bounds(cfg), stages.plant_scaling(cfg),
-                                      vel, alt, gam, guess=guess)
+        path = path_samples(plan, c.schedule_points)
+        (vel, alt, gam), guess, idx = path.conditions, path.guess, path.index
+        plants = scaled_plants(model, stages.trim_bounds(cfg), stages.plant_scaling(cfg),
+                               vel, alt, gam, guess=guess)
 
         def design_at(j):
             d = stages.design_controller(model, cfg, f"scheduled {j}", float(vel[j]),
                                          float(alt[j]), float(gam[j]), guess=tuple(guess[j]))
             return d.controller, _scaled_controller(d, cfg)
 
-        sch = schedule_ascent(np.asarray(plan.t)[idx], plants, design_at,
+        sch = schedule_ascent(path.t, plants, design_at,
                               safety=c.schedule_safety)
         sim = simulate_ascent(model, plan, sch.switched, actuator=_actuator(cfg))
         m = sim.metrics
@@ -191,7 +179,7 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
                 "max_velocity_error_mps": m.max_velocity_error,
                 "completed": bool(m.completed), "message": sim.message,
                 "meets_requirements": m.meets(50.0, 5.0)}
-        arrays = {"path_t": np.asarray(plan.t)[idx], "margin": sch.coverage.certified_margin,
+        arrays = {"path_t": path.t, "margin": sch.coverage.certified_margin,
                   "active": sch.coverage.active, "sim_t": sim.t,
                   "altitude_error": sim.altitude_error, "velocity_error": sim.velocity_error}
         return StageTables(meta, arrays)

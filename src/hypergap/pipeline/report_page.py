@@ -12,7 +12,6 @@ from hypergap import __version__, paper
 from hypergap.aero import PanelMesh
 from hypergap.fileio import atomic_write_bytes
 from hypergap.pipeline.report_whole_ascent import whole_ascent_section
-from hypergap.pipeline.stages import PAPER_ROBUSTNESS, PAPER_TABLE1
 from hypergap.pipeline.surrogate_stage import fit_figures
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
 from hypergap.report.cp_field import cp_field_png
@@ -168,7 +167,7 @@ def _requirements(sec, reqs) -> None:
 def _summary(sec, results: dict) -> None:
     """Headline figures beside the paper's."""
     rb, asc = results["robustness"], results["ascent"]
-    rows = [(f"{k} held-out VAF [%]", results["surrogate"][k]["vaf"], PAPER_TABLE1[k][0])
+    rows = [(f"{k} held-out VAF [%]", results["surrogate"][k]["vaf"], paper.TABLE1[k][0])
             for k in COEFFS] if results["surrogate"] else []
     t2 = results["trim_table"]
     if t2 and t2[0]["alpha_deg"] is not None and t2[0]["paper"] is not None:
@@ -181,11 +180,11 @@ def _summary(sec, results: dict) -> None:
         rows.append(("ascent max |V error| [m/s]", asc["max_velocity_error_mps"], "n/a"))
     if rb["design_points"]:
         rows += [("NCSM at the ascent start", rb["ncsm_design_point"],
-                  PAPER_ROBUSTNESS["ncsm_design_point"]),
+                  paper.ROBUSTNESS["ncsm_design_point"]),
                  ("altitude deviation where the gap margin vanishes [m]",
-                  _f(rb["altitude_boundary_m"]), PAPER_ROBUSTNESS["altitude_boundary_m"]),
+                  _f(rb["altitude_boundary_m"]), paper.ROBUSTNESS["altitude_boundary_m"]),
                  ("velocity deviation where the gap margin vanishes [m/s]",
-                  _f(rb["velocity_boundary_mps"]), PAPER_ROBUSTNESS["velocity_boundary_mps"])]
+                  _f(rb["velocity_boundary_mps"]), paper.ROBUSTNESS["velocity_boundary_mps"])]
     sec.table(Table("Headline figures", ("quantity", "ours", "paper"), tuple(rows)))
     _requirements(sec, results.get("requirements", ()))
 
@@ -256,7 +255,7 @@ def _surrogate_section(rep, o, results: dict, figures: dict) -> None:
         r = results["surrogate"][k]
         p = r.get("paper_structure", {})
         rows.append((k, r["terms"], r["vaf"], r["rmse"], r["msr"], r["r2"], r["bias"],
-                     p.get("vaf", float("nan")), PAPER_TABLE1[k][0], PAPER_TABLE1[k][1]))
+                     p.get("vaf", float("nan")), paper.TABLE1[k][0], paper.TABLE1[k][1]))
     sec.table(Table("Held-out fit metrics", ("coefficient", "terms", "VAF [%]", "RMSE", "MSR",
                                              "R2", "bias", "VAF, paper's Eq. 20 terms [%]",
                                              "paper VAF [%]", "paper RMSE"), tuple(rows),
@@ -372,11 +371,11 @@ def _robustness_section(rep, o, results: dict, figures: dict) -> None:
                         rows))
         sec.table(Table("Against the paper", ("quantity", "ours", "paper"), (
             ("NCSM at the ascent start", rb["ncsm_design_point"],
-             PAPER_ROBUSTNESS["ncsm_design_point"]),
+             paper.ROBUSTNESS["ncsm_design_point"]),
             ("altitude deviation where the gap margin vanishes [m]",
-             _f(rb["altitude_boundary_m"]), PAPER_ROBUSTNESS["altitude_boundary_m"]),
+             _f(rb["altitude_boundary_m"]), paper.ROBUSTNESS["altitude_boundary_m"]),
             ("velocity deviation where the gap margin vanishes [m/s]",
-             _f(rb["velocity_boundary_mps"]), PAPER_ROBUSTNESS["velocity_boundary_mps"]),
+             _f(rb["velocity_boundary_mps"]), paper.ROBUSTNESS["velocity_boundary_mps"]),
             ("boundaries in the scheduling variables (delta_h, delta_V)",
              f"{_f(rb['altitude_boundary_normalized'], '{:.3f}')}, "
              f"{_f(rb['velocity_boundary_normalized'], '{:.3f}')}", "n/a"),

@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from hypergap import paper
 from hypergap.analysis import MarginBoundary
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.pipeline.stages import (
-    PAPER_ROBUSTNESS,
-    PAPER_TABLE1,
     PathMargins,
     RobustnessStudy,
     TrimRow,
@@ -48,7 +47,7 @@ def _surrogate_results(sur: SurrogateStage | None) -> dict | None:
             entry.update(rec)
         else:
             entry["paper_structure"] = rec
-        entry["paper_table1"] = {"vaf": PAPER_TABLE1[k][0], "rmse": PAPER_TABLE1[k][1]}
+        entry["paper_table1"] = {"vaf": paper.TABLE1[k][0], "rmse": paper.TABLE1[k][1]}
     return out
 
 
@@ -165,7 +164,7 @@ def _robustness_results(studies: tuple[RobustnessStudy, ...], envelope) -> dict:
     if not studies:
         return {"design_points": [], "ncsm_design_point": None, "altitude_boundary_m": None,
                 "velocity_boundary_mps": None, "theorem_check": None,
-                "paper": PAPER_ROBUSTNESS}
+                "paper": paper.ROBUSTNESS}
     start = studies[0]
     v0, h0 = start.map.design_velocity, start.map.design_altitude
     alt, vel = _boundary(start.altitude_boundary), _boundary(start.velocity_boundary)
@@ -185,7 +184,7 @@ def _robustness_results(studies: tuple[RobustnessStudy, ...], envelope) -> dict:
         "velocity_boundary_dynamic_pressure_change": _dynamic_pressure_change(
             start.velocity_boundary, v0, h0),
         "theorem_check": theorem,
-        "paper": PAPER_ROBUSTNESS,
+        "paper": paper.ROBUSTNESS,
     }
 
 

@@ -15,20 +15,18 @@ from hypergap import paper
 from hypergap.analysis import (
     Axis,
     MarginBoundary,
-    PlantMargins,
     RobustnessMap,
     margin_boundary,
-    plant_margins,
     robustness_map,
 )
+from hypergap.analysis.ascent_path import PathMargins, map_grid, path_margins
 from hypergap.analysis.plant_family import (
     PlantScaling,
     grid_plants,
+    loop_plant_at,
     plant_family,
     scaled_controller,
-    scaled_plants,
 )
-from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import RunConfig
 from hypergap.dynamics import (
     FlightModel,
@@ -38,10 +36,16 @@ from hypergap.dynamics import (
     TrimPoint,
     linearize,
     modal_analysis,
-    trim,
     trim_envelope,
+    trim_points,
 )
-from hypergap.flightcontrol import ActuatorLimits, LQIController, design_lqi, simulate_ascent
+from hypergap.flightcontrol import (
+    ActuatorLimits,
+    LQIController,
+    bryson_weights,
+    design_lqi_at_trim,
+    simulate_ascent,
+)
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
@@ -49,16 +53,15 @@ from hypergap.guidance import (
     plan_ascent,
 )
 from hypergap.records import Record
-from hypergap.robust import ncf_margin, scale_plant
-from hypergap.validation import TrimInfeasible
+from hypergap.robust import ncf_margin
+from hypergap.vocabulary import OperatingPoint
 
 __all__ = [
-    "PAPER_TABLE2",
     "DesignPoint",
     "RobustnessStudy",
     "TrimRow",
     "TrimRows",
-    "bryson_weights",
+    "control_weights",
     "design_controller",
     "design_ncsm",
     "make_plan",
@@ -67,12 +70,6 @@ __all__ = [
     "table2",
     "trim_bounds",
 ]
-
-#: The paper's published values (:mod:`hypergap.paper`), under the names the outputs use.
-PAPER_TABLE2 = paper.TABLE2
-PAPER_TABLE1 = paper.TABLE1
-PAPER_ROBUSTNESS = paper.ROBUSTNESS
-
 
 def trim_bounds(cfg: RunConfig) -> TrimBounds:
     """Trim limits of the run (config ``[envelope]``)."""
@@ -120,33 +117,31 @@ def table_points(cfg: RunConfig) -> list[tuple[float, float, tuple[float, float,
 
     Five points evenly spaced from the envelope's (Mach, altitude) low corner to its high one:
     on the default envelope (Mach 6-10, 25-29 km) these are the paper's Table 2 points
-    (Mach 6 / 25 km ... Mach 10 / 29 km), whose published trim is attached; on another
-    envelope (e.g. a model file's) they lie inside its domain and have no paper values.
+    (Mach 6 / 25 km ... Mach 10 / 29 km), whose published trim (:data:`hypergap.paper.TABLE2`)
+    is attached; on another envelope (e.g. a model file's) they lie inside its domain and have
+    no paper values.
     """
     env = cfg.envelope
     out = []
     for mach, h in zip(np.linspace(*env.mach, TABLE_POINTS),
                        np.linspace(*env.altitude, TABLE_POINTS)):
-        paper = next(((a, d, f) for m, alt_km, a, d, f in PAPER_TABLE2
-                      if abs(m - mach) < 1e-9 and abs(alt_km * 1e3 - h) < 1e-6), None)
-        out.append((float(mach), float(h), paper))
+        published = next(((a, d, f) for m, alt_km, a, d, f in paper.TABLE2
+                          if abs(m - mach) < 1e-9 and abs(alt_km * 1e3 - h) < 1e-6), None)
+        out.append((float(mach), float(h), published))
     return out
 
 
 def table2(model: FlightModel, cfg: RunConfig, *, modes: bool = True) -> tuple[TrimRow, ...]:
-    """Trim (and modal analysis) at the :func:`table_points` (warm-started in order)."""
-    bounds = trim_bounds(cfg)
-    rows, guess = [], None
-    for mach, h, published in table_points(cfg):
-        v = mach * float(standard_atmosphere(h).speed_of_sound)
-        tp = trim(model, v, h, bounds=bounds, guess=guess)
-        analysis = None
-        if tp.ok:
-            guess = (tp.alpha, tp.delta_e, tp.phi)
-            if modes:
-                analysis = modal_analysis(linearize(model, tp, states=StateSet.FLIGHT))
-        rows.append(TrimRow(mach, h, tp, analysis, published))
-    return tuple(rows)
+    """Level trim (and modal analysis) at the :func:`table_points`, one
+    :func:`hypergap.dynamics.trim_points` sequence (vectorized, with continuation)."""
+    points = table_points(cfg)
+    machs, alts, published = zip(*points)
+    velocity = OperatingPoint.from_mach(np.array(machs), np.array(alts)).velocity
+    trims = trim_points(model, velocity, np.array(alts), bounds=trim_bounds(cfg))
+    return tuple(
+        TrimRow(mach, h, tp, modal_analysis(linearize(model, tp, states=StateSet.FLIGHT))
+                if modes and tp.ok else None, paper_row)
+        for mach, h, paper_row, tp in zip(machs, alts, published, trims))
 
 
 def envelope_table(model: FlightModel, cfg: RunConfig):
@@ -188,16 +183,13 @@ def make_plan(model: FlightModel, cfg: RunConfig):
     return plan_ascent(model, phases, phi_max=cfg.envelope.phi_limit[1])
 
 
-def bryson_weights(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray]:
-    """LQI weights by Bryson's rule, Q = diag(1/e_max^2), R = diag(1/u_max^2).
-
-    Bryson & Ho, *Applied Optimal Control* (1975), section 5.4.
-    """
+def control_weights(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray]:
+    """LQI weights (Q, R) of the run: Bryson's rule
+    (:func:`hypergap.flightcontrol.bryson_weights`) on config ``[control]``."""
     c = cfg.control
-    q = np.diag([1 / c.max_velocity_error_mps**2, 1 / c.max_altitude_error_m**2,
-                 1 / c.max_velocity_integral**2, 1 / c.max_altitude_integral**2])
-    r = np.diag([1 / c.max_elevon**2, 1 / c.max_phi**2])
-    return q, r
+    return bryson_weights((c.max_velocity_error_mps, c.max_altitude_error_m,
+                           c.max_velocity_integral, c.max_altitude_integral),
+                          (c.max_elevon, c.max_phi))
 
 
 @dataclass(frozen=True)
@@ -211,18 +203,14 @@ class DesignPoint:
 
 def design_controller(model: FlightModel, cfg: RunConfig, name: str, velocity: float,
                       altitude: float, gamma: float = 0.0, guess=None) -> DesignPoint:
-    """Trim, linearize (the paper's [dV, dgamma, dh, dalpha, dq] states) and design the LQI.
+    """The LQI at one design point (:func:`hypergap.flightcontrol.design_lqi_at_trim` with the
+    run's trim bounds and weights).
 
     ``guess`` (alpha, delta_e, phi) warm-starts the trim, e.g. from the ascent plan's schedule.
     """
-    tp = trim(model, velocity, altitude, gamma, bounds=trim_bounds(cfg), guess=guess)
-    if not tp.ok:
-        raise TrimInfeasible(f"no trim at the {name} (V = {velocity:.1f} m/s, "
-                                         f"h = {altitude:.0f} m): {tp.message}",
-                             field="design_point")
-    plant = linearize(model, tp, states=StateSet.CONTROL, outputs=("V", "h"))
-    q, r = bryson_weights(cfg)
-    ctrl = design_lqi(plant, q, r, design_velocity=velocity, design_altitude=altitude)
+    q, r = control_weights(cfg)
+    tp, ctrl = design_lqi_at_trim(model, velocity, altitude, gamma, q, r,
+                                  bounds=trim_bounds(cfg), guess=guess, where=name)
     return DesignPoint(name, tp, ctrl)
 
 
@@ -261,76 +249,23 @@ def design_plant_family(model: FlightModel, cfg: RunConfig, design: DesignPoint)
                         design.controller)
 
 
-@dataclass(frozen=True)
-class PathMargins(Record):
-    """NCSM, nu-gap and gap margin of one controller along the planned ascent.
-
-    Attributes
-    ----------
-    t, velocity, altitude, gamma : numpy.ndarray
-        Plan samples [s, m/s, m, rad]; the plants are trimmed at the plan's flight-path angle.
-    margins : PlantMargins
-        b(P_j, K_i), nu(P_i, P_j) and loop stability at each sample (NaN where no trim).
-    """
-
-    t: np.ndarray
-    velocity: np.ndarray
-    altitude: np.ndarray
-    gamma: np.ndarray
-    margins: PlantMargins
-
-
-def path_margins(model: FlightModel, cfg: RunConfig, design: DesignPoint, plan,
-                 n_points: int = 60) -> PathMargins:
-    """Evaluate the design point's controller along the ascent (paper section 4.2, end)."""
-    idx = np.unique(np.linspace(0, plan.t.size - 1, n_points).round().astype(int))
-    t, vel, alt, gam = (np.asarray(a)[idx] for a in (plan.t, plan.velocity, plan.altitude,
-                                                     plan.flight_path_angle))
-    guess = np.stack([np.asarray(a)[idx] for a in (plan.alpha, plan.delta_e, plan.phi)], -1)
-    plants = scaled_plants(model, trim_bounds(cfg), plant_scaling(cfg), vel, alt, gam,
-                           guess=guess)
-    design_plant = design_plant_family(model, cfg, design)(design.trim.velocity,
-                                                           design.trim.altitude)
-    k = scaled_controller(design.controller, plant_scaling(cfg))
-    return PathMargins(t, vel, alt, gam, plant_margins(design_plant, k, plants))
-
-
-def map_grid(cfg: RunConfig, design: DesignPoint, plan=None) -> tuple[np.ndarray, np.ndarray]:
-    """(velocities, altitudes) of a robustness map.
-
-    With a plan, the grid covers the whole planned ascent (its (V, h) bounding box) widened by
-    ``[robustness] velocity_span_mps`` and ``altitude_span_m``, so that every design point's map
-    shows the ascent path, both design points and the region around them (as the paper's
-    Figures 7-9); without one it is centred on the design point.
-    """
-    rb = cfg.robustness
-    v0, h0 = design.trim.velocity, design.trim.altitude
-    if plan is None:
-        v_lo = v_hi = v0
-        h_lo = h_hi = h0
-    else:
-        v_lo, v_hi = float(np.min(plan.velocity)), float(np.max(plan.velocity))
-        h_lo, h_hi = float(np.min(plan.altitude)), float(np.max(plan.altitude))
-    velocities = np.linspace(v_lo - rb.velocity_span_mps, v_hi + rb.velocity_span_mps,
-                             rb.grid[0])
-    altitudes = np.linspace(h_lo - rb.altitude_span_m, h_hi + rb.altitude_span_m, rb.grid[1])
-    return velocities, altitudes
-
-
 def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
                      plan=None) -> RobustnessStudy:
     """Gap-margin map over the ascent region and the two boundaries where it vanishes."""
     v0, h0 = design.trim.velocity, design.trim.altitude
     plant_at = design_plant_family(model, cfg, design)
     k = scaled_controller(design.controller, plant_scaling(cfg))
-    velocities, altitudes = map_grid(cfg, design, plan)
+    rb = cfg.robustness
+    velocities, altitudes = map_grid(v0, h0, plan, velocity_span=rb.velocity_span_mps,
+                                     altitude_span=rb.altitude_span_m, grid=rb.grid)
     # no warm start: the grid reaches far from the design point, and the multi-start trim
     # (docs/dynamics.md) finds every trim there is inside the bounds
     plants = grid_plants(model, trim_bounds(cfg), plant_scaling(cfg), velocities, altitudes)
     rmap = robustness_map(plant_at, k, v0, h0, velocities, altitudes, plants=plants,
                           name=design.name)
     alt_b, vel_b = margin_boundaries(model, cfg, design, plant_at=plant_at)
-    path = None if plan is None else path_margins(model, cfg, design, plan)
+    path = None if plan is None else path_margins(
+        model, trim_bounds(cfg), plant_scaling(cfg), design.trim, design.controller, plan)
     return RobustnessStudy(rmap, alt_b, vel_b, path)
 
 
@@ -341,9 +276,8 @@ def design_ncsm(model: FlightModel, cfg: RunConfig, design: DesignPoint) -> floa
     The plant is linearized at the design's own trim (the map re-trims there from that trim
     and converges to the same point, so the two agree to the trim tolerance).
     """
-    lin = linearize(model, design.trim, states=StateSet.CONTROL, outputs=("V", "h"))
     scaling = plant_scaling(cfg)
-    plant = scale_plant(design.controller.loop_plant(lin), scaling.inputs, scaling.outputs)
+    plant = loop_plant_at(model, design.trim, design.controller, scaling)
     return float(ncf_margin(plant, scaled_controller(design.controller, scaling)).value)
 
 
