@@ -21,9 +21,9 @@ from hypergap.guidance import (
     ConstantMachPhase,
     CruisePhase,
     altitude_for_dynamic_pressure,
-    dynamic_pressure,
     plan_ascent,
 )
+from hypergap.vocabulary import OperatingPoint
 
 N_ALT = 100_000
 EXAMPLE = Path(__file__).parents[1] / "examples" / "winged_cone.toml"
@@ -38,7 +38,7 @@ def run() -> list[Measurement]:
     out.append(Measurement(f"altitude_for_dynamic_pressure (n = {N_ALT:.0e})", t, "s",
                            "< 1 s", t < 1.0))
     model = load_model(EXAMPLE)
-    q0 = dynamic_pressure(15.0, 33_528.0)
+    q0 = OperatingPoint.from_mach(15.0, 33_528.0).dynamic_pressure
     phases = (ConstantDynamicPressurePhase(q0, 14.0, 15.0), ConstantMachPhase(15.0, 0.9 * q0),
               CruisePhase(20.0))
     plan = plan_ascent(model, phases)

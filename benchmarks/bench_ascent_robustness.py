@@ -26,11 +26,11 @@ from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
     CruisePhase,
-    dynamic_pressure,
     plan_ascent,
 )
 from hypergap.robust import scale_controller
 from hypergap.units import DEG
+from hypergap.vocabulary import OperatingPoint
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "winged_cone.toml"
 DU, DY = [5 * DEG, 0.2], [5.0, DEG, 50.0, DEG, DEG]
@@ -40,7 +40,7 @@ N_POINTS = 30
 def run() -> list[Measurement]:
     out = []
     model = load_model(EXAMPLE)
-    q0 = dynamic_pressure(15.0, 33_528.0)
+    q0 = OperatingPoint.from_mach(15.0, 33_528.0).dynamic_pressure
     plan = plan_ascent(model, (ConstantDynamicPressurePhase(q0, 14.0, 15.0),
                                ConstantMachPhase(15.0, 0.9 * q0), CruisePhase(20.0)))
     bounds = TrimBounds()

@@ -13,8 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from benchmarks._harness import Measurement, best_cpu_time, best_time, max_rss_mib, peak_traced_mib
-from hypergap.aero import PanelMethod, Reference, panel_loads
+from hypergap.aero import PanelMethod, panel_loads
 from hypergap.aero.primitives import ellipsoid
+from hypergap.mesh import Reference
 
 N_COND = 100
 TARGET = 5e6

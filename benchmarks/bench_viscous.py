@@ -17,8 +17,9 @@ from __future__ import annotations
 import numpy as np
 
 from benchmarks._harness import Measurement, best_cpu_time
-from hypergap.aero import Freestream, Reference, panel_loads
+from hypergap.aero import Freestream, panel_loads
 from hypergap.aero.primitives import ellipsoid
+from hypergap.mesh import Reference
 from hypergap.model import FullModel
 
 N_COND = 100

@@ -78,3 +78,18 @@ def test_arrays_broadcast():
 def test_bad_operating_point_names_the_field(kw, field):
     with pytest.raises(InputError, match=field):
         OperatingPoint(**kw)
+
+
+def test_state_and_input_vectors_put_each_component_at_its_named_index():
+    # the order x = [h, V, alpha, theta, q], u = [delta_e, phi] (docs/architecture.md)
+    from hypergap.vocabulary import Input, State, input_vector, state_vector
+
+    x = state_vector(altitude=[25e3, 26e3], velocity=2000.0, alpha=0.03, theta=0.05,
+                     pitch_rate=1e-3)
+    assert x.shape == (2, 5)
+    assert np.array_equal(x[:, State.H], [25e3, 26e3]) and np.all(x[:, State.V] == 2000.0)
+    assert np.all(x[:, State.ALPHA] == 0.03) and np.all(x[:, State.THETA] == 0.05)
+    assert np.all(x[:, State.Q] == 1e-3)
+    u = input_vector(delta_e=0.1, phi=[0.4, 0.5, 0.6])
+    assert u.shape == (3, 2) and np.all(u[:, Input.DELTA_E] == 0.1)
+    assert np.array_equal(u[:, Input.PHI], [0.4, 0.5, 0.6])

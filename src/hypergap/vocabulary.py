@@ -55,7 +55,9 @@ __all__ = [
     "VARIABLES",
     "VehicleConstants",
     "dynamic_pressure",
+    "input_vector",
     "mach_number",
+    "state_vector",
 ]
 
 
@@ -101,6 +103,25 @@ VARIABLES: tuple[str, ...] = ("alpha", "delta_e", "mach", "phi", "altitude")
 
 #: Names of the four coefficients, in this order everywhere.
 COEFFICIENT_NAMES: tuple[str, ...] = ("CL", "CD", "Cm", "CT")
+
+
+def state_vector(*, altitude, velocity, alpha, theta, pitch_rate) -> np.ndarray:
+    """The flight-model state x [m, m/s, rad, rad, rad/s], shape (..., 5) in :class:`State`
+    order, from its named components (broadcast together)."""
+    parts = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in
+                                  (altitude, velocity, alpha, theta, pitch_rate)))
+    x = np.empty(parts[0].shape + (len(State),))
+    for index, part in zip((State.H, State.V, State.ALPHA, State.THETA, State.Q), parts):
+        x[..., index] = part
+    return x
+
+
+def input_vector(*, delta_e, phi) -> np.ndarray:
+    """The input u [rad, -], shape (..., 2) in :class:`Input` order (broadcast together)."""
+    parts = np.broadcast_arrays(np.asarray(delta_e, dtype=float), np.asarray(phi, dtype=float))
+    u = np.empty(parts[0].shape + (len(Input),))
+    u[..., Input.DELTA_E], u[..., Input.PHI] = parts
+    return u
 
 
 def dynamic_pressure(density, velocity):

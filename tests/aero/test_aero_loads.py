@@ -8,9 +8,7 @@ from hypothesis import strategies as st
 from hypergap import gasdynamics as gd
 from hypergap.aero import (
     PanelFlag,
-    PanelMesh,
     PanelMethod,
-    Reference,
     coefficients_from_body_vectors,
     freestream_direction,
     integrate_loads,
@@ -19,6 +17,7 @@ from hypergap.aero import (
     panel_pressure_coefficients,
 )
 from hypergap.aero.primitives import ellipsoid, flat_plate, wedge_prism
+from hypergap.mesh import PanelMesh, Reference
 from hypergap.validation import InputError
 
 DEG = np.pi / 180.0

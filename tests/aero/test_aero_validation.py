@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 from hypergap import gasdynamics as gd
-from hypergap.aero import PanelFlag, PanelMethod, Reference, panel_loads
+from hypergap.aero import PanelFlag, PanelMethod, panel_loads
 from hypergap.aero.primitives import diamond_prism, ellipsoid, flat_plate, wedge_prism
+from hypergap.mesh import Reference
 
 DEG = np.pi / 180.0
 G = 1.4

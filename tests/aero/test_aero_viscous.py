@@ -9,12 +9,12 @@ import pytest
 
 from hypergap.aero import (
     Freestream,
-    Reference,
     ViscousSettings,
     flat_plate_skin_friction,
     panel_loads,
 )
 from hypergap.aero.primitives import flat_plate
+from hypergap.mesh import Reference
 from hypergap.validation import InputError
 
 FS = Freestream(pressure=2549.2, temperature=221.552)  # US 1976 at 25 km (Table I)

@@ -19,9 +19,10 @@ import trimesh
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hypergap.aero import PanelMesh, Reference, panel_loads
+from hypergap.aero import panel_loads
 from hypergap.aero.importers import Frame, body_frame_factors, read_surface
 from hypergap.cli import main
+from hypergap.mesh import PanelMesh, Reference
 
 
 def wedge_prism(theta, length=2.0, span=1.0):

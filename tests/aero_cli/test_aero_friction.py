@@ -24,10 +24,11 @@ import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hypergap.aero import PanelMesh, Reference, panel_loads
+from hypergap.aero import panel_loads
 from hypergap.aero.deck import DECK_COLUMNS, compute_deck
 from hypergap.aero.viscous import Freestream, ViscousSettings
 from hypergap.cli import main
+from hypergap.mesh import PanelMesh, Reference
 
 R_AIR = 8314.32 / 28.9644  # US 1976: R* / M0 [J/(kg K)]
 

@@ -19,9 +19,9 @@ from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
     CruisePhase,
-    dynamic_pressure,
     plan_ascent,
 )
+from hypergap.vocabulary import OperatingPoint
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "winged_cone.toml"
 
@@ -32,7 +32,7 @@ def cone():
 
 
 def test_winged_cone_ascent_tracks(cone):
-    q0 = dynamic_pressure(15.0, 33_528.0)
+    q0 = OperatingPoint.from_mach(15.0, 33_528.0).dynamic_pressure
     plan = plan_ascent(cone, (ConstantDynamicPressurePhase(q0, 14.9, 15.0),
                               ConstantMachPhase(15.0, 0.99 * q0), CruisePhase(2.0)))
     assert plan.summary[0].altitude_end == pytest.approx(33_528.0, abs=0.5)
@@ -47,7 +47,7 @@ def test_winged_cone_ascent_tracks(cone):
 
 def test_winged_cone_runs_out_of_throttle(cone):
     # CT = 0.02576 phi on S: at 3x the cruise dynamic pressure the drag needs phi > 1
-    q0 = dynamic_pressure(15.0, 33_528.0)
+    q0 = OperatingPoint.from_mach(15.0, 33_528.0).dynamic_pressure
     with pytest.raises(AscentInfeasible, match="thrust"):
         plan_ascent(cone, (ConstantDynamicPressurePhase(q0, 14.0, 15.0),), thrust_margin=1.0,
                     phi_max=0.3)

@@ -108,8 +108,8 @@ def test_impossible_combinations_refused(changes, key, pattern):
 
 
 def test_cli_writes_mesh_pictures_summary(tmp_path):
-    from hypergap.aero import PanelMesh
     from hypergap.cli import geometry
+    from hypergap.mesh import PanelMesh
 
     parser = argparse.ArgumentParser()
     geometry.register(parser.add_subparsers())

@@ -128,7 +128,7 @@ def test_rotation_angle_equals_deflection(vehicle):
 
 
 def test_stl_and_vtu_roundtrip(vehicle, tmp_path):
-    from hypergap.aero import PanelMesh
+    from hypergap.mesh import PanelMesh
 
     m = vehicle.mesh(np.radians(-12.0))
     m.to_file(tmp_path / "v.stl")

@@ -6,8 +6,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from hypergap.guidance import altitude_for_density, altitude_for_dynamic_pressure
-from hypergap.guidance.dynamic_pressure import dynamic_pressure
 from hypergap.validation import InputError
+from hypergap.vocabulary import OperatingPoint
 
 
 @pytest.mark.parametrize(
@@ -44,10 +44,22 @@ def test_geometric_is_default_and_vectorized():
 def test_round_trip(q, mach):
     # q between the dynamic pressures at 86 km and at sea level is always solvable; outside
     # it the call must be refused (tested below), so the property is conditioned on that range
-    lo, hi = dynamic_pressure(mach, 86_000.0), dynamic_pressure(mach, 0.0)
+    lo, hi = OperatingPoint.from_mach(mach, np.array([86_000.0, 0.0])).dynamic_pressure
     assume(lo < q < hi)
     h = altitude_for_dynamic_pressure(q, mach)
-    assert abs(dynamic_pressure(mach, h) / q - 1.0) < 1e-10
+    assert abs(OperatingPoint.from_mach(mach, h).dynamic_pressure / q - 1.0) < 1e-10
+
+
+def test_mach_form_equals_half_rho_v_squared():
+    # (gamma/2) p M^2 = rho V^2 / 2 because a^2 = gamma p / rho in US 1976 (Eqs. 42 and 50):
+    # the altitude solver's p* = 2 q / (gamma M^2) inverts the one q of hypergap.vocabulary
+    from hypergap.atmosphere import GAMMA_AIR, standard_atmosphere
+
+    h = np.array([0.0, 25e3, 60e3])
+    op = OperatingPoint.from_mach(7.0, h)
+    np.testing.assert_allclose(op.dynamic_pressure,
+                               0.5 * GAMMA_AIR * standard_atmosphere(h).pressure * 49.0,
+                               rtol=1e-13)
 
 
 def test_density_inverse_round_trip():

@@ -7,7 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hypergap.aero import Freestream, Reference, panel_loads
+from hypergap.aero import Freestream, panel_loads
+from hypergap.mesh import Reference
 from hypergap.model.full import FullModel
 from hypergap.validation import InputError
 

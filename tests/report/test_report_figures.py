@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from hypergap.aero import PanelMesh
+from hypergap.mesh import PanelMesh
 from hypergap.report.figures import (
     DPI,
     ImageFormat,

@@ -4,8 +4,9 @@ Local-inclination surface-pressure methods
 (tangent wedge, modified Newtonian, Prandtl-Meyer), skin friction from the panels' edge state
 (:func:`flat_plate_skin_friction`, :mod:`hypergap.aero.viscous`) and vectorized load
 integration (:func:`panel_loads`, with quasi-steady pitch rate ``q_hat``).  The mesh and
-the reference (:class:`PanelMesh`, :class:`Reference`) live in :mod:`hypergap.mesh` and are
-re-exported here.  Frame and signs: docs/architecture.md (x aft, y starboard, z up).
+the reference that the API takes (:class:`hypergap.mesh.PanelMesh`,
+:class:`hypergap.mesh.Reference`) are imported from :mod:`hypergap.mesh`.  Frame and signs:
+docs/architecture.md (x aft, y starboard, z up).
 """
 
 from hypergap.aero.friction import (
@@ -34,7 +35,6 @@ from hypergap.aero.viscous import (
     friction_stress,
     running_lengths,
 )
-from hypergap.mesh import PanelMesh, Reference  # re-exported: the aero API takes them
 
 __all__ = [
     "PanelCoefficients",
@@ -50,9 +50,7 @@ __all__ = [
     "sutherland_viscosity",
     "PanelFlag",
     "PanelLoads",
-    "PanelMesh",
     "PanelMethod",
-    "Reference",
     "coefficients_from_body_vectors",
     "freestream_direction",
     "integrate_loads",

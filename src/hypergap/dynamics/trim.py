@@ -61,7 +61,7 @@ from hypergap.dynamics.trim_types import (
     TrimStatus,
 )
 from hypergap.validation import InputError, check_finite, check_range
-from hypergap.vocabulary import Input, State, dynamic_pressure, mach_number
+from hypergap.vocabulary import dynamic_pressure, input_vector, mach_number, state_vector
 
 __all__ = ["TrimBounds", "TrimPoint", "TrimSolution", "TrimStatus", "solve_trim", "trim"]
 
@@ -148,22 +148,14 @@ class TrimSolution:
     def states(self) -> np.ndarray:
         """(N, 5) flight states x = [h, V, alpha, theta, q] [m, m/s, rad, rad, rad/s] with
         theta = gamma + alpha and q = gamma'_c (:class:`hypergap.vocabulary.State` order)."""
-        x = np.empty((self.size, len(State)))
-        x[:, State.H] = self.altitude
-        x[:, State.V] = self.velocity
-        x[:, State.ALPHA] = self.alpha
-        x[:, State.THETA] = self.gamma + self.alpha
-        x[:, State.Q] = self.gamma_rate
-        return x
+        return state_vector(altitude=self.altitude, velocity=self.velocity, alpha=self.alpha,
+                            theta=self.gamma + self.alpha, pitch_rate=self.gamma_rate)
 
     @property
     def inputs(self) -> np.ndarray:
         """(N, 2) inputs u = [delta_e, phi] [rad, -] (:class:`hypergap.vocabulary.Input`
         order)."""
-        u = np.empty((self.size, len(Input)))
-        u[:, Input.DELTA_E] = self.delta_e
-        u[:, Input.PHI] = self.phi
-        return u
+        return input_vector(delta_e=self.delta_e, phi=self.phi)
 
     def take(self, index) -> TrimSolution:
         """The sub-solution at the points ``index`` (indices or a mask)."""

@@ -33,10 +33,10 @@ from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.eom import derivatives
 from hypergap.dynamics.model import FlightModel
 from hypergap.flightcontrol.metrics import TrackingMetrics, tracking_metrics
-from hypergap.model.constants import AeroCoefficients
 from hypergap.records import Record
 from hypergap.units import DEG
 from hypergap.validation import InputError, check_array, check_range
+from hypergap.vocabulary import AeroCoefficients
 
 __all__ = ["ActuatorLimits", "AscentSimulation", "Perturbation", "simulate_ascent"]
 

@@ -3,11 +3,10 @@
 Liu et al. (2023), section 4.1; see docs/guidance.md.
 """
 
-from hypergap.guidance.ascent import AscentInfeasible, AscentPlan, PhaseSummary, plan_ascent
+from hypergap.guidance.ascent import plan_ascent
 from hypergap.guidance.dynamic_pressure import (
     altitude_for_density,
     altitude_for_dynamic_pressure,
-    dynamic_pressure,
 )
 from hypergap.guidance.heating import HeatingHistory, stagnation_heating, sutton_graves_heat_flux
 from hypergap.guidance.phases import (
@@ -16,6 +15,7 @@ from hypergap.guidance.phases import (
     CruisePhase,
     default_phases,
 )
+from hypergap.guidance.plan import AscentInfeasible, AscentPlan, PhaseSummary
 
 __all__ = [
     "AscentInfeasible",
@@ -28,7 +28,6 @@ __all__ = [
     "altitude_for_density",
     "altitude_for_dynamic_pressure",
     "default_phases",
-    "dynamic_pressure",
     "plan_ascent",
     "stagnation_heating",
     "sutton_graves_heat_flux",

@@ -10,6 +10,10 @@ iteration on ln p: the exact hydrostatic derivative d ln p / dh = -(rho/p) g0 (r
 the root replaces any step that leaves it by bisection, so the iteration converges for every
 entry.
 
+The forward direction, q at a (Mach, altitude), is
+``hypergap.vocabulary.OperatingPoint.from_mach(mach, altitude).dynamic_pressure`` (the one
+q = rho V^2 / 2 of the package).
+
 The plain call returns the *geometric* altitude [m], which is what hypergap uses inside; the
 paper's Table 3 quotes *geopotential* altitudes [m'] (23,408 m' for 95 kPa at Mach 6.5), so
 ``geopotential=True`` returns those instead (``hypergap.atmosphere.geopotential_altitude`` of
@@ -35,19 +39,12 @@ __all__ = [
     "altitude_for_density",
     "altitude_for_dynamic_pressure",
     "density_gradient",
-    "dynamic_pressure",
     "speed_of_sound_gradient",
 ]
 
 GAMMA = GAMMA_AIR  #: ratio of specific heats used in q = (gamma/2) p M^2 (US 1976's 1.40)
 _TOL = 1e-7  #: altitude tolerance of the root [m]
 _MAX_ITER = 80
-
-
-def dynamic_pressure(mach, altitude):
-    """Dynamic pressure q = (gamma/2) p(h) M^2 [Pa] at geometric altitude [m]."""
-    atm = standard_atmosphere(altitude)
-    return 0.5 * GAMMA * atm.pressure * np.asarray(mach, dtype=float) ** 2
 
 
 def _solve_decreasing(log_target: np.ndarray, fun, field: str) -> np.ndarray:

@@ -1,19 +1,13 @@
-"""The full aero-propulsive model (the paper's original model) built from one vehicle geometry."""
+"""The full aero-propulsive model (the paper's original model) built from one vehicle geometry.
+
+The vehicle constants and coefficient sets it returns are the shared types of
+:mod:`hypergap.vocabulary` (import them from there).
+"""
 
 from hypergap.model.full import FullModel, FullModelResult, ModelCurves
-from hypergap.vocabulary import (
-    COEFFICIENT_NAMES,
-    VARIABLES,
-    AeroCoefficients,
-    VehicleConstants,
-)
 
 __all__ = [
-    "COEFFICIENT_NAMES",
-    "VARIABLES",
-    "AeroCoefficients",
     "FullModel",
     "FullModelResult",
     "ModelCurves",
-    "VehicleConstants",
 ]

@@ -29,7 +29,6 @@ from hypergap.aero import (
     FrictionInputs,
     PanelFlag,
     PanelMethod,
-    Reference,
     ViscousSettings,
     freestream_direction,
     load_weights,
@@ -37,6 +36,7 @@ from hypergap.aero import (
     running_lengths,
 )
 from hypergap.atmosphere import standard_atmosphere
+from hypergap.mesh import Reference
 from hypergap.model.elevon import split_moving_panels
 from hypergap.propulsion import CombustionParameters, ScramjetPerformance, scramjet_performance
 from hypergap.validation import InputError, check_range

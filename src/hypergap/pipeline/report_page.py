@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from hypergap import __version__, paper
-from hypergap.aero import PanelMesh
 from hypergap.fileio import atomic_write_bytes
+from hypergap.mesh import PanelMesh
 from hypergap.pipeline.report_whole_ascent import whole_ascent_section
 from hypergap.pipeline.surrogate_stage import fit_figures
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure

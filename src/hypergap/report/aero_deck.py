@@ -48,7 +48,7 @@ def deck_page_html(deck, mesh, *, source: str, notes: tuple[str, ...] = ()) -> s
     ----------
     deck : hypergap.aero.deck.AeroDeck
         The coefficients.
-    mesh : hypergap.aero.PanelMesh
+    mesh : hypergap.mesh.PanelMesh
         The surface (for the Cp picture at the middle of the grid).
     source : str
         Name of the mesh file (shown in the title).

@@ -92,7 +92,7 @@ def _tag_legend(ax, mesh) -> None:
 
 @styled
 def three_view_plot(mesh, title: str = ""):
-    """Top, side and front views of a :class:`~hypergap.aero.PanelMesh` at one scale.
+    """Top, side and front views of a :class:`~hypergap.mesh.PanelMesh` at one scale.
 
     Third-angle layout: the top view (seen from above: x aft to the right, y starboard up, so
     that x, y, z form the right-handed body frame with z towards the viewer) above the side

@@ -24,12 +24,12 @@ from types import MappingProxyType
 import numpy as np
 
 from hypergap.hashing import content_hash
-from hypergap.model.constants import VARIABLES
 from hypergap.surrogate.build import SurrogateResult, bounds_array, fit_all
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, CandidateSet
 from hypergap.surrogate.database import SampleDatabase, build_database
 from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.validation import InputError, check_array, check_range
+from hypergap.vocabulary import VARIABLES
 
 __all__ = ["refit", "sub_box", "subbox_samples"]
 
