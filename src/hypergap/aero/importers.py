@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.mesh.panel_mesh import STL_MERGE_RTOL, PanelMesh
+from hypergap.mesh.panel_mesh import STL_MERGE_RTOL, PanelMesh, read_mesh_cells
 from hypergap.mesh.reference import Reference
 from hypergap.mesh.topology import DEGENERATE_RTOL, face_geometry
 from hypergap.units import FT
@@ -187,40 +187,14 @@ def _raw(path: Path):
             return verts, faces, None, None
         ids, tags = np.unique(comps, return_inverse=True)
         return verts, faces, tags.reshape(-1), tuple(f"component{int(i)}" for i in ids)
-    import meshio  # PanelMesh.from_file would check before the frame change and repairs
-
-    fmt = {".stl": "stl", ".obj": "obj", ".vtk": "vtk", ".vtu": "vtu"}.get(path.suffix.lower())
-    if fmt is None:
+    if path.suffix.lower() not in (".stl", ".obj", ".vtk", ".vtu"):
         raise InputError(
             "path", f"path {str(path)!r}: suffix not one of .obj, .stl, .tri, .vtk, .vtu"
         )
-    if not path.is_file():
-        raise InputError("path", f"path {str(path)!r} does not exist")
-    with np.errstate(over="ignore"):  # meshio's binary-STL size probe on ASCII files
-        m = meshio.read(path, file_format=fmt)
-    points = np.asarray(m.points, dtype=float)
-    if points.ndim != 2 or points.shape[1] not in (2, 3):
-        raise InputError("path", f"path {str(path)!r}: points of shape {points.shape}")
-    if points.shape[1] == 2:
-        points = np.c_[points, np.zeros(points.shape[0])]
-    blocks = []
-    for block in m.cells:
-        data = np.asarray(block.data, dtype=np.int64)
-        if block.type == "triangle":
-            blocks.append(data)
-        elif block.type == "quad":
-            blocks.append(np.r_[data[:, [0, 1, 2]], data[:, [0, 2, 3]]])
-        elif block.type in ("vertex", "line"):
-            continue
-        else:
-            raise InputError(
-                "path",
-                f"path {str(path)!r}: {data.shape[0]} cells of type {block.type!r}; only "
-                "triangle and quad surface cells are supported",
-            )
-    if not blocks:
-        raise InputError("path", f"path {str(path)!r} holds no triangle or quad cells")
-    return points, np.concatenate(blocks), None, None
+    # the reading of PanelMesh.from_file, without its checks (they come after the frame change
+    # and the repairs here); points and lines that CAD exports carry are dropped
+    points, faces, _, _, _ = read_mesh_cells(path, skip=("vertex", "line"))
+    return points, faces, None, None
 
 
 def read_surface(
