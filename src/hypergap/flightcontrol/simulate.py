@@ -36,7 +36,7 @@ from hypergap.flightcontrol.metrics import TrackingMetrics, tracking_metrics
 from hypergap.records import Record
 from hypergap.units import DEG
 from hypergap.validation import InputError, check_array, check_range
-from hypergap.vocabulary import AeroCoefficients
+from hypergap.vocabulary import AeroCoefficients, ControlState, State
 
 __all__ = ["ActuatorLimits", "AscentSimulation", "Perturbation", "simulate_ascent"]
 
@@ -174,7 +174,7 @@ class AscentSimulation(Record):
     @property
     def flight_path_angle(self) -> np.ndarray:
         """gamma = theta - alpha [rad]."""
-        return self.x[:, 3] - self.x[:, 2]
+        return self.x[:, State.THETA] - self.x[:, State.ALPHA]
 
     @property
     def completed(self) -> bool:
@@ -203,13 +203,107 @@ def _law(ref, controller, offset, t, x, xe):
     xr, ur = ref(t)
     r = np.zeros(np.shape(t) + (2,)) if offset is None else \
         np.asarray(offset(t), dtype=float) + np.zeros(np.shape(t) + (2,))
-    gam, gam_r = x[..., 3] - x[..., 2], xr[..., 3] - xr[..., 2]
-    xp = np.stack([x[..., 1] - xr[..., 1], gam - gam_r, x[..., 0] - xr[..., 0],
-                   x[..., 2] - xr[..., 2], x[..., 4] - xr[..., 4]], axis=-1)
-    k_x, k_z = controller.gains_at(xr[..., 1], xr[..., 0])
+    gam = x[..., State.THETA] - x[..., State.ALPHA]
+    gam_r = xr[..., State.THETA] - xr[..., State.ALPHA]
+    d = x - xr
+    # x_p in the ControlState order [V, gamma, h, alpha, q] of the design plant
+    xp = np.stack([d[..., State.V], gam - gam_r, d[..., State.H], d[..., State.ALPHA],
+                   d[..., State.Q]], axis=-1)
+    k_x, k_z = controller.gains_at(xr[..., State.V], xr[..., State.H])
     z = np.concatenate([xp, xe], axis=-1)
     du = -np.einsum("...ij,...j->...i", k_x, z) - np.einsum("...ij,...j->...i", k_z, r)
     return ur + du, xp, r, xr
+
+
+class _Loop:
+    """The closed loop of one run: actuators, right-hand side and stop events.
+
+    The integration state is y = [x (5), x_e (2)(, delta_e)] (module docstring).
+    """
+
+    def __init__(self, flown, ref, act: ActuatorLimits, disturbances, command_offset,
+                 abort_altitude_error: float) -> None:
+        self.flown, self.ref, self.act = flown, ref, act
+        self.disturbances, self.offset = disturbances, command_offset
+        self.abort_altitude_error = abort_altitude_error
+        self.rate_limited = act.delta_e_rate is not None
+
+    def applied(self, y, uc):
+        """(commanded elevon after its stops, applied [delta_e, phi])."""
+        (de_lo, de_hi), (ph_lo, ph_hi) = self.act.delta_e, self.act.phi
+        de_c = np.clip(uc[..., 0], de_lo, de_hi)
+        de = np.clip(y[..., 7], de_lo, de_hi) if self.rate_limited else de_c  # hard stops
+        return de_c, np.stack([de, np.clip(uc[..., 1], ph_lo, ph_hi)], axis=-1)
+
+    def rhs(self, ctrl):
+        """dy/dt under the controller ``ctrl``."""
+        act = self.act
+
+        def rhs(t, y):
+            x, xe = y[:5], y[5:7]
+            if not (np.all(np.isfinite(y)) and x[State.V] > 1.0):
+                return np.zeros_like(y)  # a diverged trial stage: the stall event ends the run
+            uc, xp, r, _ = _law(self.ref, ctrl, self.offset, t, x, xe)
+            de_c, u = self.applied(y, uc)
+            dx = derivatives(self.flown, x, u)
+            if self.disturbances is not None:
+                dx = dx + np.asarray(self.disturbances(t), dtype=float)
+            dxe = r - xp[[ControlState.V, ControlState.H]]
+            out = [dx, dxe]
+            if self.rate_limited:
+                out.append([np.clip((de_c - y[7]) / act.time_constant, -act.delta_e_rate,
+                                    act.delta_e_rate)])
+            return np.concatenate(out)
+        return rhs
+
+    def events(self):
+        """(altitude-error abort, stall below 50 m/s), both terminal."""
+        def abort(t, y):
+            xr, _ = self.ref(t)
+            r = 0.0 if self.offset is None else float(np.asarray(self.offset(t))[1])
+            return self.abort_altitude_error - abs(y[State.H] - xr[State.H] - r)
+
+        def stall(t, y):
+            return y[State.V] - 50.0
+
+        abort.terminal = True
+        stall.terminal = True
+        return abort, stall
+
+
+def _output_times(plan, t1: float, output_dt: float | None) -> np.ndarray:
+    """The output times: the plan's samples up to ``t1`` (and t1), or a uniform grid."""
+    if output_dt is None:
+        t_eval = plan.t[plan.t <= t1]
+        return np.append(t_eval, t1) if t_eval[-1] < t1 else t_eval
+    return np.linspace(0.0, t1, int(np.ceil(t1 / output_dt)) + 1)
+
+
+def _fly(loop: _Loop, controller, segments, y0, t_eval, **solver):
+    """Integrate segment by segment; at each switch the integrators are reset for bumpless
+    transfer (:meth:`SwitchedLQI.bumpless`).  Returns the per-segment times, states and
+    controllers, and the last solver status, message and events."""
+    ts, ys, laws, y_start, prev = [], [], [], y0, None
+    status, message, events = 0, "", None
+    for k, (ta, tb, ctrl) in enumerate(segments):
+        if prev is not None:
+            _, xp_s, r_s, _ = _law(loop.ref, prev, loop.offset, ta, y_start[:5], y_start[5:7])
+            y_start = y_start.copy()
+            y_start[5:7] = controller.bumpless(y_start[5:7], xp_s, r_s, prev, ctrl)
+        last = k == len(segments) - 1
+        te = t_eval[(t_eval > ta) & ((t_eval <= tb) if last else (t_eval < tb))]
+        te = np.concatenate([[ta], te, [] if last and te.size and te[-1] >= tb else [tb]])
+        sol = solve_ivp(loop.rhs(ctrl), (ta, tb), y_start, t_eval=te, events=loop.events(),
+                        **solver)
+        keep = slice(0 if k == 0 else 1, None)  # the segment start is the previous end
+        ts.append(sol.t[keep])
+        ys.append(sol.y.T[keep])
+        laws.append(ctrl)
+        status, message, events = sol.status, sol.message, sol.t_events
+        if any(ev.size for ev in sol.t_events) or sol.status != 0:
+            break
+        y_start, prev = sol.y[:, -1], ctrl
+    return ts, ys, laws, status, message, events
 
 
 @single_blas_threaded
@@ -275,91 +369,34 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
     x0 = plan.states[0].copy()
     if initial_offset is not None:
         x0 = x0 + check_array("initial_offset", initial_offset, shape=(5,))
-    ref = _Reference(plan)
-    rate_limited = act.delta_e_rate is not None
-    de_lo, de_hi = act.delta_e
-    ph_lo, ph_hi = act.phi
+    loop = _Loop(flown, _Reference(plan), act, disturbances, command_offset,
+                 abort_altitude_error)
+    (de_lo, de_hi), (ph_lo, ph_hi) = act.delta_e, act.phi
     y0 = np.concatenate([x0, np.zeros(2)] + ([[np.clip(plan.delta_e[0], de_lo, de_hi)]]
-                                              if rate_limited else []))
-
-    def applied(y, uc):
-        de_c = np.clip(uc[..., 0], de_lo, de_hi)
-        de = np.clip(y[..., 7], de_lo, de_hi) if rate_limited else de_c  # hard stops
-        return de_c, np.stack([de, np.clip(uc[..., 1], ph_lo, ph_hi)], axis=-1)
-
-    def make_rhs(ctrl):
-        def rhs(t, y):
-            x, xe = y[:5], y[5:7]
-            if not (np.all(np.isfinite(y)) and x[1] > 1.0):
-                return np.zeros_like(y)  # a diverged trial stage: the stall event ends the run
-            uc, xp, r, _ = _law(ref, ctrl, command_offset, t, x, xe)
-            de_c, u = applied(y, uc)
-            dx = derivatives(flown, x, u)
-            if disturbances is not None:
-                dx = dx + np.asarray(disturbances(t), dtype=float)
-            dxe = r - xp[[0, 2]]
-            out = [dx, dxe]
-            if rate_limited:
-                out.append([np.clip((de_c - y[7]) / act.time_constant, -act.delta_e_rate,
-                                    act.delta_e_rate)])
-            return np.concatenate(out)
-        return rhs
-
-    def abort(t, y):
-        xr, _ = ref(t)
-        r = 0.0 if command_offset is None else float(np.asarray(command_offset(t))[1])
-        return abort_altitude_error - abs(y[0] - xr[0] - r)
-
-    def stall(t, y):
-        return y[1] - 50.0
-
-    abort.terminal = True
-    stall.terminal = True
+                                              if loop.rate_limited else []))
     tol = np.r_[1e-2, 1e-3, 1e-7, 1e-7, 1e-7, 1e-2, 1e-2, 1e-7][:y0.size] if atol is None \
         else check_array("atol", atol, shape=(y0.size,))
-    if output_dt is None:
-        t_eval = plan.t[plan.t <= t1]
-        if t_eval[-1] < t1:
-            t_eval = np.append(t_eval, t1)
-    else:
-        t_eval = np.linspace(0.0, t1, int(np.ceil(t1 / output_dt)) + 1)
+    t_eval = _output_times(plan, t1, output_dt)
     # a switched controller (SwitchedLQI) is flown segment by segment, the integrators reset
     # at each switch for bumpless transfer; a fixed or interpolated one is a single segment
     segments = controller.segments(t1) if callable(getattr(controller, "segments", None)) \
         else [(0.0, t1, controller)]
-    ts, ys, laws, y_start, prev = [], [], [], y0, None
-    status, message, events = 0, "", None
-    for k, (ta, tb, ctrl) in enumerate(segments):
-        if prev is not None:
-            _, xp_s, r_s, _ = _law(ref, prev, command_offset, ta, y_start[:5], y_start[5:7])
-            y_start = y_start.copy()
-            y_start[5:7] = controller.bumpless(y_start[5:7], xp_s, r_s, prev, ctrl)
-        last = k == len(segments) - 1
-        te = t_eval[(t_eval > ta) & ((t_eval <= tb) if last else (t_eval < tb))]
-        te = np.concatenate([[ta], te, [] if last and te.size and te[-1] >= tb else [tb]])
-        sol = solve_ivp(make_rhs(ctrl), (ta, tb), y_start, method=method, t_eval=te,
-                        max_step=max_step, rtol=rtol, atol=tol, events=(abort, stall))
-        keep = slice(0 if k == 0 else 1, None)  # the segment start is the previous end
-        ts.append(sol.t[keep])
-        ys.append(sol.y.T[keep])
-        laws.append(ctrl)
-        status, message, events = sol.status, sol.message, sol.t_events
-        if any(ev.size for ev in sol.t_events) or sol.status != 0:
-            break
-        y_start, prev = sol.y[:, -1], ctrl
+    ts, ys, laws, status, message, events = _fly(
+        loop, controller, segments, y0, t_eval, method=method, max_step=max_step, rtol=rtol,
+        atol=tol)
     t = np.concatenate(ts)
     y = np.concatenate(ys)
     x, xe = y[:, :5], y[:, 5:7]
-    parts = [_law(ref, c, command_offset, tk, yk[:, :5], yk[:, 5:7])
+    parts = [_law(loop.ref, c, command_offset, tk, yk[:, :5], yk[:, 5:7])
              for c, tk, yk in zip(laws, ts, ys)]
     uc, xp, r, xr = (np.concatenate([p[n] for p in parts]) for n in range(4))
     # drop the segment-end samples that are not output times (kept only for the transfer)
     on_grid = np.isin(t, t_eval) | (t == t[-1])
     t, y, x, xe, uc, xp, r, xr = (a[on_grid] for a in (t, y, x, xe, uc, xp, r, xr))
-    de_c, u = applied(y, uc)
-    ref = np.stack([xr[:, 1], xr[:, 0]], axis=-1) + r
-    v_err = x[:, 1] - ref[:, 0]
-    h_err = x[:, 0] - ref[:, 1]
+    de_c, u = loop.applied(y, uc)
+    ref = np.stack([xr[:, State.V], xr[:, State.H]], axis=-1) + r
+    v_err = x[:, State.V] - ref[:, 0]
+    h_err = x[:, State.H] - ref[:, 1]
     aborted = any(ev.size for ev in events)
     completed = bool(status == 0 and not aborted and t.size and t[-1] >= t1 - 1e-9)
     saturated = (uc[:, 0] < de_lo) | (uc[:, 0] > de_hi) | (uc[:, 1] < ph_lo) | \
@@ -369,8 +406,8 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
                   f"{abort_altitude_error} m"
     elif events[1].size:
         message = f"aborted at t = {events[1][0]:.2f} s: airspeed below 50 m/s"
-    metrics = tracking_metrics(t, h_err, v_err, x[:, 2], u[:, 0], u[:, 1], saturated,
-                               completed)
+    metrics = tracking_metrics(t, h_err, v_err, x[:, State.ALPHA], u[:, 0], u[:, 1],
+                               saturated, completed)
     return AscentSimulation(t=t, x=x, u=u, u_command=uc, reference=ref, x_reference=xr,
                             integrator=xe, velocity_error=v_err, altitude_error=h_err,
                             metrics=metrics, message=message)

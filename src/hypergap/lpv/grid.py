@@ -217,59 +217,11 @@ def build_lpv_grid(model, envelope: Envelope, eps_max: float, metric="nu", *,
         raise InputError("initial_nodes", f"initial_nodes = {initial_nodes} must be >= 2")
     states = as_enum("states", states, StateSet)
     outputs = tuple(outputs)
-    su = np.ones(2) if input_scale is None else np.asarray(input_scale, dtype=float)
-    sy = np.ones(len(outputs)) if output_scale is None else np.asarray(output_scale, float)
-    if su.shape != (2,) or np.any(~(su > 0)):
-        raise InputError("input_scale", f"input_scale = {su.tolist()} must be 2 positive numbers")
-    if sy.shape != (len(outputs),) or np.any(~(sy > 0)):
-        raise InputError("output_scale", f"output_scale = {sy.tolist()} must be {len(outputs)} "
-                                         "positive numbers")
-
+    su, sy = _scales(input_scale, output_scale, len(outputs))
     cache = _NodeCache(model, envelope, states, outputs, bounds, gamma)
-    gap_cache: dict[tuple, float] = {}
-    scaled_cache: dict[tuple, control.StateSpace] = {}
-
-    def scaled(key):
-        if key not in scaled_cache:
-            a, b, c, d = cache.data[key][:4]
-            scaled_cache[key] = _scale(a, b, c, d, su, sy)
-        return scaled_cache[key]
-
-    def dist(k1, k2) -> float:
-        pair = (k1, k2)
-        if pair not in gap_cache:
-            if _good(cache.data[k1][6]) and _good(cache.data[k2][6]):
-                gap_cache[pair] = plant_distance(scaled(k1), scaled(k2), kind)
-            else:
-                gap_cache[pair] = np.nan
-        return gap_cache[pair]
-
-    nodes_v = list(np.linspace(-1.0, 1.0, int(initial_nodes)))
-    nodes_h = list(np.linspace(-1.0, 1.0, int(initial_nodes)))
-    limited = False
-    while True:
-        cache.ensure(nodes_v, nodes_h)
-        gv = np.array([[dist((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h]
-                       for i in range(len(nodes_v) - 1)])
-        gh = np.array([[dist((v, nodes_h[j]), (v, nodes_h[j + 1]))
-                        for j in range(len(nodes_h) - 1)] for v in nodes_v])
-        with np.errstate(invalid="ignore"):
-            bad_v = np.nanmax(np.where(np.isnan(gv), -1.0, gv), axis=1) > eps_max
-            bad_h = np.nanmax(np.where(np.isnan(gh), -1.0, gh), axis=0) > eps_max
-        new_v, new_h = [], []
-        for nodes, bad, new in ((nodes_v, bad_v, new_v), (nodes_h, bad_h, new_h)):
-            if uniform and bad.any():
-                bad = np.ones_like(bad)
-            for k in np.flatnonzero(bad):
-                if nodes[k + 1] - nodes[k] > min_spacing * (1 + 1e-9):
-                    new.append(0.5 * (nodes[k] + nodes[k + 1]))
-                else:
-                    limited = True
-        if not new_v and not new_h:
-            break
-        nodes_v = sorted(set(nodes_v) | set(new_v))
-        nodes_h = sorted(set(nodes_h) | set(new_h))
-
+    dist = _Distances(cache, su, sy, kind)
+    nodes_v, nodes_h, gv, gh, limited = _refine(cache, dist, int(initial_nodes), eps_max,
+                                                min_spacing, uniform)
     keys = [[(v, h) for h in nodes_h] for v in nodes_v]
     get = lambda k: np.array([[cache.data[key][k] for key in row] for row in keys])  # noqa: E731
     status = np.empty((len(nodes_v), len(nodes_h)), dtype=object)
@@ -294,4 +246,78 @@ def build_lpv_grid(model, envelope: Envelope, eps_max: float, metric="nu", *,
         D=readonly(get(3)), x_trim=readonly(get(4)), u_trim=readonly(get(5)),
         trim_status=readonly(status), gaps_v=readonly(gv), gaps_h=readonly(gh),
         input_scale=readonly(su), output_scale=readonly(sy), converged=not msgs,
-        message="; ".join(msgs), n_gap_evaluations=len(gap_cache))
+        message="; ".join(msgs), n_gap_evaluations=dist.evaluations)
+
+
+def _scales(input_scale, output_scale, n_outputs: int) -> tuple[np.ndarray, np.ndarray]:
+    """The metric's fixed input and output scaling (default ones), checked positive."""
+    su = np.ones(2) if input_scale is None else np.asarray(input_scale, dtype=float)
+    sy = np.ones(n_outputs) if output_scale is None else np.asarray(output_scale, float)
+    if su.shape != (2,) or np.any(~(su > 0)):
+        raise InputError("input_scale", f"input_scale = {su.tolist()} must be 2 positive numbers")
+    if sy.shape != (n_outputs,) or np.any(~(sy > 0)):
+        raise InputError("output_scale", f"output_scale = {sy.tolist()} must be {n_outputs} "
+                                         "positive numbers")
+    return su, sy
+
+
+class _Distances:
+    """Memoized metric between two grid nodes' scaled plants (NaN if either is untrimmed)."""
+
+    def __init__(self, cache: _NodeCache, su, sy, kind: GapKind) -> None:
+        self.cache, self.su, self.sy, self.kind = cache, su, sy, kind
+        self.gaps: dict[tuple, float] = {}
+        self.scaled: dict[tuple, control.StateSpace] = {}
+
+    @property
+    def evaluations(self) -> int:
+        """Number of node pairs whose distance was asked for."""
+        return len(self.gaps)
+
+    def _scaled(self, key):
+        if key not in self.scaled:
+            a, b, c, d = self.cache.data[key][:4]
+            self.scaled[key] = _scale(a, b, c, d, self.su, self.sy)
+        return self.scaled[key]
+
+    def __call__(self, k1, k2) -> float:
+        pair = (k1, k2)
+        if pair not in self.gaps:
+            data = self.cache.data
+            if _good(data[k1][6]) and _good(data[k2][6]):
+                self.gaps[pair] = plant_distance(self._scaled(k1), self._scaled(k2), self.kind)
+            else:
+                self.gaps[pair] = np.nan
+        return self.gaps[pair]
+
+
+def _refine(cache: _NodeCache, dist: _Distances, initial_nodes: int, eps_max: float,
+            min_spacing: float, uniform: bool):
+    """Bisect every interval whose neighbour distance exceeds ``eps_max`` along any grid line
+    (all of a direction's intervals with ``uniform``) until none does or ``min_spacing`` is
+    reached.  Returns (nodes_v, nodes_h, gaps_v, gaps_h, limited)."""
+    nodes_v = list(np.linspace(-1.0, 1.0, initial_nodes))
+    nodes_h = list(np.linspace(-1.0, 1.0, initial_nodes))
+    limited = False
+    while True:
+        cache.ensure(nodes_v, nodes_h)
+        gv = np.array([[dist((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h]
+                       for i in range(len(nodes_v) - 1)])
+        gh = np.array([[dist((v, nodes_h[j]), (v, nodes_h[j + 1]))
+                        for j in range(len(nodes_h) - 1)] for v in nodes_v])
+        with np.errstate(invalid="ignore"):
+            bad_v = np.nanmax(np.where(np.isnan(gv), -1.0, gv), axis=1) > eps_max
+            bad_h = np.nanmax(np.where(np.isnan(gh), -1.0, gh), axis=0) > eps_max
+        new_v, new_h = [], []
+        for nodes, bad, new in ((nodes_v, bad_v, new_v), (nodes_h, bad_h, new_h)):
+            if uniform and bad.any():
+                bad = np.ones_like(bad)
+            for k in np.flatnonzero(bad):
+                if nodes[k + 1] - nodes[k] > min_spacing * (1 + 1e-9):
+                    new.append(0.5 * (nodes[k] + nodes[k + 1]))
+                else:
+                    limited = True
+        if not new_v and not new_h:
+            return nodes_v, nodes_h, gv, gh, limited
+        nodes_v = sorted(set(nodes_v) | set(new_v))
+        nodes_h = sorted(set(nodes_h) | set(new_h))
