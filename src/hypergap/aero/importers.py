@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.mesh.panel_mesh import STL_MERGE_RTOL, PanelMesh, read_mesh_cells
+from hypergap.mesh.files import read_mesh_cells
+from hypergap.mesh.panel_mesh import STL_MERGE_RTOL, PanelMesh
 from hypergap.mesh.reference import Reference
 from hypergap.mesh.topology import DEGENERATE_RTOL, face_geometry
 from hypergap.units import FT

@@ -133,6 +133,39 @@ def _validate(mach, alpha, phi, altitude):
         raise InputError("mach", f"mach, alpha, phi, altitude do not broadcast: {exc}") from exc
 
 
+def _flags(phi_in, phi_lim, h_cap, h_geo, expansion, no_fuel) -> np.ndarray:
+    """The :class:`EngineFlag` bits other than UNSTART, per condition."""
+    flags = np.zeros(phi_in.shape, dtype=np.int64)
+    flags |= np.where(phi_in > phi_lim * (1.0 + 1e-12), int(EngineFlag.THERMALLY_CHOKED), 0)
+    flags |= np.where(h_cap < h_geo * (1.0 - 1e-9), int(EngineFlag.SPILLAGE), 0)
+    flags |= np.where(expansion, int(EngineFlag.FOREBODY_EXPANSION), 0)
+    flags |= np.where(no_fuel, int(EngineFlag.NO_FUEL), 0)
+    return flags
+
+
+def _station_arrays(states, thrust):
+    """(p, T, V, M) stacked over the stations 0..5, and the mask of conditions whose flow and
+    thrust are finite; the others take the freestream state at every station."""
+    p_st = np.stack([s.pressure for s in states])
+    t_st = np.stack([s.temperature for s in states])
+    v_st = np.stack([s.velocity for s in states])
+    m_st = np.stack([s.mach for s in states])
+    finite = np.all(np.isfinite(p_st) & np.isfinite(t_st) & np.isfinite(v_st), axis=0)
+    finite &= np.isfinite(thrust)
+    if not np.all(finite):
+        for arr in (p_st, t_st, v_st, m_st):
+            arr[:, ~finite] = arr[0, ~finite]
+    return p_st, t_st, v_st, m_st, finite
+
+
+def _station_areas(flowpath: FlowpathStations, h_cap, a1_eff) -> np.ndarray:
+    """Stream-tube areas of the stations 0..5 (:class:`StationStates` ``area``) [m^2]."""
+    full = np.ones_like(a1_eff)
+    return np.stack([h_cap * flowpath.width, a1_eff, full * flowpath.isolator_area,
+                     full * flowpath.isolator_area, full * flowpath.combustor_exit_area,
+                     full * flowpath.nozzle_exit_area])
+
+
 def scramjet_performance(
     flowpath: FlowpathStations,
     mach,
@@ -219,26 +252,11 @@ def scramjet_performance(
         - (s1.pressure - p0) * flowpath.inlet_area
     )
 
-    flags = np.zeros(m.shape, dtype=np.int64)
-    unstart = fb.detached | intake_choked
-    flags |= np.where(phi_in > phi_lim * (1.0 + 1e-12), int(EngineFlag.THERMALLY_CHOKED), 0)
-    flags |= np.where(h_cap < h_geo * (1.0 - 1e-9), int(EngineFlag.SPILLAGE), 0)
-    flags |= np.where(fb.expansion, int(EngineFlag.FOREBODY_EXPANSION), 0)
     no_fuel = phi_eff <= 1e-9  # below 1e-9 the fuel flow is numerically nil
-    flags |= np.where(no_fuel, int(EngineFlag.NO_FUEL), 0)
-
-    states = [s0, s1, s2, s3b, s4, s5]
-    p_st = np.stack([s.pressure for s in states])
-    t_st = np.stack([s.temperature for s in states])
-    v_st = np.stack([s.velocity for s in states])
-    m_st = np.stack([s.mach for s in states])
-    finite = np.all(np.isfinite(p_st) & np.isfinite(t_st) & np.isfinite(v_st), axis=0)
-    finite &= np.isfinite(thrust)
-    unstart |= ~finite
+    flags = _flags(phi_in, phi_lim, h_cap, h_geo, fb.expansion, no_fuel)
+    p_st, t_st, v_st, m_st, finite = _station_arrays([s0, s1, s2, s3b, s4, s5], thrust)
+    unstart = fb.detached | intake_choked | ~finite
     flags |= np.where(unstart, int(EngineFlag.UNSTART), 0)
-    if not np.all(finite):
-        for arr in (p_st, t_st, v_st, m_st):
-            arr[:, ~finite] = arr[0, ~finite]
 
     thrust = np.where(unstart, 0.0, thrust)
     fuel_flow = f_fuel * mdot
@@ -246,14 +264,7 @@ def scramjet_performance(
         isp = np.where(~no_fuel & ~unstart, thrust / (fuel_flow * G0), 0.0)
     ct = 2.0 * thrust / (rho0 * v0**2 * flowpath.capture_area)
     capture_ratio = mdot / (rho0 * v0 * flowpath.capture_area)
-    area = np.stack([
-        h_cap * flowpath.width,
-        a1_eff,
-        np.full_like(m, flowpath.isolator_area),
-        np.full_like(m, flowpath.isolator_area),
-        np.full_like(m, flowpath.combustor_exit_area),
-        np.full_like(m, flowpath.nozzle_exit_area),
-    ])
+    area = _station_areas(flowpath, h_cap, a1_eff)
 
     def rs(x):
         return x.reshape(x.shape[:-1] + shape)
