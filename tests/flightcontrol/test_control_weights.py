@@ -37,3 +37,13 @@ def test_trim_or_raise_names_the_design_point(toy):
         trim_or_raise(toy, 1950.0, 80_000.0, where="ascent start", field="design_point")
     tp = trim_or_raise(toy, 1950.0, 24_000.0)
     assert tp.ok
+
+
+def test_tracking_requirement_is_strict_and_needs_completion():
+    # the requirement is max |error| strictly below the limit, and only for a completed run
+    from hypergap.flightcontrol import tracking_met
+
+    assert tracking_met(True, 49.9, 4.9, 50.0, 5.0)
+    assert not tracking_met(True, 50.0, 4.9, 50.0, 5.0)
+    assert not tracking_met(True, 10.0, 5.1, 50.0, 5.0)
+    assert not tracking_met(False, 1.0, 1.0, 50.0, 5.0)

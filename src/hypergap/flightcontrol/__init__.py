@@ -21,7 +21,7 @@ from hypergap.flightcontrol.lqi import (
     design_lqi,
     plant_matrices,
 )
-from hypergap.flightcontrol.metrics import TrackingMetrics
+from hypergap.flightcontrol.metrics import TrackingMetrics, tracking_met
 from hypergap.flightcontrol.schedule import (
     ScheduledLQI,
     design_lqi_schedule,
@@ -57,6 +57,7 @@ __all__ = [
     "schedule_from_lpv_grid",
     "plant_matrices",
     "simulate_ascent",
+    "tracking_met",
     "trim_or_raise",
     "trimmed_plant",
 ]

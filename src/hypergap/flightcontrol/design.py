@@ -10,6 +10,7 @@ from hypergap.dynamics.trim import trim
 from hypergap.dynamics.trim_types import TrimBounds, TrimPoint
 from hypergap.flightcontrol.lqi import LQIController, design_lqi
 from hypergap.validation import TrimInfeasible, check_range
+from hypergap.vocabulary import State
 
 __all__ = ["design_lqi_at_trim", "design_lqi_on_plan", "plan_plant", "trim_or_raise",
            "trimmed_plant"]
@@ -86,6 +87,6 @@ def design_lqi_at_trim(model, velocity: float, altitude: float, gamma: float = 0
 def design_lqi_on_plan(model, plan, Q=None, R=None, *, t: float = 0.0) -> LQIController:
     """:func:`design_lqi` on :func:`plan_plant` at time ``t`` of the plan (default the start)."""
     x = plan.state_at(t)
-    return design_lqi(plan_plant(model, plan, t), Q, R, design_velocity=float(x[1]),
-                      design_altitude=float(x[0]))
+    return design_lqi(plan_plant(model, plan, t), Q, R, design_velocity=float(x[State.V]),
+                      design_altitude=float(x[State.H]))
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from hypergap.records import Record
 
-__all__ = ["TrackingMetrics", "tracking_metrics"]
+__all__ = ["TrackingMetrics", "tracking_met", "tracking_metrics"]
 
 
 @dataclass(frozen=True)
@@ -48,11 +48,19 @@ class TrackingMetrics(Record):
     saturated_fraction: float
     completed: bool
 
-    def meets(self, altitude_error: float = 50.0, velocity_error: float = 5.0) -> bool:
-        """Completed with max |h error| < ``altitude_error`` [m] and max |V error| <
-        ``velocity_error`` [m/s] (the issue's targets by default)."""
-        return bool(self.completed and self.max_altitude_error < altitude_error
-                    and self.max_velocity_error < velocity_error)
+    def meets(self, altitude_error: float, velocity_error: float) -> bool:
+        """:func:`tracking_met` of this run against ``altitude_error`` [m] and
+        ``velocity_error`` [m/s] (``hypergap run`` passes its ``[requirements]``)."""
+        return tracking_met(self.completed, self.max_altitude_error, self.max_velocity_error,
+                            altitude_error, velocity_error)
+
+
+def tracking_met(completed: bool, max_altitude_error: float, max_velocity_error: float,
+                 altitude_error: float, velocity_error: float) -> bool:
+    """Completed with max |h error| < ``altitude_error`` [m] and max |V error| <
+    ``velocity_error`` [m/s]."""
+    return bool(completed and max_altitude_error < altitude_error
+                and max_velocity_error < velocity_error)
 
 
 def _rms(t: np.ndarray, e: np.ndarray) -> float:

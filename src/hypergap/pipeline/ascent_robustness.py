@@ -21,7 +21,7 @@ from hypergap.analysis.fidelity import refine_surrogate
 from hypergap.analysis.plant_family import scaled_controller, scaled_plants
 from hypergap.analysis.scheduling import schedule_ascent
 from hypergap.dynamics import FlightModel
-from hypergap.flightcontrol import ActuatorLimits, simulate_ascent
+from hypergap.flightcontrol import simulate_ascent
 from hypergap.pipeline import stages
 from hypergap.pipeline.surrogate_stage import fit_full_model, vehicle_hash
 from hypergap.records import FORMAT_KEY, Record, StaleRecord
@@ -79,11 +79,6 @@ class StageTables(Record):
 def _scaled_controller(design, cfg):
     """K(s) of ``design`` in the scaled units of the run's plant family."""
     return scaled_controller(design.controller, stages.plant_scaling(cfg))
-
-
-def _actuator(cfg) -> ActuatorLimits:
-    env = cfg.envelope
-    return ActuatorLimits(delta_e=env.delta_e_limit, phi=env.phi_limit)
 
 
 def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str):
@@ -166,7 +161,7 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
 
         sch = schedule_ascent(path.t, plants, design_at,
                               safety=c.schedule_safety)
-        sim = simulate_ascent(model, plan, sch.switched, actuator=_actuator(cfg))
+        sim = simulate_ascent(model, plan, sch.switched, actuator=stages.actuator_limits(cfg))
         m = sim.metrics
         di = list(sch.coverage.design_indices)
         meta = {"design_points": [{"t": float(plan.t[idx[j]]), "velocity": float(vel[j]),
@@ -177,8 +172,7 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
                 "ncsm_design": [float(b) for b in sch.coverage.ncsm_design],
                 "max_altitude_error_m": m.max_altitude_error,
                 "max_velocity_error_mps": m.max_velocity_error,
-                "completed": bool(m.completed), "message": sim.message,
-                "meets_requirements": m.meets(50.0, 5.0)}
+                "completed": bool(m.completed), "message": sim.message}
         arrays = {"path_t": path.t, "margin": sch.coverage.certified_margin,
                   "active": sch.coverage.active, "sim_t": sim.t,
                   "altitude_error": sim.altitude_error, "velocity_error": sim.velocity_error}
@@ -206,7 +200,7 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
                                   rb.velocity_precision_mps)):
             val = validate_boundaries(
                 plant_at, k, model, design.controller, v0, h0, axis,
-                bounds=stages.trim_bounds(cfg), actuator=_actuator(cfg),
+                bounds=stages.trim_bounds(cfg), actuator=stages.actuator_limits(cfg),
                 max_deviation=2 * span, step=span / 20, precision=prec,
                 hold_time=rb.nonlinear_hold_s,
                 guess=(design.trim.alpha, design.trim.delta_e, design.trim.phi))

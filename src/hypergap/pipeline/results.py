@@ -12,6 +12,7 @@ import numpy as np
 from hypergap import paper
 from hypergap.analysis import MarginBoundary
 from hypergap.atmosphere import standard_atmosphere
+from hypergap.flightcontrol import tracking_met
 from hypergap.pipeline.stages import (
     PathMargins,
     RobustnessStudy,
@@ -311,8 +312,11 @@ def _issue16_results(o) -> dict:
         out["scheduled_control"] = {
             **{k: m[k] for k in ("design_points", "covered", "min_gap_margin_along_ascent",
                                  "max_altitude_error_m", "max_velocity_error_mps", "safety",
-                                 "points", "ncsm_design", "completed", "message",
-                                 "meets_requirements")},
+                                 "points", "ncsm_design", "completed", "message")},
+            "meets_requirements": tracking_met(
+                m["completed"], m["max_altitude_error_m"], m["max_velocity_error_mps"],
+                o.cfg.requirements.max_altitude_error_m,
+                o.cfg.requirements.max_velocity_error_mps),
             "controllers": len(m["design_points"]),
             "lpv_nodes": int(len(o.lpv.nodes_v) * len(o.lpv.nodes_h)),
         }

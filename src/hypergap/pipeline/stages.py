@@ -61,6 +61,7 @@ __all__ = [
     "RobustnessStudy",
     "TrimRow",
     "TrimRows",
+    "actuator_limits",
     "control_weights",
     "design_controller",
     "design_ncsm",
@@ -214,11 +215,15 @@ def design_controller(model: FlightModel, cfg: RunConfig, name: str, velocity: f
     return DesignPoint(name, tp, ctrl)
 
 
+def actuator_limits(cfg: RunConfig) -> ActuatorLimits:
+    """Elevon and equivalence-ratio limits of the simulated actuators (config ``[envelope]``)."""
+    env = cfg.envelope
+    return ActuatorLimits(delta_e=env.delta_e_limit, phi=env.phi_limit)
+
+
 def simulate(model: FlightModel, plan, design: DesignPoint, cfg: RunConfig):
     """Nonlinear closed-loop ascent with the design-point gains (paper section 5.2)."""
-    env = cfg.envelope
-    actuator = ActuatorLimits(delta_e=env.delta_e_limit, phi=env.phi_limit)
-    return simulate_ascent(model, plan, design.controller, actuator=actuator)
+    return simulate_ascent(model, plan, design.controller, actuator=actuator_limits(cfg))
 
 
 @dataclass(frozen=True)
