@@ -61,7 +61,7 @@ from hypergap.dynamics.trim_types import (
     TrimStatus,
 )
 from hypergap.validation import InputError, check_finite, check_range
-from hypergap.vocabulary import dynamic_pressure, mach_number
+from hypergap.vocabulary import dynamic_pressure, input_vector, mach_number, state_vector
 
 __all__ = ["TrimBounds", "TrimPoint", "TrimSolution", "TrimStatus", "solve_trim", "trim"]
 
@@ -143,6 +143,19 @@ class TrimSolution:
     def trimmed(self) -> np.ndarray:
         """Mask of points with zero residual (OK or BOUND_ACTIVE)."""
         return np.array([s in _TRIMMED for s in self.status], dtype=bool)
+
+    @property
+    def states(self) -> np.ndarray:
+        """(N, 5) flight states x = [h, V, alpha, theta, q] [m, m/s, rad, rad, rad/s] with
+        theta = gamma + alpha and q = gamma'_c (:class:`hypergap.vocabulary.State` order)."""
+        return state_vector(altitude=self.altitude, velocity=self.velocity, alpha=self.alpha,
+                            theta=self.gamma + self.alpha, pitch_rate=self.gamma_rate)
+
+    @property
+    def inputs(self) -> np.ndarray:
+        """(N, 2) inputs u = [delta_e, phi] [rad, -] (:class:`hypergap.vocabulary.Input`
+        order)."""
+        return input_vector(delta_e=self.delta_e, phi=self.phi)
 
     def take(self, index) -> TrimSolution:
         """The sub-solution at the points ``index`` (indices or a mask)."""

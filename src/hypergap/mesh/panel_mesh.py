@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from hypergap.mesh.files import MESHIO_FORMATS as _MESHIO_FORMATS
+from hypergap.mesh.files import read_mesh_cells
 from hypergap.mesh.topology import (
     check_degenerate,
     check_topology,
@@ -40,12 +42,6 @@ __all__ = ["PanelMesh"]
 STL_MERGE_RTOL = 1e-9
 
 _ORIENT_CHOICES = (None, "outward")
-_MESHIO_FORMATS = {
-    ".stl": "stl",
-    ".obj": "obj",
-    ".vtk": "vtk",
-    ".vtu": "vtu",
-}
 _TAG_FIELD_PREFIX = "tag_name:"  # + "<index>:<name>"
 
 
@@ -377,44 +373,7 @@ class PanelMesh:
         allow_open, orient
             As for :class:`PanelMesh`.
         """
-        import meshio
-
-        p = Path(path)
-        fmt = _MESHIO_FORMATS.get(p.suffix.lower())
-        if fmt is None:
-            raise InputError(
-                "path", f"path {str(p)!r}: suffix not one of {sorted(_MESHIO_FORMATS)}"
-            )
-        if not p.is_file():
-            raise InputError("path", f"path {str(p)!r} does not exist")
-        with np.errstate(over="ignore"):  # meshio's binary-STL size probe on ASCII files
-            m = meshio.read(p, file_format=fmt)
-        points = np.asarray(m.points, dtype=float)
-        if points.shape[1] == 2:
-            points = np.c_[points, np.zeros(points.shape[0])]
-        tri_blocks, tag_blocks = [], []
-        tag_data = m.cell_data.get("tag")
-        for i, block in enumerate(m.cells):
-            data = np.asarray(block.data, dtype=np.int64)
-            tags = None if tag_data is None else np.asarray(tag_data[i]).reshape(-1)
-            if block.type == "triangle":
-                tri_blocks.append(data)
-                if tags is not None:
-                    tag_blocks.append(tags)
-            elif block.type == "quad":
-                tri_blocks.append(np.r_[data[:, [0, 1, 2]], data[:, [0, 2, 3]]])
-                if tags is not None:
-                    tag_blocks.append(np.r_[tags, tags])
-            else:
-                raise InputError(
-                    "path",
-                    f"path {str(p)!r}: {data.shape[0]} cells of type {block.type!r}; only "
-                    "triangle and quad surface cells are supported",
-                )
-        if not tri_blocks:
-            raise InputError("path", f"path {str(p)!r} holds no triangle or quad cells")
-        faces = np.concatenate(tri_blocks)
-        tags = np.concatenate(tag_blocks).astype(np.int64) if tag_data is not None else None
+        points, faces, tags, m, fmt = read_mesh_cells(path)
         names = cls._names_from_cell_data(m.cell_data)
         if merge_tol is None and fmt == "stl":
             diag = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
