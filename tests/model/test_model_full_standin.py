@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from hypergap.aero import Freestream, panel_loads
 from hypergap.mesh import Reference
-from hypergap.model.full import FullModel
+from hypergap.model.full import Q_HAT_STEP, FullModel
 from hypergap.validation import InputError
 
 DEG = np.pi / 180.0
@@ -29,7 +29,7 @@ def test_aero_equals_panel_loads_on_deflected_mesh(model, vehicle):
     assert model.evaluate(alphas, des, machs, 0.0, 26e3).Cm_q is None
     fs = Freestream.at_altitude(26e3)
     fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
-    h = 1e-3  # the model's central-difference step (Q_HAT_STEP)
+    h = Q_HAT_STEP  # the model's one-sided step on the inviscid (pressure) loads
     for i in range(alphas.size):
         kw = dict(reference=ref, mask=vehicle.integration_mask, freestream=fs)
         mesh = vehicle.mesh(des[i])
@@ -38,10 +38,12 @@ def test_aero_equals_panel_loads_on_deflected_mesh(model, vehicle):
         assert r.CD[i] == pytest.approx(pl.CD, rel=1e-10, abs=1e-13)
         assert r.Cm[i] == pytest.approx(pl.Cm, rel=1e-10, abs=1e-13)
         assert r.CD_friction[i] == pytest.approx(pl.CD_friction, rel=1e-10, abs=1e-13)
-        up = panel_loads(mesh, machs[i], alphas[i], q_hat=h, **kw)
-        dn = panel_loads(mesh, machs[i], alphas[i], q_hat=-h, **kw)
-        assert r.CL_q[i] == pytest.approx((up.CL - dn.CL) / (2 * h), rel=1e-8, abs=1e-10)
-        assert r.Cm_q[i] == pytest.approx((up.Cm - dn.Cm) / (2 * h), rel=1e-8, abs=1e-10)
+        inv = dict(reference=ref, mask=vehicle.integration_mask)
+        up = panel_loads(mesh, machs[i], alphas[i], q_hat=h, **inv)
+        base = panel_loads(mesh, machs[i], alphas[i], **inv)
+        # the same sums in another order: differences of ~1e-16 |C| amplified by 1 / h = 1e4
+        assert r.CL_q[i] == pytest.approx((up.CL - base.CL) / h, rel=1e-8, abs=1e-10)
+        assert r.Cm_q[i] == pytest.approx((up.Cm - base.Cm) / h, rel=1e-8, abs=1e-10)
     assert np.all(r.aero_valid)
     assert np.all(r.CD_friction > 0.0) and np.all(r.Cm_q < 0.0)
 

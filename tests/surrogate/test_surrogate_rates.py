@@ -13,6 +13,7 @@ import pytest
 
 from hypergap.dynamics import FlightModel
 from hypergap.dynamics.eom import eom_jacobian
+from hypergap.model import RateDerivatives
 from hypergap.surrogate.build import build_surrogate
 from hypergap.surrogate.database import build_database
 from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
@@ -85,9 +86,10 @@ def test_surrogate_fits_the_rates_into_the_model_file():
     assert not plain.rate_fits and not plain.model_file(VEHICLE).has_rate_terms
 
 
-def test_full_model_adapter_reads_the_rate_fields():
-    # FlightModel.from_full_model uses FullModelResult.CL_q / .Cm_q when present
-    class Full:
+def test_full_model_adapter_uses_the_rate_derivatives():
+    # FlightModel.from_full_model uses FullModel.rate_derivatives(alpha, delta_e, mach) when the
+    # model has it (the DampedFullModel protocol); a model without it is rate-independent
+    class Plain:
         domain = None
         vehicle_constants = VEHICLE
 
@@ -100,13 +102,20 @@ def test_full_model_adapter_reads_the_rate_fields():
             @dataclass(frozen=True)
             class Res:
                 coefficients: AeroCoefficients
-                CL_q: np.ndarray
-                Cm_q: np.ndarray
 
             return Res(AeroCoefficients(*(np.reshape(getattr(r, k), shape)
-                                          for k in ("CL", "CD", "Cm", "CT"))),
-                       np.reshape(r.CL_q, shape), np.reshape(r.Cm_q, shape))
+                                          for k in ("CL", "CD", "Cm", "CT"))))
 
+    class Full(Plain):
+        calls = 0
+
+        def rate_derivatives(self, a, d, m):
+            Full.calls += 1
+            return RateDerivatives(CL_q=cl_q(np.asarray(a), np.asarray(m)),
+                                   Cm_q=cm_q(np.asarray(a), np.asarray(m)),
+                                   valid=np.ones(np.shape(a), dtype=bool))
+
+    assert not FlightModel.from_full_model(Plain()).rate_dependent
     fm = FlightModel.from_full_model(Full())
     assert fm.rate_dependent
     c0 = fm.evaluate(0.03, 0.0, 7.0, 0.5, 26000.0)
@@ -115,3 +124,4 @@ def test_full_model_adapter_reads_the_rate_fields():
     assert float(c1.CL - c0.CL) == pytest.approx(0.01 * cl_q(0.03, 7.0), rel=1e-12)
     np.testing.assert_allclose(fm.rate_derivatives(0.03, 0.0, 7.0, 0.5, 26000.0),
                                [cl_q(0.03, 7.0), 0.0, cm_q(0.03, 7.0), 0.0], rtol=1e-14)
+    assert Full.calls == 1   # the condition's rates are cached

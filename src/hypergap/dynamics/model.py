@@ -37,16 +37,18 @@ import enum
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
+from hypergap.model.full import INPUT_LIMITS, RateDerivatives
 from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
 from hypergap.vocabulary import VARIABLES, AeroCoefficients, VehicleConstants
 
-__all__ = ["DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0", "load_model"]
+__all__ = ["DampedFullModel", "DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0",
+           "load_model"]
 
 #: Standard gravity g0 [m/s^2] (US 1976).
 #: Effective Earth radius r0 of US 1976 [m] (the radius of its geopotential altitude).
@@ -215,10 +217,13 @@ class FlightModel:
         """Wrap the full aero-propulsive model (:class:`hypergap.model.FullModel`).
 
         Its ``evaluate`` returns a result with ``.coefficients`` and ``.vehicle_constants``;
-        partials are taken by central differences (the full model is not complex-safe).  When
-        the result also has ``CL_q`` and ``Cm_q`` (dC/dq_hat), they are the rate derivatives.
+        partials are taken by central differences (the full model is not complex-safe).  A
+        model with ``rate_derivatives(alpha, delta_e, mach)`` (:class:`DampedFullModel`, as
+        :class:`hypergap.model.FullModel`) gives the pitch damping CL_q, Cm_q; the others are
+        rate-independent.
         """
-        adapter = _FullModelAdapter(full_model)
+        adapter = _DampedFullModelAdapter(full_model) if isinstance(
+            full_model, DampedFullModel) else _FullModelAdapter(full_model)
         return cls(adapter, adapter.vehicle, domain=getattr(full_model, "domain", None), g=g,
                    name=name, earth=earth, **kw)
 
@@ -359,8 +364,18 @@ def _as_stack(c, shape) -> np.ndarray:
     return arr
 
 
+@runtime_checkable
+class DampedFullModel(Protocol):
+    """What :meth:`FlightModel.from_full_model` needs for pitch damping: the
+    :meth:`hypergap.model.FullModel.rate_derivatives` method."""
+
+    def rate_derivatives(self, alpha, delta_e, mach) -> RateDerivatives:
+        """CL_q, Cm_q at (alpha, delta_e, mach)."""
+
+
 class _FullModelAdapter:
-    """Present :class:`hypergap.model.FullModel` as a coefficient object."""
+    """Present :class:`hypergap.model.FullModel` (or a stand-in with ``evaluate`` returning a
+    result with ``.coefficients``) as a rate-independent coefficient object."""
 
     def __init__(self, full_model) -> None:
         self.full_model = full_model
@@ -375,41 +390,60 @@ class _FullModelAdapter:
         self.domain = getattr(full_model, "domain", None)
         self.hard_limits = _full_model_limits()
 
-    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> AeroCoefficients:
-        r = self.full_model.evaluate(alpha, delta_e, mach, phi, altitude)
-        c = r.coefficients
-        rates = _full_model_rates(r)
-        if rates is None or not np.any(np.asarray(q_hat) != 0.0):
+    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
+        return self.full_model.evaluate(alpha, delta_e, mach, phi, altitude).coefficients
+
+
+class _DampedFullModelAdapter(_FullModelAdapter):
+    """The full model with its pitch damping: C(q_hat) = C + q_hat C_q for CL and Cm, the
+    quasi-steady first-order form of a format-2 model file (docs/pitch-damping.md).
+
+    The rate derivatives come from :meth:`hypergap.model.FullModel.rate_derivatives`; the
+    last :data:`_RATE_CACHE` conditions are kept (a linearization asks for the same
+    condition's rates after its coefficients).
+    """
+
+    def __init__(self, full_model: DampedFullModel) -> None:
+        super().__init__(full_model)
+        # ((key, (CL_q, Cm_q)), ...), newest first; replaced whole (an immutable tuple)
+        self._recent: tuple = ()
+
+    def _rates(self, alpha, delta_e, mach) -> tuple[np.ndarray, np.ndarray]:
+        arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                     (alpha, delta_e, mach)))
+        key = (arrs[0].shape, *(a.tobytes() for a in arrs))
+        for k, v in self._recent:
+            if k == key:
+                return v
+        r = self.full_model.rate_derivatives(*arrs)
+        v = (np.asarray(r.CL_q, dtype=float), np.asarray(r.Cm_q, dtype=float))
+        self._recent = ((key, v),) + self._recent[:_RATE_CACHE - 1]
+        return v
+
+    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=None) -> AeroCoefficients:
+        c = super().evaluate(alpha, delta_e, mach, phi, altitude)
+        if q_hat is None or not np.any(np.asarray(q_hat) != 0.0):
             return c
+        cl_q, cm_q = self._rates(alpha, delta_e, mach)
         qh = np.asarray(q_hat, dtype=float)
-        return AeroCoefficients(CL=np.asarray(c.CL) + qh * rates[0], CD=c.CD,
-                                Cm=np.asarray(c.Cm) + qh * rates[1], CT=c.CT)
+        return AeroCoefficients(CL=np.asarray(c.CL) + qh * cl_q, CD=c.CD,
+                                Cm=np.asarray(c.Cm) + qh * cm_q, CT=c.CT)
 
     def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """(CL_q, 0, Cm_q, 0) of the full model's result, zero when it has none."""
-        r = self.full_model.evaluate(alpha, delta_e, mach, phi, altitude)
-        shape = np.shape(np.asarray(r.coefficients.CL))
-        rates = _full_model_rates(r)
-        if rates is None:
-            return np.zeros((4,) + shape)
+        """(CL_q, 0, Cm_q, 0) [-], shape (4, ...) over the broadcast of the five inputs."""
+        shape = np.broadcast_shapes(*(np.shape(v) for v in
+                                      (alpha, delta_e, mach, phi, altitude)))
+        cl_q, cm_q = self._rates(alpha, delta_e, mach)
         z = np.zeros(shape)
-        return np.stack([np.broadcast_to(rates[0], shape), z, np.broadcast_to(rates[1], shape),
-                         z])
+        return np.stack([np.broadcast_to(cl_q, shape), z, np.broadcast_to(cm_q, shape), z])
 
 
-def _full_model_rates(result):
-    """(CL_q, Cm_q) of a full-model result (the ``FullModelResult.CL_q`` / ``.Cm_q`` fields of
-    the viscous/rate full model), or ``None`` when the result has no rate derivatives."""
-    cl_q, cm_q = getattr(result, "CL_q", None), getattr(result, "Cm_q", None)
-    if cl_q is None or cm_q is None:
-        return None
-    return np.asarray(cl_q, dtype=float), np.asarray(cm_q, dtype=float)
+#: Conditions whose rate derivatives a damped full-model adapter keeps.
+_RATE_CACHE = 8
 
 
 def _full_model_limits() -> dict:
     """Input ranges accepted by :class:`hypergap.model.FullModel` (``model.full.INPUT_LIMITS``)."""
-    from hypergap.model.full import INPUT_LIMITS
-
     return {var: (float(lo), float(hi)) for var, (lo, hi) in INPUT_LIMITS.items()}
 
 

@@ -4,10 +4,11 @@ The vehicle constants and coefficient sets it returns are the shared types of
 :mod:`hypergap.vocabulary` (import them from there).
 """
 
-from hypergap.model.full import FullModel, FullModelResult, ModelCurves
+from hypergap.model.full import FullModel, FullModelResult, ModelCurves, RateDerivatives
 
 __all__ = [
     "FullModel",
     "FullModelResult",
     "ModelCurves",
+    "RateDerivatives",
 ]

@@ -42,7 +42,8 @@ from hypergap.propulsion import CombustionParameters, ScramjetPerformance, scram
 from hypergap.validation import InputError, check_range
 from hypergap.vocabulary import AeroCoefficients, VehicleConstants, dynamic_pressure
 
-__all__ = ["AeroPart", "FullModel", "FullModelResult", "INPUT_LIMITS", "ModelCurves", "Q_HAT_STEP"]
+__all__ = ["AeroPart", "FullModel", "FullModelResult", "INPUT_LIMITS", "ModelCurves", "Q_HAT_STEP",
+           "RateDerivatives"]
 
 #: Accepted ranges of the conditions (SI, rad).
 ALPHA_LIMIT = np.pi / 6.0
@@ -59,9 +60,11 @@ INPUT_LIMITS: Mapping[str, tuple[float, float]] = MappingProxyType({
 
 #: condition x panel elements per chunk (bounds temporaries to a few tens of MiB)
 _CHUNK = 1 << 17
-#: Step in q_hat of the central difference for CL_q, Cm_q [-] (truncation O(step^2) ~ 1e-8
-#: relative; the pressure laws are smooth in the inclination through theta = 0).
-Q_HAT_STEP = 1e-3
+#: Step in q_hat of the one-sided difference for CL_q, Cm_q [-].  Measured on the default
+#: vehicle (docs/pitch-damping.md): truncation about 2e-6 relative against a 1e-6 step where the
+#: loads are smooth in q_hat; a panel changing branch within the step (a kink) makes the
+#: result that secant.  Round-off eps |C| / step ~ 1e-13.  q_hat in flight is ~ 1e-4..1e-3.
+Q_HAT_STEP = 1e-4
 
 
 @dataclass(frozen=True)
@@ -93,6 +96,25 @@ class AeroPart:
 
 
 @dataclass(frozen=True)
+class RateDerivatives:
+    """Pitch-damping derivatives of the full model (:meth:`FullModel.rate_derivatives`).
+
+    Attributes
+    ----------
+    CL_q, Cm_q : numpy.ndarray
+        dCL/dq_hat, dCm/dq_hat (about the CG), q_hat = q c / (2 V) positive nose up [-], in
+        the broadcast shape of (alpha, delta_e, mach).  From the pressure loads only, so they
+        do not depend on phi or the altitude.
+    valid : numpy.ndarray of bool
+        False where a panel pressure failed.
+    """
+
+    CL_q: np.ndarray
+    Cm_q: np.ndarray
+    valid: np.ndarray
+
+
+@dataclass(frozen=True)
 class FullModelResult:
     """Aero-propulsive coefficients, forces and moments at many flight conditions.
 
@@ -107,7 +129,8 @@ class FullModelResult:
         Skin-friction part of CD, CL, Cm [-] (zeros when friction is disabled).
     CL_q, Cm_q : numpy.ndarray or None
         Pitch-damping derivatives dCL/dq_hat, dCm/dq_hat, q_hat = q c / (2 V) positive nose up
-        [-] (central difference of the rotating-panel loads; ``None`` unless ``rates=True``).
+        [-] (one-sided difference of the rotating-panel pressure loads; ``None`` unless
+        ``rates=True``).
     lift, drag : numpy.ndarray
         q S CL, q S CD [N].
     pitching_moment : numpy.ndarray
@@ -295,8 +318,10 @@ class FullModel:
             Geometric altitude [m] (US 1976 freestream for the skin friction); ``None``
             leaves the friction out (inviscid).
         rates : bool
-            Also compute CL_q and Cm_q (central difference in q_hat, step
-            :data:`Q_HAT_STEP`, two more panel evaluations).
+            Also compute CL_q and Cm_q: a one-sided difference in q_hat (step
+            :data:`Q_HAT_STEP`) of the rotating-panel *pressure* loads, one more inviscid
+            panel evaluation.  The friction part of the rate derivatives is left out (measured
+            below 0.1 % of Cm_q and 0.3 % of CL_q on the default vehicle, docs/pitch-damping.md).
 
         Returns
         -------
@@ -309,9 +334,10 @@ class FullModel:
             atm = standard_atmosphere(altitude)
             p_inf = np.asarray(atm.pressure, dtype=float).reshape(-1)
             t_inf = np.asarray(atm.temperature, dtype=float).reshape(-1)
-        steps = (0.0, Q_HAT_STEP, -Q_HAT_STEP) if rates else (0.0,)
-        tot = np.zeros((len(steps), n, 6))
+        tot = np.zeros((n, 6))
         fric = np.zeros((n, 6))
+        # pressure loads at q_hat = Q_HAT_STEP minus those at 0 (the rate difference)
+        rot = np.zeros((n, 6)) if rates else None
         failed = np.zeros(n, dtype=bool)
         mesh, comp, ref, method, g = self.mesh, self._components, self.reference, self.method, \
             self.gamma
@@ -337,16 +363,17 @@ class FullModel:
                     fr = FrictionInputs(x, p_inf[i0:i1, None], t_inf[i0:i1, None],
                                         self.combustion.gas_constant, self.viscous)
                 m = mach[i0:i1, None]
-                for k, qh in enumerate(steps):
-                    qv = None if qh == 0.0 else np.full(i1 - i0, qh)
-                    pres, f, _, flags = panel_chunk_loads(
-                        *geom, d, m, g, method, ref, weights=w, q_hat=qv,
-                        friction=fr)
-                    tot[k, i0:i1] += pres if f is None else pres + f
-                    if k == 0:
-                        failed[i0:i1] |= (flags == PanelFlag.FAILED).any(axis=1)
-                        if f is not None:
-                            fric[i0:i1] += f
+                pres, f, _, flags = panel_chunk_loads(*geom, d, m, g, method, ref, weights=w,
+                                                      friction=fr)
+                failed[i0:i1] |= (flags == PanelFlag.FAILED).any(axis=1)
+                tot[i0:i1] += pres
+                if f is not None:
+                    fric[i0:i1] += f
+                if rot is not None:
+                    pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, ref, weights=w,
+                                                     q_hat=np.full(i1 - i0, Q_HAT_STEP))
+                    rot[i0:i1] += pq - pres
+                    failed[i0:i1] |= (fq == PanelFlag.FAILED).any(axis=1)
         ca, sa = np.cos(alpha), np.sin(alpha)
 
         def lift(c):
@@ -355,11 +382,11 @@ class FullModel:
         def drag(c):
             return c[..., 0] * ca + c[..., 2] * sa
 
-        t0 = tot[0]
+        t0 = tot + fric
         cl_q = cm_q = None
-        if rates:
-            cl_q = (lift(tot[1]) - lift(tot[2])) / (2.0 * Q_HAT_STEP)
-            cm_q = (tot[1, :, 4] - tot[2, :, 4]) / (2.0 * Q_HAT_STEP)
+        if rot is not None:
+            cl_q = lift(rot) / Q_HAT_STEP
+            cm_q = rot[:, 4] / Q_HAT_STEP
         return AeroPart(
             CL=lift(t0), CD=drag(t0), Cm=t0[:, 4].copy(),
             CL_friction=lift(fric), CD_friction=drag(fric), Cm_friction=fric[:, 4].copy(),
@@ -383,8 +410,8 @@ class FullModel:
         altitude : array_like
             Geometric altitude [m], in [0, 86000].
         rates : bool
-            Also compute the pitch-damping derivatives CL_q, Cm_q (two more panel
-            evaluations, about 3x the aerodynamic cost); ``False`` (default) leaves them
+            Also compute the pitch-damping derivatives CL_q, Cm_q (one more inviscid panel
+            evaluation, see :meth:`aero_coefficients`); ``False`` (default) leaves them
             ``None``.
 
         Returns
@@ -436,6 +463,39 @@ class FullModel:
             CL_q=None if aero.CL_q is None else rs(aero.CL_q),
             Cm_q=None if aero.Cm_q is None else rs(aero.Cm_q),
         )
+
+    def rate_derivatives(self, alpha, delta_e, mach) -> RateDerivatives:
+        """Pitch-damping derivatives CL_q, Cm_q at broadcast (alpha, delta_e, mach).
+
+        The same one-sided difference of the rotating-panel pressure loads as
+        ``evaluate(..., rates=True)`` (quasi-steady: each panel sees V + omega x r, Etkin &
+        Reid, *Dynamics of Flight*, 3rd ed., ch. 5; :func:`hypergap.aero.panel_loads`),
+        at the cost of two inviscid panel evaluations: about 0.6 of one viscous ``evaluate``
+        (docs/pitch-damping.md).
+
+        Parameters
+        ----------
+        alpha, delta_e : array_like
+            Angle of attack and elevon deflection [rad], |.| <= pi/6.
+        mach : array_like
+            Mach number [-], in [1.5, 25].
+
+        Returns
+        -------
+        RateDerivatives
+        """
+        a = check_range("alpha", alpha, -ALPHA_LIMIT, ALPHA_LIMIT, unit="rad")
+        d = check_range("delta_e", delta_e, -DELTA_E_LIMIT, DELTA_E_LIMIT, unit="rad")
+        m = check_range("mach", mach, *MACH_RANGE)
+        try:
+            arrs = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (a, d, m)))
+        except ValueError as exc:
+            raise InputError("alpha", f"conditions do not broadcast: {exc}") from exc
+        shape = arrs[0].shape
+        aero = self.aero_coefficients(*(np.ascontiguousarray(x).reshape(-1) for x in arrs),
+                                      rates=True)
+        return RateDerivatives(CL_q=aero.CL_q.reshape(shape), Cm_q=aero.Cm_q.reshape(shape),
+                               valid=aero.valid.reshape(shape))
 
     def curves(self, mach: float, altitude: float, alphas, delta_es, phi: float = 0.0
                ) -> ModelCurves:

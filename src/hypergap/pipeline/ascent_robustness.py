@@ -23,7 +23,7 @@ from hypergap.analysis.scheduling import schedule_ascent
 from hypergap.dynamics import FlightModel
 from hypergap.flightcontrol import simulate_ascent
 from hypergap.pipeline import stages
-from hypergap.pipeline.surrogate_stage import fit_full_model, vehicle_hash
+from hypergap.pipeline.surrogate_stage import database_function, fit_full_model, vehicle_hash
 from hypergap.records import FORMAT_KEY, Record, StaleRecord
 from hypergap.robust import ncf_margin
 from hypergap.surrogate.modelfile import dumps_model_file
@@ -104,13 +104,11 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
         v2 = OperatingPoint.from_mach(m2, h2).velocity
         db = cfg.database
 
-        def func(x):
-            return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4])
-
         rb = cfg.robustness
         reference = FlightModel.from_full_model(full, earth=cfg.run.earth)
         out = refine_surrogate(
-            res, func, full.vehicle_constants, reference, *path.conditions,
+            res, database_function(full), full.vehicle_constants, reference,
+            *path.conditions,
             target=sg.max_nu_gap_fraction * b0, bounds=stages.trim_bounds(cfg),
             input_scale=rb.input_scale, output_scale=rb.output_scale,
             max_rounds=sg.refinement_rounds, samples_per_round=sg.refinement_samples,

@@ -48,7 +48,8 @@ def _surrogate_results(sur: SurrogateStage | None) -> dict | None:
             entry.update(rec)
         else:
             entry["paper_structure"] = rec
-        entry["paper_table1"] = {"vaf": paper.TABLE1[k][0], "rmse": paper.TABLE1[k][1]}
+        if k in paper.TABLE1:   # the rate derivatives CL_q, Cm_q have no paper value
+            entry["paper_table1"] = {"vaf": paper.TABLE1[k][0], "rmse": paper.TABLE1[k][1]}
     return out
 
 

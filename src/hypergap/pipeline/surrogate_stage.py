@@ -33,7 +33,8 @@ from hypergap.surrogate.fitting import FitMethod, Selection
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
-__all__ = ["ScreeningSummary", "SurrogateStage", "fit_figures", "fit_full_model",
+__all__ = ["FULL_MODEL_REVISION", "ScreeningSummary", "SurrogateStage", "database_function",
+           "fit_figures", "fit_full_model",
            "run_surrogate_stage", "surrogate_bounds", "surrogate_settings", "vehicle_hash",
            "write_fit_figures", "write_table1"]
 
@@ -126,9 +127,24 @@ class SurrogateStage(Record):
         return {r.coefficient: r for r in self.table if r.structure == "selected"}
 
 
+#: Revision of what the full model gives the database and the flight model (bumped when that
+#: changes without a change of the vehicle text: 2 = pitch damping CL_q, Cm_q, issue #15).
+FULL_MODEL_REVISION = 2
+
+
 def vehicle_hash(cfg: RunConfig) -> str:
     """Content hash of the vehicle text: the database cache key and the stages' upstream."""
-    return content_hash("vehicle", cfg.vehicle_text, __version__)
+    return content_hash("vehicle", cfg.vehicle_text, __version__, FULL_MODEL_REVISION)
+
+
+def database_function(full: FullModel):
+    """The function the databases sample: the full model's whole result at an (n, 5) array of
+    points, with the rate derivatives CL_q, Cm_q (the database reads them and the per-point
+    ``aero_valid`` flags)."""
+    def func(x):
+        return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4], rates=True)
+
+    return func
 
 
 def surrogate_settings(cfg: RunConfig) -> SurrogateSettings:
@@ -150,11 +166,7 @@ def fit_full_model(cfg: RunConfig, full: FullModel, *, progress=None,
                    cache_dir: Path | None = None) -> SurrogateResult:
     """Database, IFFD screening and polynomial fits of ``full`` with the run's settings and
     bounds (paper section 2.3); databases cached in ``cache_dir`` by :func:`vehicle_hash`."""
-    def func(x):
-        # the whole result: the database reads its per-point validity (aero_valid) flags
-        return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4])
-
-    return build_surrogate(func, surrogate_bounds(cfg), surrogate_settings(cfg),
+    return build_surrogate(database_function(full), surrogate_bounds(cfg), surrogate_settings(cfg),
                            progress=progress, cache_dir=cache_dir, cache_key=vehicle_hash(cfg))
 
 

@@ -161,7 +161,8 @@ class SurrogateResult:
     paper_fits : Mapping[str, PolynomialFit]
         Fits of the paper's Eq. 20 structure (empty if not requested).
     table : tuple of TableRow
-        The Table 1 analogue.
+        The Table 1 analogue: held-out metrics of every fit (the rate derivatives CL_q, Cm_q
+        too, when fitted).
     cache_key : str
         Hash of the caller's key and the settings.
     rate_fits : Mapping[str, PolynomialFit]
@@ -201,10 +202,6 @@ class SurrogateResult:
             "hypergap_version": __version__,
             "metrics": metrics,
         }
-        if self.rate_fits:
-            prov["rate_metrics"] = {k: {"vaf": f.metrics.vaf, "rmse": f.metrics.rmse,
-                                        "n_terms": f.polynomial.n_terms}
-                                    for k, f in self.rate_fits.items()}
         rates = {_RATE_BASE[k]: f.polynomial for k, f in self.rate_fits.items()}
         return ModelFile(name=name, vehicle=vehicle,
                          coefficients={k: self.fits[k].polynomial for k in COEFFICIENT_NAMES},
@@ -364,6 +361,7 @@ def fit_all(train: SampleDatabase, val: SampleDatabase, screening: Mapping[str, 
                 validation=(Xv, val.rate(name)[val.valid]), method=s.method,
                 selection=s.selection, max_terms=s.max_terms,
                 min_improvement=s.min_improvement, bounds=b)
+            rows.append(_row(name, "selected", rate_fits[name]))   # reported like the others
     return fits, paper, rows, rate_fits
 
 
