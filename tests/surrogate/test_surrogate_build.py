@@ -166,13 +166,14 @@ def test_cli_cache_key_is_the_vehicle_content_hash():
     import hypergap
     from hypergap.config import load_run_config
     from hypergap.hashing import content_hash
-    from hypergap.pipeline.surrogate_stage import vehicle_hash
+    from hypergap.pipeline.surrogate_stage import FULL_MODEL_REVISION, vehicle_hash
 
     cfg = load_run_config(None)
     default_text = resources.files("hypergap.data").joinpath("default_vehicle.toml").read_text()
     assert cfg.vehicle_text == default_text
     key = vehicle_hash(cfg)   # the database cache key of hypergap run and hypergap surrogate
-    assert key == content_hash("vehicle", default_text, hypergap.__version__)
+    assert key == content_hash("vehicle", default_text, hypergap.__version__,
+                               FULL_MODEL_REVISION)
     edited = dataclasses.replace(cfg, vehicle_text=default_text.replace("length = 30.0",
                                                                        "length = 30.5"))
     assert edited.vehicle_text != default_text
