@@ -1,4 +1,4 @@
-"""Mesh invariants of the default vehicle: closed components (Euler characteristic 2), no
+"""Mesh invariants of the default vehicle: one closed surface (Euler characteristic 2), no
 degenerate triangles, sum n A = 0, outward volume, tags, elevon motion."""
 
 from __future__ import annotations
@@ -20,18 +20,22 @@ def _edge_counts(faces: np.ndarray) -> np.ndarray:
     return counts
 
 
-def test_components_closed_euler_two(vehicle):
+def test_one_closed_surface_euler_two(vehicle):
+    # body + engine and both wings joined: one sphere-like surface, chi = V - E + F = 2
     m = vehicle.base_mesh
     assert m.is_closed
-    assert m.component_count == 3  # body + engine, two wings
-    comp = m.face_component
-    for c in range(m.component_count):
-        f = m.faces[comp == c]
-        verts = np.unique(f)
-        n_e = _edge_counts(f)
-        assert np.all(n_e == 2)  # every edge shared by exactly two faces
-        chi = verts.size - n_e.size + f.shape[0]
-        assert chi == 2
+    assert m.component_count == 1
+    f = m.faces
+    verts = np.unique(f)
+    n_e = _edge_counts(f)
+    assert np.all(n_e == 2)  # every edge shared by exactly two faces
+    assert verts.size - n_e.size + f.shape[0] == 2
+    # consistent winding: each edge is traversed once in each direction
+    directed = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    key = directed[:, 0] * m.n_vertices + directed[:, 1]
+    rev = directed[:, 1] * m.n_vertices + directed[:, 0]
+    assert np.unique(key).size == key.size
+    assert np.all(np.isin(rev, key))
 
 
 def test_face_count_moderate(vehicle):
@@ -43,21 +47,19 @@ def test_closed_surface_sums(vehicle):
     na = (m.normals * m.areas[:, None]).sum(axis=0)
     assert np.max(np.abs(na)) < 1e-9 * m.surface_area
     assert m.volume > 0.0
-    # every component separately encloses a positive volume
-    v = m.vertices[m.faces]
-    vol6 = np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2]))
-    for c in range(m.component_count):
-        assert vol6[m.face_component == c].sum() > 0.0
 
 
-def test_no_degenerate_faces_at_large_deflection(vehicle):
+def test_no_degenerate_faces_at_large_deflection(vehicle, cut_faces):
+    uncut = ~cut_faces(vehicle)
     for d in np.radians([-30.0, -12.0, 0.0, 14.0, 30.0]):
         m = vehicle.mesh(d)
         v = m.vertices[m.faces]
         edges = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 1], v[:, 0] - v[:, 2]], axis=1)
         lmax = np.linalg.norm(edges, axis=2).max(axis=1)
-        # height over longest edge: no sliver below 1e-4
-        assert np.min(2.0 * m.areas / lmax**2) > 1e-4
+        # height over longest edge: no sliver below 1e-4 except along the wing-body
+        # intersection curves (re-triangulated by the join; they never move with delta_e, and
+        # PanelMesh rejects any face below 1e-12)
+        assert np.min((2.0 * m.areas / lmax**2)[uncut]) > 1e-4
         na = (m.normals * m.areas[:, None]).sum(axis=0)
         assert np.max(np.abs(na)) < 1e-9 * m.surface_area
 

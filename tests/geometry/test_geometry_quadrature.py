@@ -1,5 +1,9 @@
 """Mesh volume and areas against an independent quadrature of the same CST surfaces, for the
-default vehicle and for random variations of it (hypothesis); no buried panels."""
+default vehicle and for random variations of it (hypothesis).
+
+The quadrature integrates the analytic body and bare wings, so it is compared with the three
+separate shells before the join (``shells`` fixture, tests/geometry/conftest.py); the joined
+surface is checked against those shells in test_geometry_join.py."""
 
 from __future__ import annotations
 
@@ -26,16 +30,24 @@ def _rel(a, b):
     return abs(a / b - 1.0)
 
 
-def test_default_volume_and_areas(vehicle):
+def _figures(m):
+    """(volume, wetted area, planform area) of a mesh, as Vehicle defines them."""
+    wet = ~m.tag_mask("inlet_capture", "nozzle_exit")
+    return (m.volume, float(m.areas[wet].sum()),
+            float(-(m.areas * np.minimum(m.normals[:, 2], 0.0)).sum()))
+
+
+def test_default_volume_and_areas(vehicle, shells):
     q = vehicle_quadrature(vehicle)
-    assert _rel(vehicle.volume, q.volume) < TOL
-    assert _rel(vehicle.wetted_area, q.wetted_area) < TOL
-    assert _rel(vehicle.planform_area, q.planform_area) < TOL
-    m = vehicle.base_mesh
+    m = shells(vehicle)
+    vol, wet, plan = _figures(m)
+    assert _rel(vol, q.volume) < TOL
+    assert _rel(wet, q.wetted_area) < TOL
+    assert _rel(plan, q.planform_area) < TOL
     assert _rel(m.areas[m.tag_mask("base")].sum(), q.base_area) < TOL
 
 
-def test_refinement_converges_at_second_order():
+def test_refinement_converges_at_second_order(shells):
     cfg = load_vehicle_config()
     q = vehicle_quadrature(build_vehicle(cfg))
     errs = []
@@ -47,16 +59,16 @@ def test_refinement_converges_at_second_order():
             wall_points=mc.wall_points * k, wing_chord_points=mc.wing_chord_points * k,
             wing_span_points=mc.wing_span_points * k)
         v = build_vehicle(dataclasses.replace(cfg, mesh=fine))
-        errs.append(abs(v.volume / q.volume - 1.0))
+        errs.append(abs(shells(v).volume / q.volume - 1.0))
     # polygonal approximation of smooth surfaces: error ~ h^2 (a factor ~4 per halving)
     assert errs[1] < errs[0] / 2.5
 
 
-def test_wing_component_alone():
+def test_wing_component_alone(shells):
     # Wing volume, closed form: b I_T (t_r c_r + (t_r dc + c_r dt)/2 + dt dc/3) with
     # I_T = int T dxi; compare with the mesh volume of one wing component.
     v = build_vehicle(load_vehicle_config())
-    m = v.base_mesh
+    m = shells(v)
     w = v.wing.config
     it = v.wing.thickness_curve(np.linspace(0, 1, 200001))
     i_t = float(np.trapezoid(it, dx=1.0 / 200000))
@@ -72,51 +84,14 @@ def test_wing_component_alone():
     assert _rel(vol, exact) < TOL
 
 
-def _solid_angle_winding(points: np.ndarray, tri: np.ndarray) -> np.ndarray:
-    """Generalized winding number of points w.r.t. a closed triangle surface: the sum of the
-    signed solid angles of its triangles / 4 pi (Van Oosterom & Strackee, IEEE Trans. Biomed.
-    Eng. 30(2), 1983)."""
-    a = tri[None, :, 0] - points[:, None]
-    b = tri[None, :, 1] - points[:, None]
-    c = tri[None, :, 2] - points[:, None]
-    la, lb, lc = (np.linalg.norm(x, axis=2) for x in (a, b, c))
-    num = np.einsum("pfi,pfi->pf", a, np.cross(b, c))
-    den = (la * lb * lc + np.einsum("pfi,pfi->pf", a, b) * lc
-           + np.einsum("pfi,pfi->pf", b, c) * la + np.einsum("pfi,pfi->pf", c, a) * lb)
-    return (2.0 * np.arctan2(num, den)).sum(axis=1) / (4.0 * np.pi)
-
-
-def test_no_panel_inside_another_component(vehicle):
-    m = vehicle.base_mesh
-    comp = m.face_component
-    tri = m.vertices[m.faces]
-    body = comp[m.tag_mask("fuselage")][0]
-    for k in range(m.component_count):
-        if k == body:
-            continue
-        # the wing faces nearest the body (root cap and root strip) are the candidates
-        sel = np.flatnonzero(comp == k)
-        cen = m.centroids[sel]
-        near = sel[np.argsort(np.abs(cen[:, 1]))[:80]]
-        wn = _solid_angle_winding(m.centroids[near], tri[comp == body])
-        assert np.all(np.abs(wn) < 1e-6)
-        # and the body faces next to the wing root lie outside the wing
-        bsel = np.flatnonzero(comp == body)
-        bc = m.centroids[bsel]
-        yk = np.sign(m.centroids[sel[0], 1])
-        close = bsel[(bc[:, 1] * yk > 1.5) & (bc[:, 0] > vehicle.wing.root_le_x - 1.0)]
-        wn2 = _solid_angle_winding(m.centroids[close[::max(1, close.size // 100)]], tri[comp == k])
-        assert np.all(np.abs(wn2) < 1e-6)
-
-
-def test_winding_number_sanity(vehicle):
+def test_winding_number_sanity(vehicle, winding):
     # a point well inside the body has winding number 1
     m = vehicle.base_mesh
     comp = m.face_component
     body = comp[m.tag_mask("fuselage")][0]
     x = 15.0
     z = 0.5 * (vehicle.fuselage.top(x) + vehicle.layout.keel(np.array([x]))[0])
-    wn = _solid_angle_winding(np.array([[x, 0.0, float(z)]]), m.vertices[m.faces[comp == body]])
+    wn = winding(np.array([[x, 0.0, float(z)]]), m.vertices[m.faces[comp == body]])
     assert wn[0] == pytest.approx(1.0, abs=1e-9)
 
 
@@ -133,7 +108,8 @@ def test_winding_number_sanity(vehicle):
     delta_e=st.floats(-30.0, 30.0),
 )
 def test_invariants_over_designs(sweep, semispan, tip_chord, incidence, width_fraction, lip_x,
-                                 chord_fraction, stations, delta_e, vehicle):
+                                 chord_fraction, stations, delta_e, vehicle, shells,
+                                 cut_faces):
     cfg = load_vehicle_config()
     # the engine must fit under the body with its side margin (else refused by design, tested
     # in test_geometry_config): draw the width as a fraction of the widest that fits behind
@@ -156,15 +132,19 @@ def test_invariants_over_designs(sweep, semispan, tip_chord, incidence, width_fr
     )
     v = build_vehicle(cfg)
     m = v.mesh(np.radians(delta_e))
-    assert m.is_closed and m.component_count == 3
-    assert m.euler_characteristic == 6  # three spheres
+    assert m.is_closed and m.component_count == 1
+    assert m.euler_characteristic == 2  # one sphere: body and wings joined
     na = (m.normals * m.areas[:, None]).sum(axis=0)
     assert np.max(np.abs(na)) < 1e-9 * m.surface_area
     q = vehicle_quadrature(v)
-    assert _rel(v.volume, q.volume) < TOL
-    assert _rel(v.wetted_area, q.wetted_area) < TOL
-    assert _rel(v.planform_area, q.planform_area) < TOL
-    # deflection keeps every face far from degenerate
+    vol, wet, plan = _figures(shells(v))
+    assert _rel(vol, q.volume) < TOL
+    assert _rel(wet, q.wetted_area) < TOL
+    assert _rel(plan, q.planform_area) < TOL
+    # the join only adds the fairings outside the body: volume and planform grow
+    assert v.volume > vol and v.planform_area > plan
+    # deflection keeps every face not cut by the join far from degenerate
     e = m.vertices[m.faces]
     lmax = np.linalg.norm(e - np.roll(e, 1, axis=1), axis=2).max(axis=1)
-    assert np.min(2.0 * m.areas / lmax**2) > 1e-4
+    uncut = ~cut_faces(v)
+    assert np.min((2.0 * m.areas / lmax**2)[uncut]) > 1e-4

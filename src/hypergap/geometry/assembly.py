@@ -1,4 +1,4 @@
-"""Assembly of the vehicle surface: body + engine pod as one closed surface, two closed wings.
+"""Assembly of the vehicle shells: body + engine pod as one closed surface, two closed wings.
 
 Body rings (one per x station) run around the section: across the engine strip of the
 underside (the cowl and a side wall along the engine), outboard along the lower surface to the
@@ -9,6 +9,7 @@ strip points jump from the underside to the cowl, which makes the inlet capture 
 nozzle exit plane mesh faces; all other points of the duplicate rings coincide and are welded.
 The engine's internal duct is not meshed: the surface closes over it through those two planes.
 The nose ring collapses to a point (welded) and a zipper closes the base.
+The shells are joined into one surface by :mod:`hypergap.geometry.join`.
 """
 
 from __future__ import annotations
@@ -152,18 +153,31 @@ def body_surface(fus: Fuselage, m: MeshConfig):
     return v, f2, tags[kept]
 
 
-def wing_surface(wing: WingGeometry, mirror: bool):
+def wing_surface(wing: WingGeometry, mirror: bool, root_fairing: np.ndarray | None = None):
     """Vertices, faces, tags and moving-vertex mask of one closed wing.
+
+    Parameters
+    ----------
+    wing : WingGeometry
+    mirror : bool
+        The port wing (mirror image in y).
+    root_fairing : numpy.ndarray, shape (n_loop, 3), optional
+        Starboard ring prepended inboard of the root ring (the inner end of the root fairing,
+        :func:`hypergap.geometry.join.root_fairing_ring`); the cap then closes it.
 
     Returns
     -------
     (vertices (n, 3), faces (f, 3), tags (f,), moving (n,) bool)
     """
     pts, ring_xi = wing.grid()
+    moving = wing.moving_mask(ring_xi)
+    if root_fairing is not None:
+        pts = np.concatenate([root_fairing[None], pts])
+        moving = np.concatenate([np.zeros((1, moving.shape[1]), dtype=bool), moving])
     n_eta, n_loop, _ = pts.shape
     nh = n_loop // 2  # LE index in the ring
     verts = pts.reshape(-1, 3).copy()
-    moving = wing.moving_mask(ring_xi).reshape(-1)
+    moving = moving.reshape(-1)
     faces = ring_grid_faces(n_eta, n_loop)
     # caps in the (x, z) plane: upper chain LE -> TE, lower chain LE -> TE
     up = np.concatenate([np.arange(nh, 0, -1), [0]])

@@ -13,17 +13,18 @@ from functools import cached_property
 import numpy as np
 
 from hypergap.geometry.assembly import TAG_NAMES, body_surface, wing_surface
-from hypergap.geometry.config import VehicleConfig
+from hypergap.geometry.config import MeshConfig, VehicleConfig
 from hypergap.geometry.elevon import HingeSet
 from hypergap.geometry.engine import EngineLayout, design_engine
 from hypergap.geometry.flowpath import FlowpathStations
 from hypergap.geometry.fuselage import Fuselage
+from hypergap.geometry.join import join_shells, root_fairing_ring
 from hypergap.geometry.massprops import MassProperties, compute_mass_properties
 from hypergap.geometry.wing import WingGeometry
 from hypergap.mesh import PanelMesh, Reference
 from hypergap.validation import check_finite
 
-__all__ = ["Vehicle", "VehicleSummary", "build_vehicle", "EXCLUDED_TAGS"]
+__all__ = ["Vehicle", "VehicleSummary", "build_vehicle", "vehicle_shells", "EXCLUDED_TAGS"]
 
 #: Faces whose forces belong to the propulsion model (left out of the panel integration).
 EXCLUDED_TAGS: tuple[str, ...] = ("inlet_capture", "nozzle_exit")
@@ -85,6 +86,10 @@ class Vehicle:
         Moving vertices and their hinge axes.
     mass : MassProperties
     reference : Reference
+    surface_parts : ndarray of int, shape (n_faces,)
+        Shell each face comes from: 0 body + engine, 1 starboard wing, 2 port wing (with their
+        root fairings).  The grouping of the skin-friction running lengths (each wing's boundary
+        layer starts at its own leading edge, not at the nose).
     """
 
     config: VehicleConfig
@@ -96,6 +101,7 @@ class Vehicle:
     hinges: HingeSet
     mass: MassProperties
     reference: Reference
+    surface_parts: np.ndarray
 
     # ---------------------------------------------------------------- mesh
     def mesh(self, delta_e: float = 0.0) -> PanelMesh:
@@ -211,16 +217,13 @@ def build_vehicle(config: VehicleConfig) -> Vehicle:
     layout, flowpath = design_engine(config.engine, config.fuselage.length)
     fus = Fuselage(config.fuselage, layout)
     wing = WingGeometry(config.wing, config.elevon, config.mesh, fus, _bottom_z(fus))
-    vb, fb, tb = body_surface(fus, config.mesh)
-    vr, fr, tr, mr = wing_surface(wing, mirror=False)
-    vl, fl, tl, ml = wing_surface(wing, mirror=True)
-    o1, o2 = vb.shape[0], vb.shape[0] + vr.shape[0]
-    verts = np.concatenate([vb, vr, vl])
-    faces = np.concatenate([fb, fr + o1, fl + o2])
-    tags = np.concatenate([tb, tr, tl])
-    base = PanelMesh(verts, faces, tags, TAG_NAMES)
-    idx_r = np.flatnonzero(mr) + o1
-    idx_l = np.flatnonzero(ml) + o2
+    shells = vehicle_shells(fus, wing, config.mesh)
+    joined = join_shells([(v, f) for v, f, _, _ in shells])
+    tags = np.concatenate([t for _, _, t, _ in shells])[joined.origin]
+    base = PanelMesh(joined.vertices, joined.faces, tags, TAG_NAMES)
+    (_, _, _, mr), (_, _, _, ml) = shells[1], shells[2]
+    idx_r = joined.find_vertices(shells[1][0][mr])
+    idx_l = joined.find_vertices(shells[2][0][ml])
     p, d = wing.hinge_axis()
     pl = p * np.array([1.0, -1.0, 1.0])
     dl = -d * np.array([1.0, -1.0, 1.0])  # mirrored, then reversed to keep +y
@@ -228,7 +231,8 @@ def build_vehicle(config: VehicleConfig) -> Vehicle:
     ap = np.concatenate([np.tile(p, (idx_r.size, 1)), np.tile(pl, (idx_l.size, 1))])
     ad = np.concatenate([np.tile(d, (idx_r.size, 1)), np.tile(dl, (idx_l.size, 1))])
     pts = np.array(base.vertices[idx])
-    for a in (idx, pts, ap, ad):
+    parts = np.ascontiguousarray(joined.shell)
+    for a in (idx, pts, ap, ad, parts):
         a.flags.writeable = False
     hinges = HingeSet(idx, pts, ap, ad)
     wetted = ~base.tag_mask(*EXCLUDED_TAGS)
@@ -241,4 +245,30 @@ def build_vehicle(config: VehicleConfig) -> Vehicle:
         moment_point=tuple(float(c) for c in mass.cg),
         span=2.0 * (wing.root_y + config.wing.semispan),
     )
-    return Vehicle(config, fus, layout, wing, flowpath, base, hinges, mass, ref)
+    return Vehicle(config, fus, layout, wing, flowpath, base, hinges, mass, ref, parts)
+
+
+def vehicle_shells(fus: Fuselage, wing: WingGeometry, mesh: MeshConfig, *,
+                   fairings: bool = True) -> list[tuple]:
+    """The closed shells joined into the vehicle surface: body, starboard and port wing.
+
+    Parameters
+    ----------
+    fus : Fuselage
+    wing : WingGeometry
+    mesh : MeshConfig
+    fairings : bool
+        Extend each wing by its root fairing (:func:`hypergap.geometry.join.root_fairing_ring`);
+        ``False`` gives the bare wings touching the body (the three-shell surface of earlier
+        versions, kept for comparisons).
+
+    Returns
+    -------
+    list of (vertices, faces, tags, moving) for body, starboard wing, port wing
+        ``moving`` is the boolean vertex mask of the elevons (all False for the body).
+    """
+    vb, fb, tb = body_surface(fus, mesh)
+    ring = root_fairing_ring(wing.grid()[0][0], fus) if fairings else None
+    return [(vb, fb, tb, np.zeros(vb.shape[0], dtype=bool)),
+            wing_surface(wing, mirror=False, root_fairing=ring),
+            wing_surface(wing, mirror=True, root_fairing=ring)]

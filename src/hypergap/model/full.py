@@ -234,7 +234,10 @@ class FullModel:
         self.viscous = viscous
         mesh = vehicle.mesh(0.0)
         self.mesh = mesh
-        self._components = mesh.face_component
+        # running-length grouping: the vehicle's shells of origin (one surface, but each wing's
+        # boundary layer starts at its own leading edge); else the connected shells
+        parts = getattr(vehicle, "surface_parts", None)
+        self._components = mesh.face_component if parts is None else np.asarray(parts)
         integrate = np.asarray(vehicle.integration_mask, dtype=bool)
         if integrate.shape != (mesh.n_faces,):
             raise InputError("integration_mask", "integration_mask must have one entry per face")
