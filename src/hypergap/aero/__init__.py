@@ -13,18 +13,15 @@ from hypergap.aero.friction import (
     flat_plate_skin_friction,
     sutherland_viscosity,
 )
-from hypergap.aero.loads import (
-    FrictionInputs,
+from hypergap.aero.integration import (
     PanelCoefficients,
-    PanelLoads,
     coefficients_from_body_vectors,
     freestream_direction,
     integrate_loads,
     load_weights,
     local_inclination,
-    panel_chunk_loads,
-    panel_loads,
 )
+from hypergap.aero.loads import FrictionInputs, PanelLoads, panel_chunk_loads, panel_loads
 from hypergap.aero.pressure import PanelFlag, PanelMethod, panel_pressure_coefficients
 from hypergap.aero.viscous import (
     Freestream,

@@ -144,7 +144,7 @@ def panel_pressure_coefficients(
         number per flight condition.
     theta : array_like
         Local inclination of each panel to the freestream [rad] in [-pi/2, pi/2], positive on
-        windward panels (see :func:`hypergap.aero.loads.local_inclination`); shape
+        windward panels (see :func:`hypergap.aero.integration.local_inclination`); shape
         (..., n_panels).
     gamma : float or array_like
         Ratio of specific heats (> 1), broadcast like ``mach``.

@@ -390,7 +390,7 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np
 
     The friction force of a panel is tau A along its tangent flow direction
     t = (d - (d.n) n) / |d - (d.n) n| (none on panels normal to the flow); force and moment
-    columns as in :func:`hypergap.aero.loads.load_weights` (moments about the reference point,
+    columns as in :func:`hypergap.aero.integration.load_weights` (moments about the reference point,
     body frame, divided by (b, c, b)).
 
     Parameters
