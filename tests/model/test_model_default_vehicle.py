@@ -42,7 +42,8 @@ def test_model_equals_panel_loads_on_the_deflected_mesh(model):
     fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
     for i in range(des.size):
         pl = panel_loads(v.mesh(des[i]), machs[i], alphas[i], reference=model.reference,
-                         mask=v.integration_mask, freestream=fs, viscous=model.viscous)
+                         mask=v.integration_mask, freestream=fs, viscous=model.viscous,
+                         components=v.surface_parts)  # running lengths per shell of origin
         assert r.CL[i] == pytest.approx(pl.CL, rel=1e-9, abs=1e-12)
         assert r.CD[i] == pytest.approx(pl.CD, rel=1e-9, abs=1e-12)
         assert r.Cm[i] == pytest.approx(pl.Cm, rel=1e-9, abs=1e-12)
