@@ -225,3 +225,45 @@ def test_adiabatic_wall_closed_form_equals_van_driest_ii():
     mu = sutherland_viscosity(te)
     ref = _van_driest_ii(me, re, te, taw, 1.4, mu)
     np.testing.assert_allclose(_van_driest_ii_adiabatic(rm, re, mu, taw), ref, rtol=1e-12)
+
+
+def test_strongly_expanded_turbulent_panels_relaminarize():
+    # A database point of the default vehicle (alpha 4.75 deg, delta_e 15.6 deg, Mach 9.92,
+    # 20.76 km): the lee of the deflected elevons expands to M_e ~ 56, T_e ~ 7 K.  There the
+    # van Driest II transformed Reynolds number F_Re Re_x falls to ~17, where the incompressible
+    # law 0.455/ln^2(0.06 Re) is singular: before the bound MIN_TURBULENT_TRANSFORMED_RE this
+    # point had CD_friction = 25.8 (and CL = -10.9), wrecking the surrogate fit.  A physical
+    # bound: friction cannot exceed a few times the attached turbulent value of ~0.002.
+    from hypergap.model.full import FullModel
+
+    full = FullModel.from_config(None)
+    args = [np.array([v]) for v in (0.0829031394, 0.2721622802, 9.915625, 20756.25)]
+    part = full.aero_coefficients(args[0], args[1], args[2], args[3])
+    assert 0.0 < float(part.CD_friction[0]) < 0.005
+    assert abs(float(part.CL[0])) < 0.2
+
+
+def test_transformed_reynolds_bound_leaves_ordinary_panels_turbulent():
+    # F_Re Re_x >= 1e4 for every turbulent panel of the default vehicle at the Table 2 trim
+    # Mach 6 / 25 km, alpha 2 deg (White's transformed plate, section 7-8.3): the bound only
+    # acts on near-vacuum panels
+    from hypergap.aero import viscous
+    from hypergap.aero.friction import van_driest_ii_transform
+    from hypergap.model.full import FullModel
+
+    seen = []
+    law = viscous._regime_cf
+
+    def spy(turbulent, me2, re, te, mu_e, gamma, rho_u, r_gas, settings):
+        if turbulent:
+            tw = np.full_like(te, 1000.0)  # any wall temperature of the radiative range
+            seen.append(van_driest_ii_transform(np.sqrt(me2), re, te, tw, gamma, mu_e)[1])
+        return law(turbulent, me2, re, te, mu_e, gamma, rho_u, r_gas, settings)
+
+    viscous._regime_cf = spy
+    try:
+        FullModel.from_config(None).aero_coefficients(
+            np.deg2rad([2.0]), np.array([0.0]), np.array([6.0]), np.array([25000.0]))
+    finally:
+        viscous._regime_cf = law
+    assert seen and min(float(np.min(s)) for s in seen) > viscous.MIN_TURBULENT_TRANSFORMED_RE

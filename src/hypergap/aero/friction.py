@@ -84,6 +84,18 @@ def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
     cos(asin A + asin B) = (4 a^2 s - (2a^2 - b) b) / D^2: the sum is atan2 of the two
     numerators (no clipping, one inverse trigonometric call).
     """
+    f_c, re_t = van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e)
+    ln = np.log(0.06 * re_t)
+    return 0.455 / (ln * ln * f_c)
+
+
+def van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e=None):
+    """The van Driest II factors: F_c and the transformed Reynolds number F_Re Re_x.
+
+    cf F_c = 0.455 / ln^2(0.06 F_Re Re_x) with F_Re = (mu_e / mu_w) / F_c (White 2006,
+    section 7-8.3): ``F_Re Re_x`` is the Reynolds number of the equivalent incompressible
+    plate, the argument of the incompressible law.
+    """
     rm = TURBULENT_RECOVERY_FACTOR * 0.5 * (gamma - 1.0) * mach * mach
     ratio = t_e / t_w
     a2 = rm * ratio
@@ -92,8 +104,7 @@ def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
     s = np.arctan2(2.0 * np.sqrt(a2) * (c + b * np.sqrt(ratio)), 4.0 * a2 * np.sqrt(ratio) - c * b)
     f_c = rm / (s * s)
     mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
-    ln = np.log((0.06 * re_x) * (mu_e / sutherland_viscosity(t_w)) / f_c)
-    return 0.455 / (ln * ln * f_c)
+    return f_c, re_x * (mu_e / sutherland_viscosity(t_w)) / f_c
 
 
 def flat_plate_skin_friction(

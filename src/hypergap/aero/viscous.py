@@ -39,8 +39,8 @@ import numpy as np
 from hypergap.aero.friction import (
     TURBULENT_RECOVERY_FACTOR,
     _eckert_laminar,
-    _van_driest_ii,
     sutherland_viscosity,
+    van_driest_ii_transform,
 )
 from hypergap.aero.pressure import PanelFlag
 from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
@@ -65,6 +65,15 @@ STEFAN_BOLTZMANN = 5.670374419e-8
 _NEWTON_STEPS = 3
 #: Evaluations of cf setting the heat-transfer coefficient of the wall-temperature solve.
 _CF_PASSES = 1
+#: Lowest transformed (equivalent incompressible) Reynolds number F_Re Re_x of a turbulent
+#: panel.  Below it the panel is laminar: the incompressible law 0.455 / ln^2(0.06 Re) is a
+#: fit from Re ~ 1e5 up (White 2006, ch. 6; see :func:`flat_plate_skin_friction`) and
+#: singular at Re = 1/0.06, and a boundary layer expanded that far (M_e >> M_inf, T_e of a
+#: few kelvin, on the lee of a deflected elevon) relaminarizes (Narasimha & Sreenivasan
+#: 1979, "Relaminarization of fluid flows", Adv. Appl. Mech. 19).  Ordinary panels past
+#: transition have F_Re Re_x > 1e4, so the bound only acts on such near-vacuum panels
+#: (tests/aero/test_aero_viscous.py).
+MIN_TURBULENT_TRANSFORMED_RE = 1e4
 
 
 class WallTemperatureMode(enum.Enum):
@@ -190,12 +199,14 @@ def running_lengths(vertices, faces, components, centroids, directions, subset=N
     """
     labels, comp = np.unique(np.asarray(components, dtype=np.int64), return_inverse=True)
     k = labels.size
-    vcomp = np.full(vertices.shape[0], -1, dtype=np.int64)
-    vcomp[faces.ravel()] = np.repeat(comp, 3)
-    used = np.flatnonzero(vcomp >= 0)
-    order = used[np.argsort(vcomp[used], kind="stable")]
-    starts = np.searchsorted(vcomp[order], np.arange(k))
-    proj = directions @ vertices[order].T  # (m, n_used)
+    # (component, vertex) pairs: a vertex on the seam of a joined surface belongs to the faces
+    # of both parts, and each part's leading point must see it (a vertex -> label map would
+    # give it to one part only, and the other part's faces at the seam could then lie upstream
+    # of their own "leading point", with x < 0)
+    pairs = np.unique(np.repeat(comp, 3) * vertices.shape[0] + np.asarray(faces).ravel())
+    pcomp, pvert = np.divmod(pairs, vertices.shape[0])
+    starts = np.searchsorted(pcomp, np.arange(k))
+    proj = directions @ vertices[pvert].T  # (m, n_pairs), grouped by component
     lead = np.minimum.reduceat(proj, starts, axis=1)  # (m, k)
     c = np.asarray(centroids)
     pc = directions @ c.T if c.ndim == 2 else np.einsum("mnk,mk->mn", c, directions)
@@ -365,7 +376,12 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
     me = np.sqrt(me2)
     if turbulent:
         def law(tw):
-            return _van_driest_ii(me, re, te, tw, gamma, mu_e)
+            f_c, re_t = van_driest_ii_transform(me, re, te, tw, gamma, mu_e)
+            ln = np.log(0.06 * np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE))
+            cf = 0.455 / (ln * ln * f_c)
+            low = re_t < MIN_TURBULENT_TRANSFORMED_RE
+            return np.where(low, _eckert_laminar(me, re, te, tw, mu_e), cf) if low.any() \
+                else cf
     else:
         def law(tw):
             return _eckert_laminar(me, re, te, tw, mu_e)
