@@ -9,7 +9,7 @@ import pytest
 from hypergap.analysis import Axis, MarginBoundary
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.config import load_run_config
-from hypergap.pipeline.results import _boundary, _dynamic_pressure_change, _sensitivity
+from hypergap.pipeline.results import _boundary, dynamic_pressure_change, sensitivity
 from hypergap.pipeline.stages import bryson_weights, table_points, trim_trends
 
 
@@ -54,8 +54,8 @@ def test_boundaries_from_typed_results():
     assert _boundary(VEL)["value"] == 200.0
     # q = rho V^2 / 2 with US 1976 density: +800 m and -200 m/s from the design point
     rho0, rho1 = (standard_atmosphere(h).density for h in (25e3, 25.8e3))
-    assert _dynamic_pressure_change(ALT, 2000.0, 25e3) == pytest.approx(rho1 / rho0 - 1)
-    assert _dynamic_pressure_change(VEL, 2000.0, 25e3) == pytest.approx((1800 / 2000) ** 2 - 1)
+    assert dynamic_pressure_change(ALT, 2000.0, 25e3) == pytest.approx(rho1 / rho0 - 1)
+    assert dynamic_pressure_change(VEL, 2000.0, 25e3) == pytest.approx((1800 / 2000) ** 2 - 1)
 
 
 def test_table_points_of_the_default_envelope_are_the_papers_table2():
@@ -72,12 +72,12 @@ def test_table_points_of_the_default_envelope_are_the_papers_table2():
 
 def test_sensitivity_uses_the_envelope_half_ranges():
     env = SimpleNamespace(altitude=(25e3, 29e3), velocity=(1800.0, 3000.0))
-    s = _sensitivity(800.0, 210.0, env)
+    s = sensitivity(800.0, 210.0, env)
     assert s["altitude_boundary_normalized"] == pytest.approx(0.4)
     assert s["velocity_boundary_normalized"] == pytest.approx(0.35)
     assert s["more_sensitive_to"] == "velocity"
-    assert _sensitivity(None, None, env)["more_sensitive_to"] is None
-    assert _sensitivity(500.0, None, env)["more_sensitive_to"] == "altitude"
+    assert sensitivity(None, None, env)["more_sensitive_to"] is None
+    assert sensitivity(500.0, None, env)["more_sensitive_to"] == "altitude"
 
 
 def test_finalize_replaces_the_previous_set_of_outputs(tmp_path):

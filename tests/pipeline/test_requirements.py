@@ -11,20 +11,17 @@ import pytest
 
 from hypergap.cli.run import print_requirements
 from hypergap.config import load_run_config
-from hypergap.pipeline.outputs import requirement_checks
-from hypergap.pipeline.report_page import _requirements
+from hypergap.pipeline.report_summary import requirements_block
+from hypergap.pipeline.results import requirement_checks
 from hypergap.report.html import HtmlReport
 
 
-def _results(h_err=40.0, v_err=6.0, trimmed=70, points=81, positive=(1.0, 0.5)):
-    vaf = {"CL": 99.95, "CD": 99.87, "Cm": 99.93, "CT": 99.63}
+def _values(h_err=40.0, v_err=6.0, trimmed=70, points=81, positive=(1.0, 0.5)):
     return {
-        "surrogate": {k: {"vaf": v} for k, v in vaf.items()},
-        "ascent": {"max_altitude_error_m": h_err, "max_velocity_error_mps": v_err},
-        "trim_envelope": {"points": points, "trimmed": trimmed},
-        "robustness": {"design_points": [
-            {"name": n, "along_ascent": {"positive_margin_fraction": f}}
-            for n, f in zip(("ascent start", "terminal point"), positive, strict=True)]},
+        "vaf": {"CL": 99.95, "CD": 99.87, "Cm": 99.93, "CT": 99.63},
+        "altitude_error": h_err, "velocity_error": v_err, "trim_coverage": trimmed / points,
+        "gap_margin_coverage": dict(zip(("ascent start", "terminal point"), positive,
+                                        strict=True)),
     }
 
 
@@ -35,12 +32,12 @@ def _cfg(tmp_path, text=""):
 
 
 def _by_name(checks):
-    return {c["name"]: c for c in checks}
+    return {c.name: c.to_dict() for c in checks}
 
 
 def test_issue_case_vaf_missed_for_cd_and_ct(tmp_path):
     checks = _by_name(requirement_checks(_cfg(tmp_path, "[surrogate]\ntarget_vaf = 99.9\n"),
-                                         _results()))
+                                         **_values()))
     assert checks["surrogate CD held-out VAF"]["met"] is False
     assert checks["surrogate CT held-out VAF"]["met"] is False
     assert checks["surrogate CL held-out VAF"]["met"] is True
@@ -50,7 +47,7 @@ def test_issue_case_vaf_missed_for_cd_and_ct(tmp_path):
 def test_verdicts_follow_the_configuration(tmp_path):
     text = ("[surrogate]\ntarget_vaf = 99.5\n[requirements]\nmax_altitude_error_m = 30\n"
             "max_velocity_error_mps = 10\ntrim_coverage = 0.5\ngap_margin_coverage = 0.5\n")
-    checks = _by_name(requirement_checks(_cfg(tmp_path, text), _results()))
+    checks = _by_name(requirement_checks(_cfg(tmp_path, text), **_values()))
     assert checks["surrogate CD held-out VAF"]["met"] is True
     assert checks["surrogate CT held-out VAF"]["met"] is True
     assert checks["ascent max |h error|"]["met"] is False  # 40 m > 30 m
@@ -63,8 +60,7 @@ def test_verdicts_follow_the_configuration(tmp_path):
 def test_defaults_and_stage_not_completed(tmp_path):
     cfg = _cfg(tmp_path)
     assert cfg.requirements.max_altitude_error_m == pytest.approx(50.0, rel=1e-15)
-    res = _results(h_err=None, v_err=None)
-    checks = _by_name(requirement_checks(cfg, res))
+    checks = _by_name(requirement_checks(cfg, **_values(h_err=None, v_err=None)))
     assert checks["ascent max |h error|"]["met"] is None  # not evaluated, not "met"
     assert checks["ascent max |V error|"]["value"] is None
     assert checks["trim coverage of the envelope grid"]["met"] is False  # 70/81 < 0.9
@@ -79,16 +75,16 @@ def test_bad_requirement_refused_by_name(tmp_path, bad):
 
 
 def test_report_and_cli_say_missed(tmp_path):
-    checks = requirement_checks(_cfg(tmp_path), _results())
+    checks = requirement_checks(_cfg(tmp_path), **_values())
     rep = HtmlReport("t", "intro")
-    _requirements(rep.section("Summary"), checks)
+    requirements_block(rep.section("Summary"), checks)
     html = rep.render()
     assert "MISSED" in html and "surrogate CD held-out VAF" in html
     assert "&gt;= 99.9 %" in html or ">= 99.9 %" in html
     buf = io.StringIO()
-    print_requirements(checks, file=buf)
+    print_requirements([c.to_dict() for c in checks], file=buf)
     text = buf.getvalue()
-    assert text.startswith(f"requirements: {sum(c['met'] is True for c in checks)} of "
+    assert text.startswith(f"requirements: {sum(c.met is True for c in checks)} of "
                            f"{len(checks)} met")
     assert "MISSED: surrogate CT held-out VAF = 99.63 % (required >= 99.9 %)" in text
     assert "ascent max |h error|" not in text  # met: listed only in the count

@@ -24,10 +24,12 @@ from hypergap.geometry import Vehicle
 from hypergap.guidance import AscentPlan, HeatingHistory
 from hypergap.lpv import LPVGrid
 from hypergap.model import FullModel
-from hypergap.pipeline import report_page
 from hypergap.pipeline.ascent_robustness import StageTables
 from hypergap.pipeline.manifest import finalize
+from hypergap.pipeline.report_figures import Surface, make_figures, map_slug
+from hypergap.pipeline.report_page import RunTimings, render
 from hypergap.pipeline.results import build_results, requirement_checks
+from hypergap.pipeline.runner import peak_memory_mib
 from hypergap.pipeline.stages import DesignPoint, RobustnessStudy, TrimRow, TrimRows
 from hypergap.pipeline.store import to_json
 from hypergap.pipeline.surrogate_stage import SurrogateStage, write_table1
@@ -96,15 +98,15 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
                       else refined or dumps_model_file(o.model_file))
     surface = None if o.vehicle is None else _write_mesh(o, staging / "mesh")
     _write_tables(o, tables)
-    figures = report_page.make_figures(o, figs, surface)
+    figures = make_figures(o, figs, surface)
     results = build_results(o, {r.name: round(r.seconds, 4) for r in runner.records})
-    html = report_page.render(o, results, figures, surface)
+    html = render(o, figures, RunTimings.from_runner(runner, peak_memory_mib()))
     atomic_write_text(staging / "report.html", html)
     atomic_write_text(staging / "results.json", to_json(results))
     return results
 
 
-def _write_mesh(o: Outputs, mesh_dir: Path) -> report_page.Surface:
+def _write_mesh(o: Outputs, mesh_dir: Path) -> Surface:
     """The mesh with Cp at the ascent start (or the first Table 2 point)."""
     mesh_dir.mkdir(parents=True, exist_ok=True)
     tp = o.designs[0].trim if o.designs else o.trim_rows[0].point
@@ -117,7 +119,7 @@ def _write_mesh(o: Outputs, mesh_dir: Path) -> report_page.Surface:
     cp = np.asarray(loads.cp)[0]
     mesh.to_file(mesh_dir / "vehicle.stl")
     mesh.to_file(mesh_dir / "vehicle.vtu", cell_data={"cp": cp})
-    return report_page.Surface(mesh, cp, (float(tp.mach), alpha, delta_e))
+    return Surface(mesh, cp, (float(tp.mach), alpha, delta_e))
 
 
 def _write_tables(o: Outputs, tables: Path) -> None:
@@ -147,7 +149,7 @@ def _write_tables(o: Outputs, tables: Path) -> None:
               "V_ref_mps", "h_ref_m", "V_error_mps", "h_error_m"), cols.tolist())
     for m in o.maps:
         vv, hh = np.meshgrid(m.velocities, m.altitudes)
-        slug = m.name.replace(" ", "_")
+        slug = map_slug(m.name)
         _csv(tables / f"robustness_{slug}.csv",
              ("velocity_mps", "altitude_m", "ncsm", "nu_gap", "gap_margin", "stable"),
              np.column_stack([vv.ravel(), hh.ravel(), m.ncsm.ravel(), m.nu_gap.ravel(),

@@ -7,6 +7,8 @@ to render anything.
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
+
 import numpy as np
 
 from hypergap.analysis import MarginBoundary
@@ -23,7 +25,8 @@ from hypergap.pipeline.stages import (
 from hypergap.pipeline.surrogate_stage import SurrogateStage
 from hypergap.units import DEG
 
-__all__ = ["build_results", "requirement_checks"]
+__all__ = ["PathSummary", "Requirement", "build_results", "dynamic_pressure_change",
+           "path_summary", "requirement_checks", "run_requirements", "sensitivity"]
 
 RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 SCHEMA = "hypergap-results/1"
@@ -103,7 +106,7 @@ def _boundary(b: MarginBoundary) -> dict:
             "limited_by_trim": list(b.limited_by_trim)}
 
 
-def _dynamic_pressure_change(b: MarginBoundary, velocity: float, altitude: float
+def dynamic_pressure_change(b: MarginBoundary, velocity: float, altitude: float
                              ) -> float | None:
     """Relative change of q = rho V^2 / 2 at the nearer side of boundary ``b`` from the design
     point (``velocity`` [m/s], ``altitude`` [m]) [-]."""
@@ -116,7 +119,7 @@ def _dynamic_pressure_change(b: MarginBoundary, velocity: float, altitude: float
     return float(standard_atmosphere(h1).density) * v1**2 / q0 - 1.0
 
 
-def _sensitivity(alt: float | None, vel: float | None, envelope) -> dict:
+def sensitivity(alt: float | None, vel: float | None, envelope) -> dict:
     """Compare the two boundaries in the normalized scheduling variables (paper section 3).
 
     A deviation d in altitude is d / ((h_max - h_min) / 2) in delta_h, likewise in velocity:
@@ -136,16 +139,43 @@ def _sensitivity(alt: float | None, vel: float | None, envelope) -> dict:
             "more_sensitive_to": which}
 
 
-def _path_summary(p: PathMargins | None) -> dict | None:
+@dataclass(frozen=True)
+class PathSummary:
+    """One controller's gap margin along the planned ascent, summarized.
+
+    Attributes
+    ----------
+    points : int
+        Ascent samples with a plant (trim found).
+    stable : int
+        Samples whose closed loop is stable.
+    min_gap_margin : float or None
+        Smallest b(P_i, K_i) - nu(P_i, P_j) along the ascent [-].
+    positive_margin_fraction : float or None
+        Share of the samples with a positive gap margin [-].
+    first_negative_margin_time_s : float or None
+        Plan time of the first sample whose margin is <= 0 [s]; None when it stays positive.
+    """
+
+    points: int
+    stable: int
+    min_gap_margin: float | None
+    positive_margin_fraction: float | None
+    first_negative_margin_time_s: float | None
+
+
+def path_summary(p: PathMargins | None) -> PathSummary | None:
+    """The :class:`PathSummary` of a design point's margins along the ascent (None without)."""
     if p is None:
         return None
     gm = p.margins.gap_margin
     ok = np.isfinite(gm)
-    return {"points": int(ok.sum()), "stable": int(p.margins.stable.sum()),
-            "min_gap_margin": _num(np.min(gm[ok])) if ok.any() else None,
-            "positive_margin_fraction": float(np.mean(gm[ok] > 0)) if ok.any() else None,
-            "first_negative_margin_time_s": (_num(p.t[ok][np.argmax(gm[ok] <= 0)])
-                                             if ok.any() and np.any(gm[ok] <= 0) else None)}
+    return PathSummary(
+        points=int(ok.sum()), stable=int(p.margins.stable.sum()),
+        min_gap_margin=_num(np.min(gm[ok])) if ok.any() else None,
+        positive_margin_fraction=float(np.mean(gm[ok] > 0)) if ok.any() else None,
+        first_negative_margin_time_s=(_num(p.t[ok][np.argmax(gm[ok] <= 0)])
+                                      if ok.any() and np.any(gm[ok] <= 0) else None))
 
 
 def _design_point(s: RobustnessStudy) -> dict:
@@ -154,7 +184,7 @@ def _design_point(s: RobustnessStudy) -> dict:
             "ncsm": m.ncsm_design, "altitude_boundary": _boundary(s.altitude_boundary),
             "velocity_boundary": _boundary(s.velocity_boundary),
             "theorem_check": {k: int(getattr(m.theorem, k)) for k in _THEOREM_KEYS},
-            "along_ascent": _path_summary(s.path)}
+            "along_ascent": (None if s.path is None else asdict(path_summary(s.path)))}
 
 
 _THEOREM_KEYS = ("points", "stable", "unstable_with_positive_margin", "guaranteed",
@@ -179,10 +209,10 @@ def _robustness_results(studies: tuple[RobustnessStudy, ...], envelope) -> dict:
         "altitude_boundary_precision_m": alt["precision"],
         "velocity_boundary_mps": vel["value"],
         "velocity_boundary_precision_mps": vel["precision"],
-        **_sensitivity(alt["value"], vel["value"], envelope),
-        "altitude_boundary_dynamic_pressure_change": _dynamic_pressure_change(
+        **sensitivity(alt["value"], vel["value"], envelope),
+        "altitude_boundary_dynamic_pressure_change": dynamic_pressure_change(
             start.altitude_boundary, v0, h0),
-        "velocity_boundary_dynamic_pressure_change": _dynamic_pressure_change(
+        "velocity_boundary_dynamic_pressure_change": dynamic_pressure_change(
             start.velocity_boundary, v0, h0),
         "theorem_check": theorem,
         "paper": PAPER_ROBUSTNESS,
@@ -200,43 +230,79 @@ def _heating_results(heating) -> dict | None:
             "limit_w_m2": heating.limit, "met": heating.met}
 
 
-def _check(name: str, value, op: str, required: float, unit: str = "") -> dict:
-    """One requirement: ``value op required``; ``met`` is None when there is no value."""
-    ok = None
-    if value is not None and np.isfinite(value):
-        ok = bool(value <= required) if op == "<=" else bool(value >= required)
-    return {"name": name, "value": None if value is None else _num(value), "op": op,
-            "required": float(required), "unit": unit, "met": ok}
+@dataclass(frozen=True)
+class Requirement:
+    """One target or requirement of the run: ``value op required`` (``op`` ``"<="`` or
+    ``">="``); ``value`` None when its stage did not complete (then not evaluated)."""
+
+    name: str
+    value: float | None
+    op: str
+    required: float
+    unit: str = ""
+
+    @property
+    def met(self) -> bool | None:
+        """True or False; None (not evaluated) without a finite value."""
+        if self.value is None or not np.isfinite(self.value):
+            return None
+        return bool(self.value <= self.required if self.op == "<=" else
+                    self.value >= self.required)
+
+    @property
+    def status(self) -> str:
+        """``"met"``, ``"MISSED"`` or ``"not evaluated"``."""
+        return "not evaluated" if self.met is None else ("met" if self.met else "MISSED")
+
+    def to_dict(self) -> dict:
+        """The results.json entry (keys name, value, op, required, unit, met)."""
+        return {"name": self.name, "value": None if self.value is None else _num(self.value),
+                "op": self.op, "required": float(self.required), "unit": self.unit,
+                "met": self.met}
 
 
-def requirement_checks(cfg, results: dict) -> list[dict]:
+def requirement_checks(cfg, *, vaf: dict, altitude_error: float | None,
+                       velocity_error: float | None, trim_coverage: float | None,
+                       gap_margin_coverage: dict) -> tuple[Requirement, ...]:
     """Every target and requirement of the run, met or missed, from the configured values.
 
-    Surrogate held-out VAF of each coefficient (``surrogate.target_vaf``; none in a
-    model-file run), closed-loop tracking (``requirements.max_altitude_error_m``,
-    ``max_velocity_error_mps``), trim coverage of the envelope grid
-    (``requirements.trim_coverage``) and, at each design point, the fraction of the ascent
-    with a positive gap margin (``requirements.gap_margin_coverage``).  A requirement whose
-    stage did not complete has ``value`` None and ``met`` None (not met).
+    Surrogate held-out VAF of each coefficient (``vaf``: coefficient -> VAF [%], checked
+    against ``surrogate.target_vaf``; empty in a model-file run), closed-loop tracking
+    (``altitude_error`` [m], ``velocity_error`` [m/s] against
+    ``requirements.max_altitude_error_m``, ``max_velocity_error_mps``), trim coverage of the
+    envelope grid (``trim_coverage`` [-] against ``requirements.trim_coverage``) and, at each
+    design point, the fraction of the ascent with a positive gap margin
+    (``gap_margin_coverage``: design point -> fraction [-], against
+    ``requirements.gap_margin_coverage``).  A value None is a stage that did not complete.
     """
     req = cfg.requirements
-    sur = results["surrogate"] or {}
-    out = [_check(f"surrogate {k} held-out VAF", sur[k].get("vaf"), ">=",
-                  cfg.surrogate.target_vaf, "%") for k in sur]
-    asc = results["ascent"]
-    out.append(_check("ascent max |h error|", asc.get("max_altitude_error_m"), "<=",
-                      req.max_altitude_error_m, "m"))
-    out.append(_check("ascent max |V error|", asc.get("max_velocity_error_mps"), "<=",
-                      req.max_velocity_error_mps, "m/s"))
-    env = results["trim_envelope"]
-    cover = env["trimmed"] / env["points"] if env["points"] else None
-    out.append(_check("trim coverage of the envelope grid", cover, ">=", req.trim_coverage))
-    for d in results["robustness"]["design_points"]:
-        along = d["along_ascent"] or {}
-        out.append(_check(f"positive gap margin along the ascent ({d['name']})",
-                          along.get("positive_margin_fraction"), ">=",
-                          req.gap_margin_coverage))
-    return out
+    out = [Requirement(f"surrogate {k} held-out VAF", v, ">=", cfg.surrogate.target_vaf, "%")
+           for k, v in vaf.items()]
+    out += [Requirement("ascent max |h error|", altitude_error, "<=",
+                        req.max_altitude_error_m, "m"),
+            Requirement("ascent max |V error|", velocity_error, "<=",
+                        req.max_velocity_error_mps, "m/s"),
+            Requirement("trim coverage of the envelope grid", trim_coverage, ">=",
+                        req.trim_coverage)]
+    out += [Requirement(f"positive gap margin along the ascent ({name})", f, ">=",
+                        req.gap_margin_coverage) for name, f in gap_margin_coverage.items()]
+    return tuple(out)
+
+
+def run_requirements(o) -> tuple[Requirement, ...]:
+    """:func:`requirement_checks` of a run's typed results (:class:`Outputs`)."""
+    vaf = {} if o.surrogate is None else {k: r.vaf for k, r in o.surrogate.selected().items()}
+    m = None if o.simulation is None else o.simulation.metrics
+    points = int(np.size(o.envelope.status))
+    coverage = {}
+    for s in o.robustness:
+        summary = path_summary(s.path)
+        coverage[s.name] = None if summary is None else summary.positive_margin_fraction
+    return requirement_checks(
+        o.cfg, vaf=vaf, altitude_error=None if m is None else m.max_altitude_error,
+        velocity_error=None if m is None else m.max_velocity_error,
+        trim_coverage=int(np.sum(o.envelope.ok)) / points if points else None,
+        gap_margin_coverage=coverage)
 
 
 def _ascent_results(plan, sim) -> dict:
@@ -344,6 +410,6 @@ def build_results(o, timings: dict) -> dict:
         **_issue16_results(o),
         "failures": list(o.failures),
         "timings": dict(timings),
+        "requirements": [r.to_dict() for r in run_requirements(o)],
     }
-    results["requirements"] = requirement_checks(o.cfg, results)
     return results

@@ -11,6 +11,7 @@ import html
 from dataclasses import dataclass, field
 
 from hypergap.report.figures import image_format
+from hypergap.report.numbers import eng
 
 __all__ = ["Figure", "HtmlReport", "Section", "Table"]
 
@@ -20,8 +21,10 @@ margin:2em auto;padding:0 1em;color:#1b1b1b;line-height:1.45}
 h1{font-size:1.7em;border-bottom:2px solid #345;padding-bottom:.2em}
 h2{font-size:1.3em;margin-top:2em;color:#234}
 table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
-th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}
-th{background:#eef2f6} td.l,th.l{text-align:left}
+th,td{border:1px solid #bbb;padding:.25em .5em;text-align:right}
+td{white-space:nowrap} td.l{white-space:normal}
+th{background:#eef2f6;font-weight:600} th.g{text-align:center} td.l,th.l{text-align:left}
+colgroup.g{border-left:2px solid #789;border-right:2px solid #789}
 caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}
 figure{margin:1.2em 0} figure img{display:block;max-width:100%;height:auto;
 border:1px solid #ddd;background:#fff}
@@ -33,12 +36,27 @@ nav a{margin-right:1em} code{background:#f3f3f3;padding:0 .2em}
 
 @dataclass(frozen=True)
 class Table:
-    """A table: header labels, rows of cells (str or number), optional caption and note."""
+    """A table: header labels, rows of cells (str or number), optional caption and note.
+
+    ``groups`` gives column groups, a two-row header where labels repeat (Table 2's
+    "surrogate / full model / paper" under alpha, delta_e and phi): ``(label, span)`` pairs
+    covering the columns left to right; a group with an empty label is a run of ungrouped
+    columns whose header cell spans both rows.  Floats print with
+    :func:`hypergap.report.numbers.eng` (4 significant digits); format a cell as a string to
+    choose otherwise.  The first column is left-aligned text.
+    """
 
     caption: str
     header: tuple[str, ...]
     rows: tuple[tuple, ...]
     note: str = ""
+    groups: tuple[tuple[str, int], ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.groups and sum(n for _, n in self.groups) != len(self.header):
+            raise ValueError(f"table {self.caption!r}: column groups span "
+                             f"{sum(n for _, n in self.groups)} columns, header has "
+                             f"{len(self.header)}")
 
 
 @dataclass(frozen=True)
@@ -75,18 +93,35 @@ class Section:
 
 def _cell(value) -> str:
     if isinstance(value, float):
-        if value != value:  # NaN
-            return "&ndash;"
-        text = f"{value:.4g}" if abs(value) < 1e4 else f"{value:,.0f}"
-    else:
-        text = html.escape(str(value))
-    return text
+        return "&ndash;" if value != value else eng(value)  # NaN: a dash
+    return html.escape(str(value))
+
+
+def _th(label: str, i: int, attrs: str = "") -> str:
+    cls = ' class="l"' if i == 0 else ""
+    return f"<th{cls}{attrs}>{html.escape(label)}</th>"
+
+
+def _head_html(t: Table) -> str:
+    """``<colgroup>`` elements and the one- or two-row ``<thead>``."""
+    if not t.groups:
+        return "<thead><tr>" + "".join(_th(h, i) for i, h in enumerate(t.header)) + "</tr></thead>"
+    cols, top, bottom, i = [], [], [], 0
+    for label, span in t.groups:
+        cls = ' class="g"' if label else ""
+        cols.append(f'<colgroup span="{span}"{cls}></colgroup>')
+        if label:
+            top.append(f'<th class="g" colspan="{span}" scope="colgroup">'
+                       f"{html.escape(label)}</th>")
+            bottom += [_th(h, i + k) for k, h in enumerate(t.header[i:i + span])]
+        else:
+            top += [_th(h, i + k, ' rowspan="2"') for k, h in enumerate(t.header[i:i + span])]
+        i += span
+    return ("".join(cols) + "<thead><tr>" + "".join(top) + "</tr><tr>" + "".join(bottom)
+            + "</tr></thead>")
 
 
 def _table_html(t: Table) -> str:
-    head = "".join(
-        f'<th class="{"l" if i == 0 else ""}">{html.escape(h)}</th>' for i, h in enumerate(t.header)
-    )
     body = "".join(
         "<tr>"
         + "".join(f'<td class="{"l" if i == 0 else ""}">{_cell(c)}</td>' for i, c in enumerate(r))
@@ -95,7 +130,7 @@ def _table_html(t: Table) -> str:
     )
     note = f'<p class="note">{html.escape(t.note)}</p>' if t.note else ""
     return (
-        f"<table><caption>{html.escape(t.caption)}</caption><thead><tr>{head}</tr></thead>"
+        f"<table><caption>{html.escape(t.caption)}</caption>{_head_html(t)}"
         f"<tbody>{body}</tbody></table>{note}"
     )
 
