@@ -23,7 +23,7 @@ def test_plain_and_powers_of_ten():
     assert eng(99.94, 2) == "100"  # rounds up to 10**digits: still plain
     assert eng(0.0) == "0"
     assert eng(2.5, signed=True) == "+2.5"
-    assert percent(0.15945, 3, signed=True) == "+15.9 %"
+    assert percent(0.15945, 3, signed=True) == "+15.9\u00a0%"
 
 
 def test_missing_values():
@@ -35,7 +35,7 @@ def test_eigenvalues_as_engineering_strings():
     # results.json form of the Mach 6 / 25 km modes of the default run
     phugoid = ["(-0.0002116267765035042-0.037248856056224765j)",
                "(-0.0002116267765035042+0.037248856056224765j)"]
-    assert eigenvalues_text(phugoid) == f"{MINUS}0.000212 \u00b1 0.0372j"
+    assert eigenvalues_text(phugoid) == f"{MINUS}0.000212\u00a0\u00b1\u00a00.0372j"
     assert eigenvalues_text([complex(-1.317911428846492), 1.2008992727398196]) == (
         f"{MINUS}1.32, 1.2")
     assert eigenvalues_text([]) == "none"

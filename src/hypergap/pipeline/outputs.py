@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import io
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -87,6 +88,7 @@ def _csv(path: Path, header, rows) -> None:
 
 def write_outputs(o: Outputs, staging: Path, runner) -> dict:
     """Write every output file into ``staging``; return the results dictionary."""
+    t0 = time.perf_counter()
     figs = staging / "figures"
     tables = staging / "tables"
     for d in (figs, tables):
@@ -100,7 +102,8 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
     _write_tables(o, tables)
     figures = make_figures(o, figs, surface)
     results = build_results(o, {r.name: round(r.seconds, 4) for r in runner.records})
-    html = render(o, figures, RunTimings.from_runner(runner, peak_memory_mib()))
+    html = render(o, figures, RunTimings.from_runner(
+        runner, peak_memory_mib(), report_s=time.perf_counter() - t0))
     atomic_write_text(staging / "report.html", html)
     atomic_write_text(staging / "results.json", to_json(results))
     return results

@@ -54,14 +54,16 @@ class RunTimings:
     peak_memory_mib: float
 
     @classmethod
-    def from_runner(cls, runner, peak_memory_mib: float) -> RunTimings:
-        """From a :class:`~hypergap.pipeline.runner.Runner`'s stage records."""
-        return cls(tuple((r.name, float(r.seconds), bool(r.cached)) for r in runner.records),
+    def from_runner(cls, runner, peak_memory_mib: float, report_s: float = 0.0) -> RunTimings:
+        """From a :class:`~hypergap.pipeline.runner.Runner`'s stage records, plus the
+        report stage's time so far (``report_s`` [s]: mesh, tables and figures)."""
+        stages = tuple((r.name, float(r.seconds), bool(r.cached)) for r in runner.records)
+        return cls(stages + (("report (until this page)", float(report_s), False),),
                    float(peak_memory_mib))
 
     @property
     def total_s(self) -> float:
-        """Sum of the stage times before the report [s]."""
+        """Sum of the stage times until this page [s]."""
         return float(sum(s for _, s, _ in self.stages))
 
 
@@ -89,11 +91,11 @@ def run_section(rep, o, timings: RunTimings) -> None:
         ("vehicle", str(o.cfg.vehicle_path) if o.cfg.vehicle_path else "built-in default"),
         ("config hash", o.cfg.hash), ("seed", o.cfg.run.seed))))
     cached = sum(1 for _, _, hit in timings.stages if hit)
-    sec.paragraph(f"Time until this page was written: {eng(timings.total_s, 3)} s over "
-                  f"{len(timings.stages)} stages ({cached} loaded from the cache); peak memory "
-                  f"{eng(timings.peak_memory_mib, 4)} MiB. The report stage itself and the "
-                  "run's total wall time are in manifest.json and results.json (written "
-                  "after this page).")
+    sec.paragraph(f"Total time of the run until this page was written: "
+                  f"{eng(timings.total_s, 3)} s over {len(timings.stages)} stages ({cached} "
+                  f"loaded from the cache); peak memory {eng(timings.peak_memory_mib, 4)} MiB. "
+                  "The final wall time (with writing results.json and moving the files in "
+                  "place) is in manifest.json and results.json, written after this page.")
     sec.table(Table("Stage timings (this run; cached stages show their load time)",
                     ("stage", "time [s]", "cached"),
                     tuple((name, eng(s, 3), "yes" if hit else "no")

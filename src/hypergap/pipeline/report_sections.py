@@ -22,11 +22,12 @@ NO_GEOMETRY = ("Not available for a model-file run ([run] model / --model): the 
                "no geometry, full model or surrogate database.")
 
 _VEHICLE_LABELS = (
-    ("length", "length [m]"), ("span", "span [m]"), ("volume", "volume [m^3]"),
-    ("wetted_area", "wetted area [m^2]"), ("planform_area", "planform area [m^2]"),
-    ("mass", "mass [kg]"), ("pitch_inertia", "pitch inertia I_y [kg m^2]"),
-    ("reference_area", "reference area S [m^2]"), ("reference_length", "reference length c [m]"),
-    ("capture_area", "capture area S_cap [m^2]"), ("thrust_offset", "thrust offset z_T [m]"),
+    ("length", "length [m]"), ("span", "span [m]"), ("volume", "volume [m\u00b3]"),
+    ("wetted_area", "wetted area [m\u00b2]"), ("planform_area", "planform area [m\u00b2]"),
+    ("mass", "mass [kg]"), ("pitch_inertia", "pitch inertia I_y [kg m\u00b2]"),
+    ("reference_area", "reference area S [m\u00b2]"),
+    ("reference_length", "reference length c [m]"),
+    ("capture_area", "capture area S_cap [m\u00b2]"), ("thrust_offset", "thrust offset z_T [m]"),
     ("n_faces", "mesh triangles"))
 
 
@@ -61,7 +62,7 @@ def surrogate_section(rep, o, figures: dict) -> None:
         rows.append((k, r.n_terms, r.vaf, r.rmse, r.msr, r.r2, r.bias,
                      float("nan") if p is None else p.vaf, *paper.TABLE1[k]))
     sec.table(Table("Held-out fit metrics", (
-        "coefficient", "terms", "VAF [%]", "RMSE [-]", "MSR [-]", "R^2 [-]", "bias [-]",
+        "coefficient", "terms", "VAF [%]", "RMSE [-]", "MSR [-]", "R\u00b2 [-]", "bias [-]",
         "VAF [%]", "VAF [%]", "RMSE [-]"), tuple(rows),
         groups=(("", 1), ("this run (selected structure)", 6), ("paper's Eq. 20 terms", 1),
                 ("paper, Table 1", 2)),
@@ -91,7 +92,7 @@ def _trim_table(o) -> Table:
     sub = ("surrogate", "full model", "paper")
     return Table("Level-flight trim: surrogate, full model and the paper (Table 2)",
                  ("Mach [-]", "h [km]", *sub, *sub, *sub, "status"), tuple(rows),
-                 groups=(("", 2), ("alpha [deg]", 3), ("delta_e [deg]", 3), ("phi [-]", 3),
+                 groups=(("", 2), ("\u03b1 [deg]", 3), ("\u03b4e [deg]", 3), ("\u03c6 [-]", 3),
                          ("", 1)),
                  note="'full model' is the trim of the panel + scramjet model itself, the "
                       "check of the surrogate's trim; status is the surrogate trim's.")
@@ -117,13 +118,14 @@ def _modes_table(o) -> Table:
                      eigenvalues_text(md.rhp_poles), eigenvalues_text(md.rhp_zeros)))
     return Table(
         "Modes at the Table 2 points (Figure 5)",
-        ("point", "roots [1/s]", "omega_n [rad/s]", "zeta [-]", "roots [1/s]",
-         "omega_n [rad/s]", "zeta [-]", "root [1/s]", "poles [1/s]", "zeros (V, h) [1/s]"),
+        ("point", "roots [1/s]", "\u03c9n [rad/s]", "\u03b6 [-]", "roots [1/s]",
+         "\u03c9n [rad/s]", "\u03b6 [-]", "root [1/s]", "poles [1/s]", "zeros (V, h) [1/s]"),
         tuple(rows),
         groups=(("", 1), ("short period", 3), ("phugoid", 3), ("height", 1),
                 ("right half plane", 2)),
-        note="A conjugate pair prints once as re +/- im j. omega_n = sqrt(|l1 l2|) and zeta = "
-             "-(l1 + l2) / (2 omega_n) of the pair (zeta < 0 or > 1 for a real pair). The "
+        note="A conjugate pair prints once as re \u00b1 im j. \u03c9n = sqrt(|l1 l2|) and "
+             "\u03b6 = -(l1 + l2) / (2 \u03c9n) of the pair (\u03b6 < 0 or > 1 for a real "
+             "pair). The "
              "paper (section 5.1): an unstable short period with a +/- pair of real roots, a "
              "nearly neutral long-period mode and a height mode.")
 
@@ -171,9 +173,9 @@ def _phase_sentence(o) -> str:
                              paper.TABLE3[i][:2])]
     agree = f" (largest difference {max(diffs):.0f} m)" if diffs else ""
     return (f"Our phase altitudes equal the paper's{agree} because the phase conditions are "
-            f"inputs, not results: constant dynamic pressure {a.dynamic_pressure_kpa:g} kPa "
+            f"inputs, not results: constant dynamic pressure {a.dynamic_pressure / 1e3:g} kPa "
             f"from Mach {a.mach_start:g} to {a.mach_end:g}, then constant Mach down to "
-            f"{a.final_dynamic_pressure_kpa:g} kPa and a {a.cruise_duration_s:g} s cruise "
+            f"{a.final_dynamic_pressure / 1e3:g} kPa and a {a.cruise_duration_s:g} s cruise "
             "([ascent] section); the altitudes follow from them through the US Standard "
             "Atmosphere 1976, as in the paper, so they check the atmosphere, not the vehicle.")
 

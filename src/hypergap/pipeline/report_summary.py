@@ -48,7 +48,8 @@ def requirements_block(sec, reqs: tuple[Requirement, ...]) -> None:
     text = f"Targets and requirements: {met} of {len(reqs)} met."
     if missed:
         text += " Missed or not evaluated: " + "; ".join(
-            f"{r.name} = {eng(r.value)} (required {_required(r)})" for r in missed) + "."
+            f"{r.name} = {eng(r.value)}{(' ' + r.unit) if r.unit else ''} (required "
+            f"{_required(r)})" for r in missed) + "."
     sec.paragraph(text, css="warn" if missed else "")
     rows = tuple((r.name, eng(r.value), _required(r), requirement_text(r)) for r in reqs)
     sec.table(Table("Targets and requirements (configured values)",
@@ -115,8 +116,8 @@ def _fixed_controllers(o) -> str:
             parts.append(
                 f"the controller designed at the {name} has a positive gap margin on "
                 f"{percent(p.positive_margin_fraction, 3)} of the ascent samples; its margin "
-                f"is negative from t = {p.first_negative_margin_time_s:.1f} s (first sample at "
-                f"or below zero; smallest {eng(p.min_gap_margin, 3)})")
+                f"first turns negative at t = {p.first_negative_margin_time_s:.1f} s "
+                f"(smallest {eng(p.min_gap_margin, 3)})")
     negative = [p for _, p in summaries if p.first_negative_margin_time_s is not None]
     if len(summaries) > 1 and len(negative) == len(summaries):
         lead = "Neither fixed controller keeps a positive gap margin for the whole ascent: "
@@ -189,22 +190,29 @@ def _found(pair, unit: str) -> str:
     return " / ".join("not found" if v is None else f"{eng(v, 4)}{NBSP}{unit}" for v in pair)
 
 
+def _axis_sentence(axis: str, b: dict, unit: str) -> str:
+    """What the three boundary searches of one axis found, in words."""
+    rng = f"\u00b1{b['search_range']:g}{NBSP}{unit}"
+    text = f"in {axis} the gap margin vanishes at {_found(b['gap_margin'], unit)} (decrease / " \
+           "increase)"
+    lin, non = b["linear_stability"], b["nonlinear"]
+    if all(v is None for v in (*lin, *non)):
+        return text + (f"; the linear closed loop stays stable and the nonlinear flight does "
+                       f"not diverge anywhere within the search range {rng}")
+    return text + (f"; the linear closed loop loses stability at {_found(lin, unit)} and the "
+                   f"nonlinear flight diverges at {_found(non, unit)} ('not found': not within "
+                   f"{rng})")
+
+
 def _boundaries(o) -> str:
     if o.boundaries is None:
         return ""
     m = o.boundaries.meta
-    parts = []
-    for axis, unit in (("altitude", "m"), ("velocity", "m/s")):
-        b = m[axis]
-        rng = f"\u00b1{b['search_range']:g}{NBSP}{unit}"
-        parts.append(
-            f"in {axis} (decrease / increase) the gap margin vanishes at "
-            f"{_found(b['gap_margin'], unit)}, the linear closed loop loses stability at "
-            f"{_found(b['linear_stability'], unit)} and the nonlinear flight diverges at "
-            f"{_found(b['nonlinear'], unit)} (searched within {rng})")
+    parts = [_axis_sentence(axis, m[axis], unit) for axis, unit in (("altitude", "m"),
+                                                                      ("velocity", "m/s"))]
     return ("Boundary validation of the ascent-start controller: " + "; ".join(parts) +
-            ". A boundary not found lies beyond the search range (or where no trim exists, "
-            "see the table in 'Robustness over the whole ascent').")
+            ". The gap-margin boundaries are therefore conservative bounds of the stability "
+            "region, as the theorem guarantees.")
 
 
 def _trim_coverage(o) -> str:

@@ -21,8 +21,7 @@ def _max(values) -> float | None:
     return float(v.max()) if v.size else None
 
 
-def _pair(p) -> str:
-    return " / ".join("not found" if v is None else eng(v) for v in p)
+NOT_FOUND = "not\u00a0found"  #: a boundary not inside the search range (one unbroken cell)
 
 
 def _fidelity_tables(sec, fid) -> None:
@@ -65,23 +64,32 @@ def _schedule_table(o) -> Table:
 
 
 def _boundary_table(bv) -> Table:
+    """Decrease and increase of each boundary in a column pair under its method's group."""
+    axes = (("altitude", "m"), ("velocity", "m/s"))
+    with_ratio = any(c is not None for a, _ in axes for c in bv[a]["conservatism"])
     rows, ranges = [], []
-    for axis, unit in (("altitude", "m"), ("velocity", "m/s")):
+    for axis, unit in axes:
         b = bv[axis]
-        ranges.append(f"+/-{b['search_range']:g} {unit} in {axis}")
-        rows.append((f"{axis} [{unit}]", _pair(b["gap_margin"]), _pair(b["linear_stability"]),
-                     _pair(b["nonlinear"]),
-                     " / ".join(NA if c is None else eng(c, 3) for c in b["conservatism"]),
+        ranges.append(f"\u00b1{b['search_range']:g} {unit} in {axis}")
+        cells = [[NOT_FOUND if v is None else eng(v) for v in b[k]]
+                 for k in ("gap_margin", "linear_stability", "nonlinear")]
+        if with_ratio:
+            cells.append([NA if c is None else eng(c, 3) for c in b["conservatism"]])
+        rows.append((f"{axis} [{unit}]", *(c for pair in cells for c in pair),
                      "yes" if b["gap_inside_linear_stability"] else "no",
                      " / ".join("yes" if x else "no" for x in b["nonlinear_agrees_with_linear"])))
+    groups = [("", 1), ("(a) gap margin", 2), ("(b) linear stability", 2),
+              ("(c) nonlinear flight", 2)] + ([("(a) / (b) [-]", 2)] if with_ratio else [])
     return Table(
-        "Boundaries of the ascent-start controller, decrease / increase",
-        ("axis", "(a) gap margin", "(b) linear stability", "(c) nonlinear flight",
-         "(a) / (b) [-]", "(a) inside (b)", "(c) agrees with (b)"), tuple(rows),
+        "Boundaries of the ascent-start controller: deviations from the design point",
+        ("axis", *("decrease", "increase") * (len(groups) - 1), "(a) inside (b)",
+         "(c) agrees with (b)"), tuple(rows),
+        groups=(*groups, ("", 2)),
         note=f"Searched within {' and '.join(ranges)} (twice the map margin): 'not found' "
-             f"means no boundary inside that range. (c): the nonlinear loop held at the "
-             f"off-design trim for {bv['hold_time_s']:g} s from a small offset, diverged when "
-             "the offset grows (docs/robustness.md).")
+             f"means no boundary inside that range (the ratio (a) / (b) then does not exist"
+             f"{'' if with_ratio else ' and is not shown'}). (c): the nonlinear loop held at "
+             f"the off-design trim for {bv['hold_time_s']:g} s from a small offset, diverged "
+             "when the offset grows (docs/robustness.md); the last column: decrease / increase.")
 
 
 def whole_ascent_section(rep, o, figures: dict) -> None:

@@ -22,7 +22,6 @@ h1{font-size:1.7em;border-bottom:2px solid #345;padding-bottom:.2em}
 h2{font-size:1.3em;margin-top:2em;color:#234}
 table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
 th,td{border:1px solid #bbb;padding:.25em .5em;text-align:right}
-td{white-space:nowrap} td.l{white-space:normal}
 th{background:#eef2f6;font-weight:600} th.g{text-align:center} td.l,th.l{text-align:left}
 colgroup.g{border-left:2px solid #789;border-right:2px solid #789}
 caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}

@@ -15,10 +15,14 @@ from collections.abc import Iterable
 
 import numpy as np
 
-__all__ = ["MINUS", "NA", "eigenvalues_text", "eng", "pair_text", "percent"]
+__all__ = ["MINUS", "NA", "NBSP", "eigenvalues_text", "eng", "pair_text", "percent"]
 
 MINUS = "\u2212"
 """The minus sign printed (U+2212), as typeset tables do, instead of the hyphen."""
+
+NBSP = "\u00a0"
+"""No-break space: inside a pair ``re ± im j`` and before ``%``, so a table cell wraps only
+between values, never inside one."""
 
 NA = "n/a"
 """Printed for a missing (None) or non-finite value."""
@@ -72,7 +76,7 @@ def eng(x, digits: int = 4, *, signed: bool = False) -> str:
 
 def percent(x, digits: int = 3, *, signed: bool = False) -> str:
     """A fraction ``x`` [-] as a percentage, ``percent(0.159) == "15.9 %"``."""
-    return NA if not _finite(x) else f"{eng(100.0 * float(x), digits, signed=signed)} %"
+    return NA if not _finite(x) else f"{eng(100.0 * float(x), digits, signed=signed)}\u00a0%"
 
 
 def _as_complex(z) -> complex:
@@ -86,7 +90,7 @@ def pair_text(z, digits: int = 3) -> str:
     scale = max(abs(z.real), abs(z.imag))
     if scale == 0.0 or abs(z.imag) <= 1e-12 * scale:
         return eng(z.real, digits)
-    return f"{eng(z.real, digits)} \u00b1 {eng(abs(z.imag), digits)}j"
+    return f"{eng(z.real, digits)}\u00a0\u00b1\u00a0{eng(abs(z.imag), digits)}j"
 
 
 def eigenvalues_text(values: Iterable, digits: int = 3) -> str:
