@@ -2,6 +2,7 @@
 and a rerun comes from the cache."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -104,6 +105,14 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path):
         results["trim_table"][0])
     html = (out / "report.html").read_text()
     assert html.startswith("<!DOCTYPE html>") and "http://" not in html.split("<body>")[1]
+    # issue 14: no Python complex reprs, column groups, every dropped point and finding said
+    assert not re.search(r"\([-+]?[0-9.e+-]+[-+][0-9.e+-]*j\)", html)
+    assert "<colgroup" in html and "[rad/s]" in html and "\u03b1 [deg]" in html
+    assert "Trim envelope: " in html and "grid points trimmed" in html
+    assert "Surrogate fidelity target " in html and "Gap-scheduled control: " in html
+    assert "Boundary validation of the ascent-start controller" in html
+    assert "Total time of the run" in html and "peak memory" in html
+    assert "Our phase altitudes equal the paper's" in html
     for name in ("manifest.json", "model.toml", "mesh/vehicle.stl", "mesh/vehicle.vtu",
                  "tables/table1_surrogate.csv", "tables/table2_trim.csv",
                  "figures/cp_field.png"):

@@ -227,8 +227,7 @@ def _trim_coverage(o) -> str:
             f"Mach {env.mach[i]:.3g}, {env.altitude[j] / 1e3:.4g} km "
             f"({env.status[i, j].name}{': ' + str(env.message[i, j]) if env.message[i, j] else ''})"
             for i, j in bad[:10]) + ("; ..." if len(bad) > 10 else "")
-    text += ". " + " ".join(_map_points_text(m) for m in o.maps)
-    return text
+    return " ".join([text + ".", *(_map_points_text(m) for m in o.maps)])
 
 
 def _map_points_text(rmap) -> str:
