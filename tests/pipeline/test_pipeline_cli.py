@@ -112,7 +112,7 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path):
     assert "Surrogate fidelity target " in html and "Gap-scheduled control: " in html
     assert "Boundary validation of the ascent-start controller" in html
     assert "Total time of the run" in html and "peak memory" in html
-    assert "Our phase altitudes equal the paper's" in html
+    assert "Our phase altitudes equal the paper" in html  # the apostrophe is escaped
     for name in ("manifest.json", "model.toml", "mesh/vehicle.stl", "mesh/vehicle.vtu",
                  "tables/table1_surrogate.csv", "tables/table2_trim.csv",
                  "figures/cp_field.png"):
