@@ -179,3 +179,50 @@ def test_an_unexpected_exception_is_recorded_as_error(monkeypatch):
     row = evaluate_sample(s, 0, {"wing.leading_edge_sweep_deg": 55.0, "mass.cg_x": 19.5})
     assert row["status"] == "error"
     assert row["message"] == "geometry: ZeroDivisionError: division by zero in a test"
+
+
+LHS3 = ISHIGAMI.replace('"sobol"', '"lhs"').replace("1024", "64")
+
+
+def test_src_of_a_linear_function_are_the_analytical_ones():
+    """Linear y = sum a_i x_i with independent uniform inputs: R^2 = 1 and
+    SRC_i = a_i sigma_i / sigma_y, sigma_i = (hi - lo) / sqrt(12), and sum SRC_i^2 = R^2 = 1
+    for uncorrelated columns
+    (Saltelli et al. 2008, The Primer, section 1.2.5).  R^2 is exact up to rounding (1e-12);
+    the SRC use the sample's own standard deviations, so against the population values the
+    tolerance 0.03 covers the 64-point hypercube's residual column correlations."""
+    s = parse_study_config(LHS3)
+    x = sample_design(s)
+    a = np.array([2.0, -0.5, 0.0])
+    res = sensitivity(s, _rows(s.names, x, x @ a + 3.0))["ncsm_ascent_start"]
+    assert res["r_squared"] == pytest.approx(1.0, abs=1e-12)
+    want = a / np.sqrt(np.sum(a**2))  # equal ranges: sigma_i cancel
+    got = np.array([res[k]["SRC"] for k in s.names])
+    np.testing.assert_allclose(got, want, atol=0.03)
+
+
+@settings(max_examples=20, deadline=None)
+@given(k=st.floats(0.1, 5.0), shift=st.floats(-10.0, 10.0))
+def test_spearman_sees_any_monotone_effect_exactly(k, shift):
+    """Spearman's rho is invariant under monotone maps (Spearman 1904): y = exp(k x_1) + c
+    gives rho_1 = 1 and rho_2 = rho(x_2, x_1) (the design's own rank correlation), exactly up
+    to rounding, whatever the nonlinearity (where the SRC see only its linear part)."""
+    s = parse_study_config(LHS3)
+    x = sample_design(s)
+    res = sensitivity(s, _rows(s.names, x, np.exp(k * x[:, 0] / 4) + shift))
+    r = res["ncsm_ascent_start"]
+    assert r[s.names[0]]["spearman"] == pytest.approx(1.0, abs=1e-12)
+    from scipy.stats import spearmanr
+
+    assert r[s.names[1]]["spearman"] == pytest.approx(
+        float(spearmanr(x[:, 1], x[:, 0]).statistic), abs=1e-12)
+    assert r["r_squared"] <= 1.0 + 1e-12
+
+
+def test_grid_with_too_few_samples_names_the_reason():
+    s = parse_study_config(MINIMAL.replace('"lhs"', '"grid"')
+                           .replace("range = [50.0, 60.0]", "values = [50.0, 55.0]")
+                           .replace("range = [19.0, 20.0]", "values = [19.5]"))
+    x = sample_design(s)
+    res = sensitivity(s, _rows(s.names, x, x[:, 0]))["ncsm_ascent_start"]
+    assert "need at least 4" in res["skipped"]

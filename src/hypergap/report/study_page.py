@@ -44,11 +44,17 @@ def _scatter_matrix(rows, params, metrics) -> bytes:
     return png_bytes(fig)
 
 
+#: Indices drawn per method (``study.json`` ``sensitivity``; lhs and grid: regression-based).
+_INDEX_KEYS = {"sobol": ("S1", "ST"), "morris": ("mu_star", "sigma")}
+_INDEX_LABEL = {"sobol": "Sobol first-order S1 and total-order ST",
+                "morris": "Morris mu* and sigma"}
+
+
 def _sensitivity_bars(sens: dict, params, method: str) -> bytes | None:
     usable = {m: v for m, v in sens.items() if "skipped" not in v}
     if not usable:
         return None
-    keys = ("S1", "ST") if method == "sobol" else ("mu_star", "sigma")
+    keys = _INDEX_KEYS.get(method, ("SRC", "spearman"))
     fig, axes = plt.subplots(1, len(usable), figsize=(3.2 * len(usable) + 0.5, 2.8),
                              squeeze=False)
     x = np.arange(len(params))
@@ -58,7 +64,8 @@ def _sensitivity_bars(sens: dict, params, method: str) -> bytes | None:
             ax.bar(x + (k - 0.5) * 0.38, vals, width=0.38, label=key)
         ax.set_xticks(x, [p.split(".")[-1] for p in params], rotation=30, ha="right",
                       fontsize=7)
-        ax.set_title(metric, fontsize=8)
+        r2 = by_param.get("r_squared")
+        ax.set_title(metric if r2 is None else f"{metric} (R² = {r2:.2f})", fontsize=8)
         ax.legend(fontsize=7)
         ax.tick_params(labelsize=7)
     fig.tight_layout()
@@ -118,12 +125,13 @@ def study_html(rows: list[dict], summary: dict, params: list[str], metrics: list
     sec = rep.section("Sensitivity")
     png = _sensitivity_bars(summary["sensitivity"], params, summary["method"])
     if png is not None:
-        label = ("Sobol first-order S1 and total-order ST" if summary["method"] == "sobol"
-                 else "Morris mu* and sigma")
+        label = _INDEX_LABEL.get(summary["method"], "standardized regression coefficients "
+                                 "SRC and Spearman rank correlations")
         sec.figure(Figure(f"{label} of each metric", png))
     else:
-        sec.paragraph("no sensitivity indices: they need method = sobol or morris and finite "
-                      "metrics in every sample")
+        sec.paragraph("no sensitivity indices: they need a metric that is finite in every "
+                      "sample and varies (and, for lhs and grid, at least parameters + 2 "
+                      "samples)")
     sec = rep.section("Feasible region")
     metric = "ncsm_ascent_start"
     png = _feasible(rows, params, metric)

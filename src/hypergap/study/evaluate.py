@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import tempfile
 import time
 from enum import Enum
+from pathlib import Path
 
 import numpy as np
 
@@ -28,10 +30,11 @@ from hypergap.geometry import build_vehicle
 from hypergap.guidance.dynamic_pressure import altitude_for_dynamic_pressure
 from hypergap.model import FullModel
 from hypergap.pipeline import stages
-from hypergap.pipeline.surrogate_stage import fit_full_model
+from hypergap.pipeline.model_chain import surrogate_chain
+from hypergap.pipeline.runner import Runner, Verbosity
+from hypergap.pipeline.store import StageStore
 from hypergap.study.config import METRIC_COLUMNS, NEEDS_DESIGN, Metric, StudyConfig
 from hypergap.study.design import variant_config
-from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
 from hypergap.validation import InputError, StageFailure
 
 __all__ = ["Status", "evaluate_sample", "metric_columns"]
@@ -111,7 +114,7 @@ def evaluate_sample(study: StudyConfig, index: int, values: dict[str, float]) ->
 def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> None:
     cfg = study.run
     metrics = set(study.metrics)
-    _, vcfg = timed("vehicle file", lambda: variant_config(study.vehicle_text, values))
+    text, vcfg = timed("vehicle file", lambda: variant_config(study.vehicle_text, values))
     vehicle = timed("geometry", lambda: build_vehicle(vcfg))
     if Metric.MASS in metrics:
         s = vehicle.summary()
@@ -120,20 +123,21 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
         return
     full = timed("full model", lambda: FullModel(vehicle))
     if study.surrogate:
-        def fit():
-            res = fit_full_model(cfg, full)
-            mf = res.model_file(full.vehicle_constants, name=f"study variant of {vcfg.name}",
-                                config_hash=cfg.hash)
-            # the run reads its model back from the model file's text: do the same
-            return FlightModel.from_model_file(loads_model_file(dumps_model_file(mf),
-                                                                source="study sample"))
+        # the run's own chain on the variant (its text keys the database cache), in a
+        # throw-away stage cache: a worker keeps nothing between samples
+        vcfg_run = dataclasses.replace(cfg, vehicle_text=text)
 
-        model = timed("surrogate", fit)
+        def chain():
+            with tempfile.TemporaryDirectory(prefix="hypergap-study-") as tmp:
+                runner = Runner(StageStore(Path(tmp) / "stages"), verbosity=Verbosity.QUIET)
+                return surrogate_chain(runner, vcfg_run, full, Path(tmp)).model
+
+        model = timed("surrogate", chain)
         plan = timed("ascent plan", lambda: stages.make_plan(model, cfg))
         v0, h0 = float(plan.velocity[0]), float(plan.altitude[0])
         guess = (plan.alpha[0], plan.delta_e[0], plan.phi[0])
     else:
-        model = FlightModel.from_full_model(full)
+        model = FlightModel.from_full_model(full, earth=cfg.run.earth)
         v0, h0 = _ascent_start(cfg)
         guess = None
     if metrics & {Metric.DESIGN, *NEEDS_DESIGN}:

@@ -8,7 +8,13 @@ Sensitivity indices (``study.json`` ``sensitivity``), per metric whose every sam
 * ``morris``: mu* (mean absolute elementary effect) and sigma (Morris 1991; Campolongo et al.
   2007; SALib ``SALib.analyze.morris``).
 
-``lhs`` and ``grid`` studies report no indices (their designs are not built for them).
+* ``lhs`` and ``grid``: standardized regression coefficients SRC_i = b_i s(x_i) / s(y) of
+  the least-squares fit y ~ b_0 + sum_i b_i x_i, with its coefficient of determination R^2
+  (for independent inputs sum_i SRC_i^2 = R^2, and SRC_i^2 is the share of the variance of y
+  that x_i explains linearly; it is meaningful when R^2 is near 1), and Spearman's rank
+  correlation rho_i of x_i with y, which measures monotone, not only linear, dependence
+  (Saltelli et al. 2008, *Global Sensitivity Analysis: The Primer*, Wiley, section 1.2.5;
+  Helton & Davis 2003, Reliab. Eng. Syst. Saf. 81, 23, section 6; Spearman 1904).
 """
 
 from __future__ import annotations
@@ -25,8 +31,8 @@ from hypergap.study.config import Method, StudyConfig
 from hypergap.study.design import MORRIS_LEVELS, salib_problem, set_toml_value, variant_text
 from hypergap.study.evaluate import Status, metric_columns
 
-__all__ = ["best_designs", "sensitivity", "summary", "table_columns", "write_table",
-           "write_variants"]
+__all__ = ["best_designs", "regression_indices", "sensitivity", "summary", "table_columns",
+           "write_table", "write_variants"]
 
 #: Metrics ranked for the best designs: larger is better.
 RANK_BY = "ncsm_ascent_start"
@@ -84,10 +90,36 @@ def _matrix(rows: list[dict], names) -> np.ndarray:
     return np.array([[float(r[k]) for k in names] for r in rows], dtype=float)
 
 
+def regression_indices(x: np.ndarray, y: np.ndarray, names) -> dict:
+    """SRC, Spearman's rho and R^2 of samples ``x`` (n, d) and output ``y`` (n,) (module
+    docstring); ``{"skipped": reason}`` when the design cannot determine them.
+    """
+    from scipy.stats import rankdata
+
+    n, d = x.shape
+    if n < d + 2:
+        return {"skipped": f"{n} samples: regression indices of {d} parameters need at "
+                           f"least {d + 2}"}
+    sx, sy = x.std(axis=0), y.std()
+    varied = sx > 0.0  # exact: a parameter held at one value has no effect to estimate
+    a = np.column_stack([np.ones(n), x[:, varied]])
+    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+    resid = y - a @ coef
+    r2 = 1.0 - float(resid @ resid) / float(((y - y.mean()) ** 2).sum())
+    b = np.zeros(d)
+    b[varied] = coef[1:]
+    src = b * sx / sy
+    ry = rankdata(y)
+    out: dict = {"r_squared": r2}
+    for j, name in enumerate(names):
+        rx = rankdata(x[:, j])
+        rho = float(np.corrcoef(rx, ry)[0, 1]) if varied[j] else 0.0
+        out[name] = {"SRC": float(src[j]), "spearman": rho}
+    return out
+
+
 def sensitivity(study: StudyConfig, rows: list[dict]) -> dict:
-    """Sensitivity indices per metric (see the module docstring); {} for lhs and grid."""
-    if study.method not in (Method.SOBOL, Method.MORRIS):
-        return {}
+    """Sensitivity indices per metric (see the module docstring)."""
     problem = salib_problem(study)
     x = _matrix(rows, study.names)
     out: dict = {}
@@ -99,6 +131,9 @@ def sensitivity(study: StudyConfig, rows: list[dict]) -> dict:
             continue
         if np.ptp(y) == 0.0:  # exact: a constant output has no variance to apportion
             out[metric] = {"skipped": "constant over the samples"}
+            continue
+        if study.method in (Method.LHS, Method.GRID):
+            out[metric] = regression_indices(x, y, study.names)
             continue
         if study.method is Method.SOBOL:
             from SALib.analyze import sobol
