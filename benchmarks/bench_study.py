@@ -1,14 +1,16 @@
 """``hypergap study``: one sample's CPU cost, Dask scheduler overhead, 1- vs 2-worker throughput.
 
 * ``study sample cpu``: CPU seconds of one full-model sample of the default vehicle at its own
-  parameter values with the default metrics (issue #17 target: <= 10 s on one core); the
-  per-stage wall breakdown is printed.
+  parameter values with the default metrics (issue #17 target: <= 10 s on one core) and with
+  the example study's ``mass, design, modes, ncsm``; the per-stage CPU and wall breakdown is
+  printed.
 * ``study scheduler overhead``: wall time per no-op task through a 1-worker LocalCluster
   (submit + run + gather as completed), which bounds a central scheduler's throughput.
 * ``study 2-worker speed-up``: throughput of 2 workers over 1 on 4 CPU-bound samples
   (``design`` metric, full model; target >= 1.8).  Only meaningful on an otherwise idle machine.
 
-``HYPERGAP_BENCH_STUDY=quick`` runs only the overhead.
+``HYPERGAP_BENCH_STUDY=quick`` runs only the overhead, ``=scaling`` the overhead and the
+speed-up (not the per-sample CPU).
 """
 
 from __future__ import annotations
@@ -28,6 +30,9 @@ method = "grid"
 key = "wing.leading_edge_sweep_deg"
 values = {values}
 """
+
+
+METRICS_CHEAP = 'metrics = ["mass", "design", "modes", "ncsm"]'
 
 
 def _noop(i):
@@ -65,13 +70,24 @@ def run() -> list[Measurement]:
     for cores in (100, 1000):
         out.append(Measurement(f"study scheduler limit ({cores} cores busy)",
                                min(cores, 1 / dt), "tasks/s", "1/overhead caps it"))
-    if os.environ.get("HYPERGAP_BENCH_STUDY") == "quick":
+    mode = os.environ.get("HYPERGAP_BENCH_STUDY", "")
+    if mode == "quick":
         return out
-    study = parse_study_config(ONE.format(extra="", values=[55.0]))
-    row = evaluate_sample(study, 0, {"wing.leading_edge_sweep_deg": 55.0})
-    print("sample stages [s wall]:", row["timings"], "status:", row["status"], row["message"])
-    out.append(Measurement("study sample cpu (default metrics, full model)",
-                           row["cpu_seconds"], "s", "<= 10", row["cpu_seconds"] <= 10.0))
+    if mode == "scaling":
+        return out + _speed_up()
+    for label, extra in (("default metrics", ""),
+                         ("mass, design, modes, ncsm", METRICS_CHEAP)):
+        study = parse_study_config(ONE.format(extra=extra, values=[55.0]))
+        row = evaluate_sample(study, 0, {"wing.leading_edge_sweep_deg": 55.0})
+        print(f"sample ({label}) stages [s CPU]:", row["cpu_timings"], "[s wall]:",
+              row["timings"], "status:", row["status"], row["message"])
+        out.append(Measurement(f"study sample cpu ({label}, full model)",
+                               row["cpu_seconds"], "s", "<= 10", row["cpu_seconds"] <= 10.0))
+    return out + _speed_up()
+
+
+def _speed_up() -> list[Measurement]:
     t1, t2 = _throughput(1, 4), _throughput(2, 4)
-    out.append(Measurement("study 2-worker speed-up", t2 / t1, "x", ">= 1.8", t2 / t1 >= 1.8))
-    return out
+    return [Measurement("study throughput, 1 worker", t1 * 60, "samples/min", ""),
+            Measurement("study throughput, 2 workers", t2 * 60, "samples/min", ""),
+            Measurement("study 2-worker speed-up", t2 / t1, "x", ">= 1.8", t2 / t1 >= 1.8)]
