@@ -226,3 +226,19 @@ def test_grid_with_too_few_samples_names_the_reason():
     x = sample_design(s)
     res = sensitivity(s, _rows(s.names, x, x[:, 0]))["ncsm_ascent_start"]
     assert "need at least 4" in res["skipped"]
+
+
+def test_the_page_draws_the_regression_indices_of_an_lhs_study():
+    from hypergap.report.study_page import study_html
+    from hypergap.study.results import summary
+
+    s = parse_study_config(LHS3)
+    x = sample_design(s)
+    rows = _rows(s.names, x, x @ np.array([2.0, -0.5, 0.0]))
+    for r in rows:
+        r.update(seconds=1.0, cpu_seconds=1.0)
+    sens = sensitivity(s, rows)
+    data = summary(s, rows, computed=len(rows), seconds=1.0, workers=1, best=[], sens=sens)
+    page = study_html(rows, data, list(s.names), ["ncsm_ascent_start"], [])
+    assert "standardized regression coefficients" in page and "<img" in page
+    assert "no sensitivity indices" not in page
