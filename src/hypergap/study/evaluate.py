@@ -1,8 +1,8 @@
 """One sample of a study: a vehicle variant through the pipeline's stage functions.
 
-geometry -> full model -> (surrogate) -> ascent-start trim -> linearization -> LQI -> NCSM,
-gap-margin boundaries, trim coverage, L/D and phi, the unstable short-period pole, mass and
-volume.  Every stage is a :mod:`hypergap.pipeline.stages` function (or the geometry/model
+geometry -> full model -> (the run's model chain, :mod:`hypergap.pipeline.model_chain`) ->
+ascent-start trim -> linearization -> LQI -> NCSM, gap-margin boundaries, trim coverage, L/D
+and phi, the unstable short-period pole, mass and volume.  Every stage is a :mod:`hypergap.pipeline.stages` function (or the geometry/model
 constructors); nothing here re-implements one.
 
 Failure policy (``docs/study.md``): a stage that refuses its input or cannot complete (an
