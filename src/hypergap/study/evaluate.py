@@ -2,8 +2,9 @@
 
 geometry -> full model -> (the run's model chain, :mod:`hypergap.pipeline.model_chain`) ->
 ascent-start trim -> linearization -> LQI -> NCSM, gap-margin boundaries, trim coverage, L/D
-and phi, the unstable short-period pole, mass and volume.  Every stage is a :mod:`hypergap.pipeline.stages` function (or the geometry/model
-constructors); nothing here re-implements one.
+and phi, the unstable short-period pole, mass and volume.  Every stage is a
+:mod:`hypergap.pipeline` function (or the geometry/model constructors); nothing here
+re-implements one.
 
 Failure policy (``docs/study.md``): a stage that refuses its input or cannot complete (an
 :class:`~hypergap.validation.InputError` or :class:`~hypergap.validation.StageFailure`, e.g. no
