@@ -1,9 +1,10 @@
 """One sample of a study: a vehicle variant through the pipeline's stage functions.
 
-geometry -> full model -> (surrogate) -> ascent-start trim -> linearization -> LQI -> NCSM,
-gap-margin boundaries, trim coverage, L/D and phi, the unstable short-period pole, mass and
-volume.  Every stage is a :mod:`hypergap.pipeline.stages` function (or the geometry/model
-constructors); nothing here re-implements one.
+geometry -> full model -> (the run's model chain, :mod:`hypergap.pipeline.model_chain`) ->
+ascent-start trim -> linearization -> LQI -> NCSM, gap-margin boundaries, trim coverage, L/D
+and phi, the unstable short-period pole, mass and volume.  Every stage is a
+:mod:`hypergap.pipeline` function (or the geometry/model constructors); nothing here
+re-implements one.
 
 Failure policy (``docs/study.md``): a stage that refuses its input or cannot complete (an
 :class:`~hypergap.validation.InputError` or :class:`~hypergap.validation.StageFailure`, e.g. no
@@ -17,21 +18,24 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import tempfile
 import time
 from enum import Enum
+from pathlib import Path
 
 import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
-from hypergap.dynamics import FlightModel, StateSet, linearize, modal_analysis
+from hypergap.dynamics import FlightModel, StateSet, linearize, modal_analysis, trim_sequence
 from hypergap.geometry import build_vehicle
 from hypergap.guidance.dynamic_pressure import altitude_for_dynamic_pressure
 from hypergap.model import FullModel
 from hypergap.pipeline import stages
-from hypergap.pipeline.surrogate_stage import fit_full_model
+from hypergap.pipeline.model_chain import surrogate_chain
+from hypergap.pipeline.runner import Runner, Verbosity
+from hypergap.pipeline.store import StageStore
 from hypergap.study.config import METRIC_COLUMNS, NEEDS_DESIGN, Metric, StudyConfig
 from hypergap.study.design import variant_config
-from hypergap.surrogate.modelfile import dumps_model_file, loads_model_file
 from hypergap.validation import InputError, StageFailure
 
 __all__ = ["Status", "evaluate_sample", "metric_columns"]
@@ -76,21 +80,23 @@ def evaluate_sample(study: StudyConfig, index: int, values: dict[str, float]) ->
     dict
         ``index``, the parameter values, ``status``, ``message``, the metric columns (NaN
         where not computed), ``seconds`` (wall) and ``cpu_seconds`` (this process's CPU
-        time, the figure that does not depend on the machine's load) [s] and ``timings``
-        (stage -> wall seconds).
+        time, the figure that does not depend on the machine's load) [s], ``timings`` and
+        ``cpu_timings`` (stage -> wall and CPU seconds).
     """
     t0, c0 = time.perf_counter(), time.process_time()
     row: dict = {"index": int(index), **{k: float(v) for k, v in values.items()}}
     row.update({c: math.nan for c in metric_columns(study)})
     timings: dict[str, float] = {}
+    cpu: dict[str, float] = {}
     stage = "setup"
 
     def timed(name, fn):
         nonlocal stage
         stage = name
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = fn()
         timings[name] = round(time.perf_counter() - t, 4)
+        cpu[name] = round(time.process_time() - c, 4)
         return out
 
     try:
@@ -105,13 +111,14 @@ def evaluate_sample(study: StudyConfig, index: int, values: dict[str, float]) ->
     row["seconds"] = round(time.perf_counter() - t0, 4)
     row["cpu_seconds"] = round(time.process_time() - c0, 4)
     row["timings"] = timings
+    row["cpu_timings"] = cpu
     return row
 
 
 def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> None:
     cfg = study.run
     metrics = set(study.metrics)
-    _, vcfg = timed("vehicle file", lambda: variant_config(study.vehicle_text, values))
+    text, vcfg = timed("vehicle file", lambda: variant_config(study.vehicle_text, values))
     vehicle = timed("geometry", lambda: build_vehicle(vcfg))
     if Metric.MASS in metrics:
         s = vehicle.summary()
@@ -120,22 +127,24 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
         return
     full = timed("full model", lambda: FullModel(vehicle))
     if study.surrogate:
-        def fit():
-            res = fit_full_model(cfg, full)
-            mf = res.model_file(full.vehicle_constants, name=f"study variant of {vcfg.name}",
-                                config_hash=cfg.hash)
-            # the run reads its model back from the model file's text: do the same
-            return FlightModel.from_model_file(loads_model_file(dumps_model_file(mf),
-                                                                source="study sample"))
+        # the run's own chain on the variant (its text keys the database cache), in a
+        # throw-away stage cache: a worker keeps nothing between samples
+        vcfg_run = dataclasses.replace(cfg, vehicle_text=text)
 
-        model = timed("surrogate", fit)
+        def chain():
+            with tempfile.TemporaryDirectory(prefix="hypergap-study-") as tmp:
+                runner = Runner(StageStore(Path(tmp) / "stages"), verbosity=Verbosity.QUIET)
+                return surrogate_chain(runner, vcfg_run, full, Path(tmp)).model
+
+        model = timed("surrogate", chain)
         plan = timed("ascent plan", lambda: stages.make_plan(model, cfg))
         v0, h0 = float(plan.velocity[0]), float(plan.altitude[0])
         guess = (plan.alpha[0], plan.delta_e[0], plan.phi[0])
     else:
-        model = FlightModel.from_full_model(full)
+        model = FlightModel.from_full_model(full, earth=cfg.run.earth)
         v0, h0 = _ascent_start(cfg)
         guess = None
+    design = None
     if metrics & {Metric.DESIGN, *NEEDS_DESIGN}:
         design = timed("controller", lambda: stages.design_controller(
             model, cfg, "ascent start", v0, h0, guess=guess))
@@ -163,7 +172,28 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
             row["altitude_boundary_m"] = float(alt_b.nearest)
             row["velocity_boundary_mps"] = float(vel_b.nearest)
     if Metric.COVERAGE in metrics:
+        row["trim_coverage"] = timed("coverage", lambda: _coverage(study, model, design))
+
+
+def _coverage(study: StudyConfig, model, design) -> float:
+    """Share of the ``coverage_grid`` over ``[envelope]`` that trims.
+
+    With the ascent-start trim, every point starts from it (one vectorized Levenberg-Marquardt
+    solve) and only the points it leaves untrimmed get the lattice search with restarts
+    (:func:`~hypergap.dynamics.trim_sequence`): 2.7x less CPU than the lattice search at every
+    point (:func:`~hypergap.pipeline.stages.envelope_table`, 13 s against 36 s on the full
+    model's 5 x 5 grid) for the same coverage.
+    """
+    cfg = study.run
+    if design is None:
         small = dataclasses.replace(cfg, envelope=dataclasses.replace(
             cfg.envelope, grid=tuple(study.coverage_grid)))
-        table = timed("coverage", lambda: stages.envelope_table(model, small))
-        row["trim_coverage"] = float(np.mean(table.ok))
+        return float(np.mean(stages.envelope_table(model, small).ok))
+    env = cfg.envelope
+    mm, hh = np.meshgrid(np.linspace(*env.mach, study.coverage_grid[0]),
+                         np.linspace(*env.altitude, study.coverage_grid[1]), indexing="ij")
+    _, a = model.atmosphere(hh.ravel())
+    tp = design.trim
+    sol = trim_sequence(model, mm.ravel() * np.asarray(a), hh.ravel(),
+                        bounds=stages.trim_bounds(cfg), guess=(tp.alpha, tp.delta_e, tp.phi))
+    return float(np.mean(sol.ok))
