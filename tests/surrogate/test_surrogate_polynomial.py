@@ -112,3 +112,29 @@ def test_validation_refuses_bad_input():
 def test_frozen_arrays():
     with pytest.raises(ValueError):
         CL_LIKE.coefficients[0] = 1.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-0.1, 0.2), st.floats(-0.3, 0.3), st.floats(4.0, 10.0), st.floats(0.0, 1.0),
+       st.floats(2e4, 3e4))
+def test_one_point_evaluation_matches_the_hand_expression(a, d, m, f, h):
+    """Invariant of the vectorized evaluation: a single 0-d point (the trim and simulation
+    calls) agrees with the hand-written expansion of the same polynomial to rounding (1e-13
+    relative to the sum of |terms|, a few ulp per term for 11 terms)."""
+    got = CL_LIKE.evaluate(a, d, m, f, h)
+    assert np.shape(got) == ()
+    terms = np.abs(monomial_matrix(CL_LIKE.powers, np.array([[a, d, m, f, h]]))[0]
+                   * CL_LIKE.coefficients)
+    assert abs(float(got) - _hand_cl(a, d, m, f, h)) <= 1e-13 * float(np.sum(terms))
+
+
+def test_unused_variable_and_constant_polynomial():
+    """A variable no term uses does not enter (x^0 = 1, also for NaN); a constant polynomial
+    broadcasts to the inputs' shape; the zero polynomial is 0."""
+    p = Polynomial.from_terms([(2.0, {"alpha": 1}), (1.5, {})])
+    np.testing.assert_allclose(p.evaluate(0.25, np.nan, 7.0, np.nan, np.nan), 2.0, rtol=1e-15)
+    c = Polynomial.from_terms([(3.0, {})])
+    got = c.evaluate(np.zeros(4), 0.0, 7.0, 0.0, 0.0)
+    assert got.shape == (4,)
+    np.testing.assert_allclose(got, 3.0, rtol=1e-15)
+    np.testing.assert_allclose(Polynomial.zero().evaluate(np.ones(3), 0, 7, 0, 0), 0.0, atol=1e-15)

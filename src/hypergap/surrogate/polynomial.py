@@ -127,6 +127,10 @@ class Polynomial(Record):
         powers.flags.writeable = False
         object.__setattr__(self, "coefficients", coef)
         object.__setattr__(self, "powers", powers)
+        # evaluation tables and the Mach check, computed once (not fields: eq/hash/records
+        # see coefficients and powers only)
+        object.__setattr__(self, "_tables", _power_tables(powers))
+        object.__setattr__(self, "_negative_mach", bool(np.any(powers[:, MACH_INDEX] < 0)))
 
     # -- construction -------------------------------------------------------------------------
     @classmethod
@@ -168,7 +172,7 @@ class Polynomial(Record):
     @property
     def has_negative_mach_powers(self) -> bool:
         """Whether any term carries a negative power of Mach."""
-        return bool(np.any(self.powers[:, MACH_INDEX] < 0))
+        return self._negative_mach
 
     def __str__(self) -> str:
         if self.n_terms == 0:
@@ -217,7 +221,7 @@ class Polynomial(Record):
             Array of the broadcast shape of the inputs.
         """
         args = self._stack(alpha, delta_e, mach, phi, altitude)
-        return _evaluate(self.coefficients, self.powers, args)
+        return _evaluate(self.coefficients, self.powers, args, self._tables)
 
     __call__ = evaluate
 
@@ -278,17 +282,41 @@ class _PowerCache:
         return val
 
 
-def _evaluate(coefficients: np.ndarray, powers: np.ndarray, args: list[np.ndarray]) -> np.ndarray:
-    cache = _PowerCache(args)
+def _power_tables(powers: np.ndarray) -> tuple:
+    """Per variable that appears: (index j, its distinct |powers| (float), the columns with a
+    negative power, each term's index into the distinct powers)."""
+    out = []
+    for j in range(_N_VAR):
+        distinct, index = np.unique(powers[:, j], return_inverse=True)
+        if distinct.size == 1 and distinct[0] == 0:
+            continue  # the variable appears in no term
+        negative = np.flatnonzero(distinct < 0)
+        out.append((j, np.abs(distinct).astype(float), negative, index.reshape(-1)))
+    return tuple(out)
+
+
+def _evaluate(coefficients: np.ndarray, powers: np.ndarray, args: list[np.ndarray],
+              tables=None) -> np.ndarray:
+    """sum_t c_t prod_j x_j^p_tj, vectorized over the points and the terms.
+
+    Each variable's distinct powers are computed once ((n, k_j) tables; a negative power as
+    the reciprocal of the positive one; a zero power is 1, also for a NaN input, which that
+    term then does not depend on); the monomials are gathered from them, (n, n_terms), and
+    summed against the coefficients.  No Python loop over terms or points: the one-point
+    calls of the trim and simulation loops are dominated by per-call overhead.
+    """
     shape = args[0].shape
-    out = np.zeros(shape)
-    for c, row in zip(coefficients, powers):
-        term = np.full(shape, float(c))
-        for j in range(_N_VAR):
-            if row[j] != 0:
-                term = term * cache.get(j, int(row[j]))
-        out += term
-    return out
+    tables = _power_tables(powers) if tables is None else tables
+    mono = None
+    for j, abs_powers, negative, index in tables:
+        xp = args[j].reshape(-1, 1) ** abs_powers
+        if negative.size:
+            xp[:, negative] = 1.0 / xp[:, negative]
+        col = xp[:, index]
+        mono = col if mono is None else mono * col
+    if mono is None:  # constant (or empty) polynomial
+        return np.full(shape, float(np.sum(coefficients)))
+    return (mono @ coefficients).reshape(shape)
 
 
 def monomial_matrix(powers: np.ndarray, X: np.ndarray) -> np.ndarray:
