@@ -24,6 +24,7 @@ from hypergap.dynamics import FlightModel
 from hypergap.flightcontrol import simulate_ascent
 from hypergap.pipeline import stages
 from hypergap.pipeline.surrogate_stage import database_function, fit_full_model, vehicle_hash
+from hypergap.pipeline.workers import map_forked
 from hypergap.records import FORMAT_KEY, Record, StaleRecord
 from hypergap.robust import ncf_margin
 from hypergap.surrogate.modelfile import dumps_model_file
@@ -188,20 +189,25 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
                 "envelope": cfg.section_settings("envelope"),
                 "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
 
+    def validate(axis_setting):
+        axis, span, prec = axis_setting
+        return validate_boundaries(
+            stages.design_plant_family(model, cfg, design), _scaled_controller(design, cfg),
+            model, design.controller, design.trim.velocity, design.trim.altitude, axis,
+            bounds=stages.trim_bounds(cfg), actuator=stages.actuator_limits(cfg),
+            max_deviation=2 * span, step=span / 20, precision=prec,
+            hold_time=rb.nonlinear_hold_s,
+            guess=(design.trim.alpha, design.trim.delta_e, design.trim.phi))
+
     def compute():
-        plant_at = stages.design_plant_family(model, cfg, design)
-        k = _scaled_controller(design, cfg)
-        v0, h0 = design.trim.velocity, design.trim.altitude
+        axes = ((Axis.ALTITUDE, rb.altitude_span_m, rb.altitude_precision_m),
+                (Axis.VELOCITY, rb.velocity_span_mps, rb.velocity_precision_mps))
+        # the two axes are independent searches (mostly held nonlinear flights): one per core
+        with runner.multi_progress() as progress:
+            done = map_forked(validate, axes, progress=lambda i, n: progress(
+                "boundary validation: axes (gap margin, linear, nonlinear)", i, n))
         meta = {"hold_time_s": rb.nonlinear_hold_s}
-        for axis, span, prec in ((Axis.ALTITUDE, rb.altitude_span_m, rb.altitude_precision_m),
-                                 (Axis.VELOCITY, rb.velocity_span_mps,
-                                  rb.velocity_precision_mps)):
-            val = validate_boundaries(
-                plant_at, k, model, design.controller, v0, h0, axis,
-                bounds=stages.trim_bounds(cfg), actuator=stages.actuator_limits(cfg),
-                max_deviation=2 * span, step=span / 20, precision=prec,
-                hold_time=rb.nonlinear_hold_s,
-                guess=(design.trim.alpha, design.trim.delta_e, design.trim.phi))
+        for (axis, span, prec), val in zip(axes, done):
             g = val.gap_margin
             meta[axis.value] = {
                 "gap_margin": [float(x) if np.isfinite(x) else None
@@ -222,4 +228,5 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
             }
         return StageTables(meta, {})
 
-    return runner.stage("boundary validation", settings, (upstream,), compute, StageTables)
+    return runner.stage("boundary validation", settings, (upstream,), compute, StageTables,
+                        spinner=False)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import io
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,8 +27,10 @@ from hypergap.lpv import LPVGrid
 from hypergap.model import FullModel
 from hypergap.pipeline import report_page
 from hypergap.pipeline.ascent_robustness import StageTables
+from hypergap.pipeline.figure_cache import FigureCache, outputs_digest
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.results import build_results, requirement_checks
+from hypergap.pipeline.runner import StageRecord
 from hypergap.pipeline.stages import DesignPoint, RobustnessStudy, TrimRow, TrimRows
 from hypergap.pipeline.store import to_json
 from hypergap.pipeline.surrogate_stage import SurrogateStage, write_table1
@@ -83,8 +86,14 @@ def _csv(path: Path, header, rows) -> None:
     atomic_write_text(path, buf.getvalue())
 
 
-def write_outputs(o: Outputs, staging: Path, runner) -> dict:
-    """Write every output file into ``staging``; return the results dictionary."""
+def write_outputs(o: Outputs, staging: Path, runner,
+                  figure_cache: FigureCache | None = None) -> dict:
+    """Write every output file into ``staging``; return the results dictionary.
+
+    With a ``figure_cache`` the figures are taken from it when their inputs are unchanged
+    (:func:`~hypergap.pipeline.figure_cache.outputs_digest`), else rendered and stored; the
+    step is recorded in ``runner.records`` as ``figures`` (cached or not).
+    """
     figs = staging / "figures"
     tables = staging / "tables"
     for d in (figs, tables):
@@ -96,12 +105,26 @@ def write_outputs(o: Outputs, staging: Path, runner) -> dict:
                       else refined or dumps_model_file(o.model_file))
     surface = None if o.vehicle is None else _write_mesh(o, staging / "mesh")
     _write_tables(o, tables)
-    figures = report_page.make_figures(o, figs, surface)
+    figures = _figures(o, figs, surface, runner, figure_cache)
     results = build_results(o, {r.name: round(r.seconds, 4) for r in runner.records})
     html = report_page.render(o, results, figures, surface)
     atomic_write_text(staging / "report.html", html)
     atomic_write_text(staging / "results.json", to_json(results))
     return results
+
+
+def _figures(o: Outputs, figs: Path, surface, runner, cache: FigureCache | None) -> dict:
+    """The report's figures, rendered or from the cache; the step's time recorded."""
+    t0 = time.perf_counter()
+    key, hit = "", False
+    if cache is None:
+        figures = report_page.make_figures(o, figs, surface)
+    else:
+        key = f"figures-{outputs_digest(o)}"
+        figures, hit = cache.figures(key, figs,
+                                     lambda: report_page.make_figures(o, figs, surface))
+    runner.records.append(StageRecord("figures", key, time.perf_counter() - t0, hit))
+    return figures
 
 
 def _write_mesh(o: Outputs, mesh_dir: Path) -> report_page.Surface:

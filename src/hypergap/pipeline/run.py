@@ -40,6 +40,7 @@ from hypergap.hashing import content_hash
 from hypergap.lpv import Envelope, build_lpv_grid
 from hypergap.model import FullModel
 from hypergap.pipeline import ascent_robustness, stages
+from hypergap.pipeline.figure_cache import FigureCache
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
@@ -269,7 +270,9 @@ def _finish(outputs: Outputs, out: Path, runner: Runner, t_start: float) -> RunS
     staging = out / ".staging"
     if staging.exists():  # left by an interrupted run (the folder lock excludes a live one)
         shutil.rmtree(staging)
-    results = runner.timed("report", lambda: write_outputs(outputs, staging, runner))
+    figure_cache = FigureCache(out / ".cache" / "figures")
+    results = runner.timed("report", lambda: write_outputs(outputs, staging, runner,
+                                                           figure_cache))
     seconds = time.perf_counter() - t_start
     results["timings"] = {r.name: round(r.seconds, 4) for r in runner.records}
     results["timings"]["peak_memory_mib"] = round(peak_memory_mib(), 1)

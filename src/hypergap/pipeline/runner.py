@@ -18,9 +18,17 @@ from dataclasses import dataclass, field
 from typing import TypeVar
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 
 from hypergap.pipeline.store import StageStore
+from hypergap.progress import no_progress
 from hypergap.records import Record, StaleRecord
 
 __all__ = ["Runner", "StageRecord", "Verbosity"]
@@ -82,18 +90,30 @@ class Runner:
         if self.verbosity >= level:
             self.console.print(message)
 
+    @property
+    def live(self) -> bool:
+        """Whether progress is drawn live (rich bars, spinners): a terminal, not quiet."""
+        return self.verbosity >= Verbosity.NORMAL and self.console.is_terminal
+
     @contextmanager
     def multi_progress(self):
-        """Progress bars for a computation with named sub-steps.
+        """Progress of a computation with named sub-steps.
 
-        Yields a callback ``progress(step, done, total)`` (the convention of
-        :func:`hypergap.surrogate.build.build_surrogate`); one bar per step name.
+        Yields a :class:`hypergap.progress.StageProgress` callback ``progress(step, done,
+        total)`` (the convention of :func:`hypergap.surrogate.build.build_surrogate`).  In a
+        terminal: one rich bar per step name with counts, elapsed time and ETA (removed when
+        done).  Otherwise (a log file, a pipe): plain lines ``  step: done/total (t s)``, one
+        when a step starts, one per quarter of it and one when it ends, no blank lines.
+        Quiet: nothing.
         """
         if self.verbosity <= Verbosity.QUIET:
-            yield lambda step, done, total: None
+            yield no_progress
             return
-        columns = (TextColumn("  {task.description}"), BarColumn(), TextColumn(
-            "{task.completed}/{task.total}"), TimeElapsedColumn())
+        if not self.live:
+            yield _PlainProgress(self.console)
+            return
+        columns = (TextColumn("  {task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn())
         with Progress(*columns, console=self.console, transient=True) as bar:
             tasks: dict[str, int] = {}
 
@@ -134,7 +154,7 @@ class Runner:
         hit = result is not None
         if not hit:
             self.log(f"[bold]{name}[/bold] ...", Verbosity.NORMAL)
-            if spinner and self.verbosity >= Verbosity.NORMAL:
+            if spinner and self.live:
                 with self.console.status(f"  {name}"):
                     result = compute()
             else:
@@ -158,6 +178,28 @@ class Runner:
         self.records.append(StageRecord(name, "", seconds, False))
         self.log(f"  {name}: {seconds:.2f} s", Verbosity.VERBOSE)
         return value
+
+
+class _PlainProgress:
+    """Progress as plain log lines (see :meth:`Runner.multi_progress`)."""
+
+    #: Fractions of a step at which a line is printed (besides its start and end).
+    MARKS = (0.25, 0.5, 0.75)
+
+    def __init__(self, console: Console) -> None:
+        self.console = console
+        self.t0 = time.perf_counter()
+        self.reached: dict[str, int] = {}  # step -> marks passed (0 = started only)
+
+    def __call__(self, step: str, done: int, total: int) -> None:
+        done, total = int(done), max(int(total), 1)
+        frac = done / total
+        passed = sum(frac >= m for m in self.MARKS) + (done >= total)
+        if step in self.reached and passed <= self.reached[step]:
+            return
+        self.reached[step] = passed
+        self.console.print(f"  {step}: {done}/{total} ({time.perf_counter() - self.t0:.1f} s)",
+                           highlight=False, markup=False, soft_wrap=True)
 
 
 def peak_memory_mib() -> float:

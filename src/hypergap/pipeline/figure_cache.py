@@ -1,0 +1,165 @@
+"""The report's figures cached by the hash of their inputs (issue #14, "Speed").
+
+Rendering the figures (matplotlib) is most of the report stage; the page itself (HTML text,
+with this run's timings) is rebuilt every run.  The figures are a function of the run's typed
+results, the configuration and the hypergap version, so their cache key is a digest of exactly
+those (:func:`outputs_digest`): every array's dtype, shape and bytes, every scalar, string and
+enum, walked through the result dataclasses.  The vehicle and the full model are not walked:
+both are functions of the vehicle file's text, which the configuration hash covers.
+
+Layout: ``<cache>/figures/<key>/`` holds the figure files as written into ``figures/`` and an
+``index.json`` (written last, the completeness marker) mapping each figure name to its caption
+and file.  Files are written atomically; the index is parsed as JSON, nothing is unpickled.
+A missing, partial or unreadable entry is a miss (the figures are rendered again).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from collections.abc import Callable, Mapping
+from enum import Enum
+from pathlib import Path
+
+import numpy as np
+
+from hypergap import __version__
+from hypergap.fileio import atomic_write_bytes, atomic_write_text
+from hypergap.report.html import Figure
+
+__all__ = ["FigureCache", "outputs_digest", "value_digest"]
+
+#: Outputs fields not walked: functions of the vehicle text in the configuration hash.
+_BY_CONFIG = ("cfg", "vehicle", "full")
+_INDEX = "index.json"
+_PAGE_ONLY = "_page_"  #: prefix of stored figures that have no file in figures/
+_FORMAT = 1
+
+
+def _feed(h, obj, seen: set[int]) -> None:
+    """Feed a canonical byte rendering of ``obj`` into the hash ``h``."""
+    if obj is None or isinstance(obj, bool | int | str):
+        h.update(f"{type(obj).__name__}:{obj!r};".encode())
+    elif isinstance(obj, float):
+        h.update(f"f:{obj!r};".encode())  # repr round-trips: equal digests iff equal floats
+    elif isinstance(obj, Enum):
+        h.update(f"e:{type(obj).__name__}.{obj.name};".encode())
+    elif isinstance(obj, np.generic):
+        _feed(h, obj.item(), seen)
+    elif isinstance(obj, np.ndarray):
+        arr = np.ascontiguousarray(obj)
+        if arr.dtype == object:
+            h.update(f"o{arr.shape};".encode())
+            for v in arr.ravel():
+                _feed(h, v, seen)
+        else:
+            h.update(f"a:{arr.dtype.str}{arr.shape};".encode())
+            h.update(arr.tobytes())
+    elif isinstance(obj, bytes | bytearray):
+        h.update(f"b{len(obj)};".encode())
+        h.update(bytes(obj))
+    elif isinstance(obj, Mapping):
+        h.update(f"m{len(obj)};".encode())
+        for k in sorted(obj, key=str):
+            _feed(h, str(k), seen)
+            _feed(h, obj[k], seen)
+    elif isinstance(obj, list | tuple):
+        h.update(f"l{len(obj)};".encode())
+        for v in obj:
+            _feed(h, v, seen)
+    else:
+        if id(obj) in seen:  # a shared or cyclic reference: already fed
+            h.update(b"ref;")
+            return
+        seen.add(id(obj))
+        h.update(f"<{type(obj).__module__}.{type(obj).__qualname__}>".encode())
+        if dataclasses.is_dataclass(obj):
+            for f in dataclasses.fields(obj):
+                _feed(h, f.name, seen)
+                _feed(h, getattr(obj, f.name), seen)
+        elif hasattr(obj, "__dict__"):  # e.g. python-control state-space models
+            state = {k: v for k, v in vars(obj).items() if not callable(v)}
+            _feed(h, state, seen)
+        else:
+            raise TypeError(f"cannot digest a {type(obj).__name__} for the figure cache")
+
+
+def value_digest(*parts) -> str:
+    """SHA-256 (hex) of ``parts`` walked as described in the module docstring."""
+    h = hashlib.sha256()
+    seen: set[int] = set()
+    for p in parts:
+        _feed(h, p, seen)
+    return h.hexdigest()
+
+
+def outputs_digest(outputs) -> str:
+    """Cache key of a run's figures: the hypergap version, the configuration (hash and text)
+    and every typed result of :class:`~hypergap.pipeline.outputs.Outputs` except those the
+    configuration determines (vehicle, full model)."""
+    cfg = outputs.cfg
+    results = {f.name: getattr(outputs, f.name) for f in dataclasses.fields(outputs)
+               if f.name not in _BY_CONFIG}
+    return value_digest("figures", _FORMAT, __version__, cfg.hash, cfg.text, cfg.model_text,
+                        results)[:24]
+
+
+class FigureCache:
+    """Rendered figures under ``folder`` (``<out>/.cache/figures``), by input digest.
+
+    Parameters
+    ----------
+    folder : path
+        Cache folder (created on first store).
+    """
+
+    def __init__(self, folder: str | Path) -> None:
+        self.folder = Path(folder)
+
+    def figures(self, key: str, figs: Path, render: Callable[[], dict]) -> tuple[dict, bool]:
+        """The figures of ``key`` written into ``figs``: from the cache, else ``render()``.
+
+        ``render()`` writes the figure files into ``figs`` and returns ``{name: Figure}``; the
+        files and the index are then stored.  Returns ``(figures, hit)``.
+        """
+        loaded = self.load(key, figs)
+        if loaded is not None:
+            return loaded, True
+        figures = render()
+        self.store(key, figs, figures)
+        return figures, False
+
+    def load(self, key: str, figs: Path) -> dict | None:
+        """Copy the cached files of ``key`` into ``figs``; None when absent or incomplete."""
+        entry = self.folder / key
+        try:
+            index = json.loads((entry / _INDEX).read_text(encoding="utf-8"))
+            if index.get("format") != _FORMAT:
+                return None
+            blobs = {name: (entry / name).read_bytes() for name in index["files"]}
+            out = {name: Figure(caption, blobs[file])
+                   for name, (caption, file) in index["figures"].items()}
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+        for name, data in blobs.items():
+            if not name.startswith(_PAGE_ONLY):
+                atomic_write_bytes(figs / name, data)
+        return out
+
+    def store(self, key: str, figs: Path, figures: Mapping[str, Figure]) -> None:
+        """Store the files in ``figs`` and the captions of ``figures`` under ``key``."""
+        entry = self.folder / key
+        files = {p.name: p.read_bytes() for p in sorted(Path(figs).iterdir()) if p.is_file()}
+        index_figures = {}
+        for name, fig in figures.items():
+            file = next((f for f, data in files.items()
+                         if Path(f).stem == name and data == fig.png), None)
+            if file is None:  # a figure shown on the page without a file of its own
+                file = f"{_PAGE_ONLY}{name}.bin"
+                files[file] = fig.png
+            index_figures[name] = [fig.caption, file]
+        for name, data in files.items():
+            atomic_write_bytes(entry / name, data)
+        atomic_write_text(entry / _INDEX, json.dumps(
+            {"format": _FORMAT, "files": sorted(files), "figures": index_figures}, indent=1))
