@@ -113,10 +113,15 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path):
     assert manifest["config_hash"] and manifest["peak_memory_mib"] > 0
     first = {s["name"]: s for s in manifest["stages"]}
     assert first["surrogate"]["cached"] is False
+    assert first["figures"]["cached"] is False  # issue 14: the report's figures are cached
+    figures = {p.name: p.read_bytes() for p in (out / "figures").iterdir()}
 
     assert main(["run", str(cfg), "--out", str(out), "--quiet"]) == code
     again = {s["name"]: s for s in json.loads((out / "manifest.json").read_text())["stages"]}
     assert again["surrogate"]["cached"] is True
+    assert again["figures"]["cached"] is True and again["figures"]["key"] == \
+        first["figures"]["key"]
+    assert {p.name: p.read_bytes() for p in (out / "figures").iterdir()} == figures
     assert json.loads((out / "results.json").read_text())["surrogate"] == results["surrogate"]
 
 

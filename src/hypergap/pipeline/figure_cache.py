@@ -37,60 +37,68 @@ _PAGE_ONLY = "_page_"  #: prefix of stored figures that have no file in figures/
 _FORMAT = 1
 
 
-def _feed(h, obj, seen: set[int]) -> None:
-    """Feed a canonical byte rendering of ``obj`` into the hash ``h``."""
-    if obj is None or isinstance(obj, bool | int | str):
-        h.update(f"{type(obj).__name__}:{obj!r};".encode())
-    elif isinstance(obj, float):
-        h.update(f"f:{obj!r};".encode())  # repr round-trips: equal digests iff equal floats
+def _feed(h, obj, stack: set[int]) -> None:
+    """Feed a canonical byte rendering of ``obj`` into the hash ``h``.
+
+    Canonical over representation, so that a result loaded from the stage cache digests like
+    the same result computed: numbers (Python or numpy, 0-d arrays) by the ``repr`` of their
+    float value (``bool`` apart); sequences and mappings by their items; objects by their
+    class name and fields, however often one is referenced (``stack`` only stops a cycle).
+    """
+    if obj is None or isinstance(obj, bool | np.bool_ | str):
+        h.update(f"{type(obj).__name__[:4]}:{obj!r};".encode())
+    elif isinstance(obj, int | float | np.number) or (isinstance(obj, np.ndarray)
+                                                       and obj.ndim == 0
+                                                       and obj.dtype != object):
+        h.update(f"n:{float(obj)!r};".encode())  # repr round-trips: equal iff equal floats
     elif isinstance(obj, Enum):
         h.update(f"e:{type(obj).__name__}.{obj.name};".encode())
-    elif isinstance(obj, np.generic):
-        _feed(h, obj.item(), seen)
     elif isinstance(obj, np.ndarray):
         arr = np.ascontiguousarray(obj)
         if arr.dtype == object:
             h.update(f"o{arr.shape};".encode())
             for v in arr.ravel():
-                _feed(h, v, seen)
+                _feed(h, v, stack)
         else:
-            h.update(f"a:{arr.dtype.str}{arr.shape};".encode())
-            h.update(arr.tobytes())
+            kind = "b" if arr.dtype == bool else "c" if arr.dtype.kind == "c" else "f"
+            data = arr.astype({"b": bool, "c": complex, "f": float}[kind])
+            h.update(f"a:{kind}{arr.shape};".encode())
+            h.update(data.tobytes())
     elif isinstance(obj, bytes | bytearray):
-        h.update(f"b{len(obj)};".encode())
+        h.update(f"y{len(obj)};".encode())
         h.update(bytes(obj))
     elif isinstance(obj, Mapping):
         h.update(f"m{len(obj)};".encode())
         for k in sorted(obj, key=str):
-            _feed(h, str(k), seen)
-            _feed(h, obj[k], seen)
+            _feed(h, str(k), stack)
+            _feed(h, obj[k], stack)
     elif isinstance(obj, list | tuple):
         h.update(f"l{len(obj)};".encode())
         for v in obj:
-            _feed(h, v, seen)
+            _feed(h, v, stack)
     else:
-        if id(obj) in seen:  # a shared or cyclic reference: already fed
-            h.update(b"ref;")
+        if id(obj) in stack:  # a cycle
+            h.update(b"cycle;")
             return
-        seen.add(id(obj))
-        h.update(f"<{type(obj).__module__}.{type(obj).__qualname__}>".encode())
+        stack.add(id(obj))
+        h.update(f"<{type(obj).__qualname__}>".encode())
         if dataclasses.is_dataclass(obj):
             for f in dataclasses.fields(obj):
-                _feed(h, f.name, seen)
-                _feed(h, getattr(obj, f.name), seen)
+                _feed(h, f.name, stack)
+                _feed(h, getattr(obj, f.name), stack)
         elif hasattr(obj, "__dict__"):  # e.g. python-control state-space models
-            state = {k: v for k, v in vars(obj).items() if not callable(v)}
-            _feed(h, state, seen)
+            _feed(h, {k: v for k, v in vars(obj).items() if not callable(v)}, stack)
         else:
+            stack.discard(id(obj))
             raise TypeError(f"cannot digest a {type(obj).__name__} for the figure cache")
+        stack.discard(id(obj))
 
 
 def value_digest(*parts) -> str:
     """SHA-256 (hex) of ``parts`` walked as described in the module docstring."""
     h = hashlib.sha256()
-    seen: set[int] = set()
     for p in parts:
-        _feed(h, p, seen)
+        _feed(h, p, set())
     return h.hexdigest()
 
 

@@ -47,6 +47,7 @@ from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
 from hypergap.pipeline.stages import RobustnessStudy, TrimRows
 from hypergap.pipeline.store import StageStore
 from hypergap.pipeline.surrogate_stage import run_surrogate_stage, vehicle_hash
+from hypergap.pipeline.workers import map_forked
 from hypergap.surrogate.modelfile import loads_model_file
 from hypergap.validation import InputError, StageFailure
 
@@ -126,15 +127,49 @@ def _simulation_stage(runner: Runner, cfg: RunConfig, model, plan, design,
                         lambda: stages.simulate(model, plan, design, cfg), AscentSimulation)[1]
 
 
-def _robustness_stage(runner: Runner, cfg: RunConfig, model, design, plan,
-                      upstream: str) -> RobustnessStudy:
-    settings = {"robustness": cfg.section_settings("robustness"),
-                "control": cfg.section_settings("control"),
-                "envelope": cfg.section_settings("envelope"),
-                "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
-    return runner.stage(f"robustness ({design.name})", settings, (upstream,),
-                        lambda: stages.robustness_study(model, cfg, design, plan),
-                        RobustnessStudy)[1]
+def _robustness_settings(cfg: RunConfig, design) -> dict:
+    return {"robustness": cfg.section_settings("robustness"),
+            "control": cfg.section_settings("control"),
+            "envelope": cfg.section_settings("envelope"),
+            "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
+
+
+def _robustness_stages(runner: Runner, cfg: RunConfig, model, designs, plan, upstream: str,
+                       failures: list) -> list[RobustnessStudy]:
+    """The robustness study of each design point, cached per design; the ones not in the cache
+    are computed side by side in worker processes (independent: one design each)."""
+
+    def compute(design):
+        try:
+            return stages.robustness_study(model, cfg, design, plan)
+        except StageFailure as exc:  # carried back as a value, raised in its own stage below
+            return exc
+
+    missing = [d for d in designs if not runner.cached(
+        f"robustness ({d.name})", _robustness_settings(cfg, d), (upstream,), RobustnessStudy)]
+    done = {}
+    if len(missing) > 1:
+        runner.log(f"[bold]robustness maps[/bold] ({len(missing)} design points, in parallel) "
+                   "...")
+        with runner.multi_progress() as progress:
+            done = dict(zip((d.name for d in missing), runner.timed(
+                "robustness maps (workers)", lambda: map_forked(
+                    compute, missing, progress=lambda i, n: progress(
+                        "robustness maps: design points", i, n)))))
+    out = []
+    for design in designs:
+        def stage_compute(d=design):
+            value = done[d.name] if d.name in done else compute(d)
+            if isinstance(value, StageFailure):
+                raise value
+            return value
+
+        study = _attempt(failures, f"robustness ({design.name})", lambda d=design, c=stage_compute:
+                         runner.stage(f"robustness ({d.name})", _robustness_settings(cfg, d),
+                                      (upstream,), c, RobustnessStudy)[1])
+        if study is not None:
+            out.append(study)
+    return out
 
 
 def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
@@ -221,7 +256,6 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         bounds=stages.trim_bounds(cfg))))
 
     design_start = design_end = sim = schedule = boundaries = None
-    robust = []
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
     heating = None
@@ -248,11 +282,9 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         st = _attempt(failures, "boundary validation", lambda: ascent_robustness.boundary_stage(
             runner, cfg, model, design_start, upstream))
         boundaries = None if st is None else st[1]
-    for design in (d for d in (design_start, design_end) if d is not None):
-        study = _attempt(failures, f"robustness ({design.name})", lambda d=design:
-                         _robustness_stage(runner, cfg, model, d, plan, upstream))
-        if study is not None:
-            robust.append(study)
+    robust = _robustness_stages(runner, cfg, model,
+                                [d for d in (design_start, design_end) if d is not None], plan,
+                                upstream, failures)
 
     outputs = Outputs(
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,

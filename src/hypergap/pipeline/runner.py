@@ -169,6 +169,18 @@ class Runner:
         self.log(f"  {name}: {note}", Verbosity.VERBOSE if hit else Verbosity.NORMAL)
         return key, result
 
+    def cached(self, name: str, settings, upstream: tuple[str, ...],
+               result_type: type[R]) -> bool:
+        """Whether :meth:`stage` with these arguments would load a usable cached result."""
+        stored = self.store.load(self.store.key(name, settings, *upstream))
+        if stored is None:
+            return False
+        try:
+            result_type.from_record(stored.meta, stored.arrays)
+        except StaleRecord:
+            return False
+        return True
+
     def timed(self, name: str, func: Callable[[], object]):
         """Run an uncached step (cheap, or producing objects) and record its time (printed
         when verbose, as every step of a verbose run is, cached or not)."""
@@ -203,5 +215,8 @@ class _PlainProgress:
 
 
 def peak_memory_mib() -> float:
-    """Peak resident set size of this process [MiB] (Linux ``ru_maxrss`` is in KiB)."""
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    """Peak resident set size [MiB] of this process or of its largest finished worker
+    process (:mod:`hypergap.pipeline.workers`), whichever is larger (Linux ``ru_maxrss`` is
+    in KiB)."""
+    return max(resource.getrusage(who).ru_maxrss
+               for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)) / 1024.0
