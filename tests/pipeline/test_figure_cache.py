@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from hypergap.pipeline.figure_cache import FigureCache, outputs_digest, value_digest
+from hypergap.records import Record
 from hypergap.report.html import Figure
 
 
@@ -32,7 +33,9 @@ class FakeCfg:
 
 
 @dataclass(frozen=True)
-class FakeResult:
+class FakeResult(Record):
+    """A cached-stage-like result (digested in its stored form)."""
+
     values: np.ndarray
     label: str
     color: Color = Color.RED
@@ -46,10 +49,13 @@ class FakeOutputs:
     vehicle: object
     full: object
     result: FakeResult
+    model_file: FakeResult
+    plan: object = None  # recomputed every run from config and model: not digested
     failures: tuple = ()
 
 
 def _outputs(values=(1.0, 2.0), **kw) -> FakeOutputs:
+    kw.setdefault("model_file", FakeResult(np.array([0.5]), "model"))
     return FakeOutputs(FakeCfg(), vehicle=object(), full=object(),
                        result=FakeResult(np.asarray(values), "a"), **kw)
 
@@ -88,6 +94,19 @@ def test_unchanged_inputs_hit_and_restore_files_and_captions(tmp_path):
     assert (second.figs / "two.svg").read_bytes() == b"<svg>two</svg>"
 
 
+def test_stored_and_computed_results_digest_alike():
+    """A result as loaded from the stage cache (its record round trip; NaN stored as text,
+    tuples as lists) digests like the computed one; so do equal objects shared or not, and a
+    recomputed (not digested) field."""
+    computed = FakeResult(np.array([1.0, np.nan, -2.5]), "x", Color.BLUE)
+    loaded = FakeResult.from_record(*computed.to_record())
+    base = _outputs(plan=object())
+    a = dataclasses.replace(base, result=computed, model_file=computed)  # shared object
+    b = dataclasses.replace(base, result=loaded, model_file=FakeResult.from_record(
+        *computed.to_record()), plan=object())
+    assert outputs_digest(a) == outputs_digest(b)
+
+
 def test_changed_inputs_re_render(tmp_path):
     cache = FigureCache(tmp_path / "cache")
     base = _outputs()
@@ -98,6 +117,7 @@ def test_changed_inputs_re_render(tmp_path):
                                                                      color=Color.BLUE)),
         "failures": _outputs(failures=({"stage": "ascent plan"},)),
         "config": dataclasses.replace(base, cfg=FakeCfg(hash="cfg1")),
+        "model": _outputs(model_file=FakeResult(np.array([0.25]), "model")),
     }
     r = Renderer(tmp_path / "figs0")
     cache.figures(outputs_digest(base), r.figs, r)

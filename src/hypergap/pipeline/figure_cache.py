@@ -2,10 +2,11 @@
 
 Rendering the figures (matplotlib) is most of the report stage; the page itself (HTML text,
 with this run's timings) is rebuilt every run.  The figures are a function of the run's typed
-results, the configuration and the hypergap version, so their cache key is a digest of exactly
-those (:func:`outputs_digest`): every array's dtype, shape and bytes, every scalar, string and
-enum, walked through the result dataclasses.  The vehicle and the full model are not walked:
-both are functions of the vehicle file's text, which the configuration hash covers.
+results, the configuration and the hypergap version, so their cache key is a digest of their
+inputs (:func:`outputs_digest`): the cached stage results in the form the stage store keeps
+them (every array's values and shape, every scalar, string and enum), the model and the
+configuration; the results recomputed every run (trim envelope, LPV grid, plan, designs) are
+covered by the model and configuration they are computed from.
 
 Layout: ``<cache>/figures/<key>/`` holds the figure files as written into ``figures/`` and an
 ``index.json`` (written last, the completeness marker) mapping each figure name to its caption
@@ -26,12 +27,15 @@ import numpy as np
 
 from hypergap import __version__
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
+from hypergap.pipeline.store import to_json
+from hypergap.records import Record
 from hypergap.report.html import Figure
 
 __all__ = ["FigureCache", "outputs_digest", "value_digest"]
 
-#: Outputs fields not walked: functions of the vehicle text in the configuration hash.
-_BY_CONFIG = ("cfg", "vehicle", "full")
+#: Outputs fields not digested: recomputed every run from the configuration and the model.
+_DERIVED = ("cfg", "vehicle", "full", "trim_rows", "envelope", "lpv", "plan", "heating",
+            "designs", "model_file")
 _INDEX = "index.json"
 _PAGE_ONLY = "_page_"  #: prefix of stored figures that have no file in figures/
 _FORMAT = 1
@@ -102,13 +106,31 @@ def value_digest(*parts) -> str:
     return h.hexdigest()
 
 
+def _stored_form(value):
+    """A cached stage result as the stage store keeps it (JSON-round-tripped metadata and the
+    arrays), so that a result loaded from the cache digests like the same one computed."""
+    if isinstance(value, Record):
+        meta, arrays = value.to_record()
+        return {"meta": json.loads(to_json(meta)), "arrays": dict(arrays)}
+    if isinstance(value, list | tuple):
+        return [_stored_form(v) for v in value]
+    return value
+
+
 def outputs_digest(outputs) -> str:
-    """Cache key of a run's figures: the hypergap version, the configuration (hash and text)
-    and every typed result of :class:`~hypergap.pipeline.outputs.Outputs` except those the
-    configuration determines (vehicle, full model)."""
+    """Cache key of a run's figures (see the module docstring).
+
+    Digested: the hypergap version, the configuration (hash, text, model-file text), the model
+    every later stage used (its model-file text), the failures and the cached stage results in
+    their stored form.  Not digested, because they are recomputed every run from exactly those
+    inputs (the configuration and the model), deterministically: the vehicle and full model
+    (the vehicle text), the trim table and envelope, the LPV grid, the ascent plan, its heating
+    and the controller designs.
+    """
     cfg = outputs.cfg
-    results = {f.name: getattr(outputs, f.name) for f in dataclasses.fields(outputs)
-               if f.name not in _BY_CONFIG}
+    results = {f.name: _stored_form(getattr(outputs, f.name))
+               for f in dataclasses.fields(outputs) if f.name not in _DERIVED}
+    results["model_file"] = _stored_form(outputs.model_file)
     return value_digest("figures", _FORMAT, __version__, cfg.hash, cfg.text, cfg.model_text,
                         results)[:24]
 
