@@ -15,7 +15,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
+from hypergap.pipeline.ascent_robustness import StageTables
 from hypergap.pipeline.figure_cache import FigureCache, outputs_digest, value_digest
+from hypergap.pipeline.store import StageStore
 from hypergap.records import Record
 from hypergap.report.html import Figure
 
@@ -105,6 +107,22 @@ def test_stored_and_computed_results_digest_alike():
     b = dataclasses.replace(base, result=loaded, model_file=FakeResult.from_record(
         *computed.to_record()), plan=object())
     assert outputs_digest(a) == outputs_digest(b)
+
+
+def test_results_through_the_stage_store_digest_alike(tmp_path):
+    """Saved to and loaded from the real stage store (JSON + npz, NaN as null, the store's
+    completeness marker added), a stage table and a record digest like the computed ones."""
+    table = StageTables({"met": False, "x": float("nan"), "pair": (1.5, None),
+                         "nested": {"a": [1, 2.25]}}, {"t": np.linspace(0.0, 1.0, 5)})
+    store = StageStore(tmp_path)
+    for value, cls in ((table, StageTables), (FakeResult(np.array([np.inf, 3.0]), "r"),
+                                              FakeResult)):
+        store.save("k", *value.to_record())
+        got = store.load("k")
+        loaded = cls.from_record(got.meta, got.arrays)
+        a = _outputs(failures=(value,))
+        b = _outputs(failures=(loaded,))
+        assert outputs_digest(a) == outputs_digest(b), cls.__name__
 
 
 def test_changed_inputs_re_render(tmp_path):

@@ -23,7 +23,10 @@ from hypergap import __version__
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
 from hypergap.hashing import content_hash
 
-__all__ = ["StageStore", "atomic_write_bytes", "atomic_write_text", "content_hash"]
+#: Metadata key that marks a stored stage complete (written last, with the JSON).
+COMPLETE_KEY = "__complete__"
+
+__all__ = ["COMPLETE_KEY", "StageStore", "atomic_write_bytes", "atomic_write_text", "content_hash"]
 
 
 def _jsonable(obj):
@@ -83,7 +86,7 @@ class StageStore:
                     arrays = {k: data[k] for k in data.files}
         except (OSError, ValueError, json.JSONDecodeError):
             return None
-        if meta.get("__complete__") is not True:
+        if meta.get(COMPLETE_KEY) is not True:
             return None
         return CachedStage(meta=meta, arrays=arrays)
 
@@ -95,6 +98,6 @@ class StageStore:
             np.savez(buf, **{k: np.asarray(v) for k, v in arrays.items()})
             atomic_write_bytes(self.folder / f"{key}.npz", buf.getvalue())
         full = dict(meta)
-        full["__complete__"] = True
+        full[COMPLETE_KEY] = True
         atomic_write_text(self.folder / f"{key}.json", to_json(full))
         return CachedStage(meta=json.loads(to_json(full)), arrays=arrays)
