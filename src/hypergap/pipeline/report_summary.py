@@ -16,6 +16,7 @@ from hypergap.pipeline.results import (
     dynamic_pressure_change,
     path_summary,
     run_requirements,
+    schedule_meets_requirements,
     sensitivity,
 )
 from hypergap.report.html import Table
@@ -61,7 +62,8 @@ def requirements_block(sec, reqs: tuple[Requirement, ...]) -> None:
 def _headline_rows(o) -> list[tuple]:
     rows = []
     if o.surrogate is not None:
-        rows += [(f"{k} held-out VAF [%]", r.vaf, paper.TABLE1[k][0])
+        rows += [(f"{k} held-out VAF [%]", r.vaf,
+                  paper.TABLE1[k][0] if k in paper.TABLE1 else "n/a")  # CL_q, Cm_q: none
                  for k, r in o.surrogate.selected().items()]
     first = o.trim_rows[0] if o.trim_rows else None
     if first is not None and first.point.ok and first.paper is not None:
@@ -168,7 +170,8 @@ def _scheduled(o) -> str:
             f"{eng(m['min_gap_margin_along_ascent'], 3)}, safety {m['safety']:g} b); their "
             f"closed-loop ascent tracks to {eng(m['max_altitude_error_m'], 3)} m and "
             f"{eng(m['max_velocity_error_mps'], 3)} m/s "
-            f"({'meets' if m['meets_requirements'] else 'misses'} the tracking requirements).")
+            f"({'meets' if schedule_meets_requirements(o) else 'misses'} the tracking "
+            "requirements).")
 
 
 def _fidelity(o) -> str:

@@ -380,16 +380,22 @@ def _issue16_results(o) -> dict:
             **{k: m[k] for k in ("design_points", "covered", "min_gap_margin_along_ascent",
                                  "max_altitude_error_m", "max_velocity_error_mps", "safety",
                                  "points", "ncsm_design", "completed", "message")},
-            "meets_requirements": tracking_met(
-                m["completed"], m["max_altitude_error_m"], m["max_velocity_error_mps"],
-                o.cfg.requirements.max_altitude_error_m,
-                o.cfg.requirements.max_velocity_error_mps),
+            "meets_requirements": schedule_meets_requirements(o),
             "controllers": len(m["design_points"]),
             "lpv_nodes": int(len(o.lpv.nodes_v) * len(o.lpv.nodes_h)),
         }
     if o.boundaries is not None:
         out["boundary_validation"] = dict(o.boundaries.meta)
     return out
+
+
+def schedule_meets_requirements(o) -> bool:
+    """Whether the gap-scheduled closed-loop ascent meets the configured tracking
+    requirements (``[requirements]``; evaluated here, not in the cached stage)."""
+    m = o.schedule.meta
+    return tracking_met(m["completed"], m["max_altitude_error_m"], m["max_velocity_error_mps"],
+                        o.cfg.requirements.max_altitude_error_m,
+                        o.cfg.requirements.max_velocity_error_mps)
 
 
 def build_results(o, timings: dict) -> dict:
