@@ -18,8 +18,9 @@ from hypergap.config import RunConfig
 from hypergap.dynamics import FlightModel
 from hypergap.model import FullModel
 from hypergap.pipeline import ascent_robustness, stages
+from hypergap.pipeline.ascent_robustness import StageTables
 from hypergap.pipeline.runner import Runner
-from hypergap.pipeline.surrogate_stage import run_surrogate_stage
+from hypergap.pipeline.surrogate_stage import SurrogateStage, run_surrogate_stage
 from hypergap.surrogate.modelfile import ModelFile, loads_model_file
 from hypergap.validation import StageFailure
 
@@ -38,17 +39,29 @@ class ModelChain:
         Its model file.
     key : str
         Stage-cache key of the model (the upstream of the later stages).
-    refined : bool
-        The fidelity stage's refined surrogate replaced the fitted one.
+    surrogate : SurrogateStage
+        The surrogate stage's result (fits, Table 1 analogue, held-out data).
+    fidelity : StageTables or None
+        The surrogate-fidelity stage's result; ``None`` when it did not run or failed.
+    fidelity_error : StageFailure or None
+        Why the fidelity stage (or the ascent-start controller it needs) could not complete;
+        ``None`` when it completed or was not attempted because the ascent plan failed.
     fidelity_failure : str
-        Why the fidelity stage could not complete ('' when it did).
+        Why the fitted surrogate was kept ('' when the fidelity stage completed).
     """
 
     model: FlightModel
     model_file: ModelFile
     key: str
-    refined: bool
+    surrogate: SurrogateStage
+    fidelity: StageTables | None
+    fidelity_error: StageFailure | None
     fidelity_failure: str
+
+    @property
+    def refined(self) -> bool:
+        """The fidelity stage's refined surrogate replaced the fitted one."""
+        return self.fidelity is not None and bool(self.fidelity.meta["model_toml"])
 
 
 def surrogate_chain(runner: Runner, cfg: RunConfig, full: FullModel, cache: Path
@@ -77,15 +90,18 @@ def surrogate_chain(runner: Runner, cfg: RunConfig, full: FullModel, cache: Path
     model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
     try:
         plan0 = stages.make_plan(model, cfg)
+    except StageFailure as exc:  # the run's "ascent plan" stage fails the same way later
+        return ModelChain(model, model_file, key, sur, None, None, f"ascent plan: {exc}")
+    try:
         design0 = stages.design_controller(
             model, cfg, "ascent start", float(plan0.velocity[0]), float(plan0.altitude[0]),
             guess=(plan0.alpha[0], plan0.delta_e[0], plan0.phi[0]))
         fkey, fid = ascent_robustness.fidelity_stage(runner, cfg, full, model, plan0, design0,
                                                      cache, key)
     except StageFailure as exc:
-        return ModelChain(model, model_file, key, False, str(exc))
+        return ModelChain(model, model_file, key, sur, None, exc, str(exc))
     if not fid.meta["model_toml"]:
-        return ModelChain(model, model_file, key, False, "")
+        return ModelChain(model, model_file, key, sur, fid, None, "")
     model_file = loads_model_file(fid.meta["model_toml"], source="surrogate fidelity stage")
     return ModelChain(FlightModel.from_model_file(model_file, earth=cfg.run.earth), model_file,
-                      fkey, True, "")
+                      fkey, sur, fid, None, "")

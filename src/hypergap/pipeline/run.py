@@ -42,11 +42,12 @@ from hypergap.model import FullModel
 from hypergap.pipeline import ascent_robustness, stages
 from hypergap.pipeline.figure_cache import FigureCache
 from hypergap.pipeline.manifest import finalize
+from hypergap.pipeline.model_chain import surrogate_chain
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
 from hypergap.pipeline.stages import RobustnessStudy, TrimRows
 from hypergap.pipeline.store import StageStore
-from hypergap.pipeline.surrogate_stage import run_surrogate_stage, vehicle_hash
+from hypergap.pipeline.surrogate_stage import vehicle_hash
 from hypergap.pipeline.workers import map_forked
 from hypergap.surrogate.modelfile import loads_model_file
 from hypergap.validation import InputError, StageFailure
@@ -208,41 +209,21 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     runner = Runner(StageStore(cache / "stages"), verbosity=verbosity)
     failures: list[dict] = []
 
-    vehicle = full = sur = full_trim = None
+    vehicle = full = sur = full_trim = fidelity = None
     if cfg.model_path is not None:
         # a model-file run: no geometry, full model or surrogate; the model is the given file
         model_file = loads_model_file(cfg.model_text, source=str(cfg.model_path))
         key_s = content_hash("model", cfg.model_text, __version__)
     else:
         vehicle, full = vehicle_and_full_model(runner, cfg)
-        key_s, sur = _required("surrogate", lambda: run_surrogate_stage(runner, cfg, full,
-                                                                        cache))
-        model_file = sur.model_file
+        # the surrogate, judged by the nu-gap along the ascent (issue #16); a refined surrogate
+        # replaces the fitted one for every later stage (pipeline.model_chain)
+        chain = _required("surrogate", lambda: surrogate_chain(runner, cfg, full, cache))
+        if chain.fidelity_error is not None:
+            failures.append(failure_record("surrogate fidelity", chain.fidelity_error))
+        sur, fidelity, model_file, key_s = (chain.surrogate, chain.fidelity, chain.model_file,
+                                            chain.key)
     model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
-    # the surrogate judged by the nu-gap along the ascent (issue #16); a refined surrogate
-    # replaces the fitted one for every later stage
-    # (a model-file run has no full model to judge it against: no fidelity stage)
-    plan0 = None
-    if full is not None:
-        try:
-            plan0 = stages.make_plan(model, cfg)
-        except StageFailure:
-            plan0 = None  # the "ascent plan" stage below fails the same way and records it
-
-    def fidelity_at():
-        design0 = stages.design_controller(
-            model, cfg, "ascent start", float(plan0.velocity[0]), float(plan0.altitude[0]),
-            guess=(plan0.alpha[0], plan0.delta_e[0], plan0.phi[0]))
-        return ascent_robustness.fidelity_stage(runner, cfg, full, model, plan0, design0,
-                                                cache, key_s)
-
-    fid = None if plan0 is None else _attempt(failures, "surrogate fidelity", fidelity_at)
-    fidelity = None if fid is None else fid[1]
-    if fidelity is not None and fidelity.meta["model_toml"]:
-        model_file = loads_model_file(fidelity.meta["model_toml"],
-                                      source="surrogate fidelity stage")
-        model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
-        key_s = fid[0]
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
