@@ -70,6 +70,9 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "budget: database samples added per refinement round"),
         Option("refinement_box_fraction", Kind.FLOAT, 0.25, 0.01, 1.0,
                "side of the refinement sub-box relative to the database domain [-]"),
+        Option("refinement_gradient_weight", Kind.FLOAT, 0.3, 0.0, 100.0,
+               "weight of the full model's values and derivatives along the ascent in the "
+               "refits, relative to the database samples (0: values only) [-]"),
     ),
     "envelope": (
         Option("mach", Kind.FLOAT_PAIR, [6.0, 10.0], 1.5, 25.0, "envelope Mach range [-]"),

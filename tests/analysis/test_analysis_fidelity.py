@@ -71,3 +71,32 @@ def test_refinement_respects_the_budget_and_reports_rounds(toy, toy_vehicle, cru
     with pytest.raises(InputError, match="target"):
         refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=np.nan,
                          bounds=BOUNDS, max_rounds=1, samples_per_round=4, **SCALE)
+
+
+def test_corridor_gradients_enter_the_refit_and_pull_its_derivatives(toy, toy_vehicle, crude):
+    """With the reference's values and partials along a corridor (gradient-enhanced least
+    squares, Roderick, Anitescu & Fischer 2010) the refitted surrogate's partials there are
+    closer to the reference's than those of the value-only refit of the same samples."""
+    from hypergap.analysis.fidelity import corridor_gradients
+    from hypergap.vocabulary import COEFFICIENT_NAMES
+
+    lp = loop_plants(toy, V, H, bounds=BOUNDS, **SCALE)
+    corridor = lp.points[lp.ok]
+    grads = corridor_gradients(toy, corridor)
+    assert set(grads) == set(COEFFICIENT_NAMES) and grads["CL"].n_points == corridor.shape[0]
+    kw = dict(target=1e-9, bounds=BOUNDS, max_rounds=1, samples_per_round=12, seed=5, **SCALE)
+    plain = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, **kw)
+    ge = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, corridor=corridor,
+                          gradient_weight=1.0, **kw)
+    assert ge.rounds == 1 and ge.samples_added == plain.samples_added
+
+    def grad_err(res):
+        if res.best_round == 0:
+            return np.inf
+        return sum(float(np.linalg.norm(res.surrogate.fits[k].polynomial.gradient(*corridor.T)
+                                        - grads[k].gradients)) for k in COEFFICIENT_NAMES)
+    assert ge.surrogate.gradient_data["CL"].n_points == corridor.shape[0]
+    assert grad_err(ge) < grad_err(plain)
+    with pytest.raises(InputError, match="gradient_weight"):
+        refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, corridor=corridor,
+                         gradient_weight=-1.0, **kw)

@@ -176,3 +176,80 @@ def test_random_polynomials_in_the_candidate_span_come_back(seed):
     f = fit_polynomial(X, truth.evaluate(*X.T), candidates=cands, selection=Selection.ALL,
                        validation=(XV, truth.evaluate(*XV.T)))
     assert f.metrics.msr <= 1e-9 * max(1.0, float(np.abs(truth.evaluate(*XV.T)).max()))
+
+
+# -- gradient-enhanced (Hermite) least squares, issue #16 ---------------------------------------
+from hypergap.surrogate.fitting import GradientData, gradient_enhanced_fit  # noqa: E402
+from hypergap.surrogate.polynomial import monomial_gradient_matrix  # noqa: E402
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(min_value=0, max_value=10_000))
+def test_monomial_gradient_matrix_sums_to_the_exact_polynomial_gradient(seed):
+    """sum_t c_t d(m_t)/dx_j equals Polynomial.gradient (the power rule, term by term; both
+    exact), for random coefficients of the paper-like CL structure with Mach^-1, Mach^-2."""
+    rng = np.random.default_rng(seed)
+    c = rng.normal(size=CL_TRUE.n_terms)
+    poly = Polynomial(c, CL_TRUE.powers)
+    D = monomial_gradient_matrix(CL_TRUE.powers, XV)
+    np.testing.assert_allclose(D @ c, poly.gradient(*XV.T), rtol=1e-10,
+                               atol=1e-12 * np.max(np.abs(c)))
+
+
+def _selected_fit(truth, X_train):
+    y = truth.evaluate(*X_train.T)
+    return fit_polynomial(X_train, y, candidates=CandidateSet(truth.powers),
+                          selection=Selection.ALL, validation=(XV, truth.evaluate(*XV.T)),
+                          bounds=BOUNDS)
+
+
+def test_gradient_enhanced_fit_reproduces_a_polynomial_and_its_derivatives():
+    """Noise-free values and exact partials of a polynomial in the span of the terms: the
+    weighted least squares has a zero residual at the true coefficients, so the fit must
+    return them (Golub & Van Loan sec. 5.3; Roderick, Anitescu & Fischer 2010, Hermite
+    regression), values and gradients to ~1e-9 relative."""
+    base = _selected_fit(CL_TRUE, X)
+    pts = XV[:20]
+    data = GradientData(pts, CL_TRUE.evaluate(*pts.T), CL_TRUE.gradient(*pts.T))
+    for w in (0.0, 0.3, 10.0):
+        g = gradient_enhanced_fit(base, X, CL_TRUE.evaluate(*X.T), data, weight=w,
+                                  validation=(XV, CL_TRUE.evaluate(*XV.T)), target_vaf=99.9)
+        assert g.terms == base.terms
+        np.testing.assert_allclose(g.polynomial.coefficients, CL_TRUE.coefficients,
+                                   rtol=1e-8, atol=1e-10)
+        probe = X[:50]
+        np.testing.assert_allclose(g.polynomial.gradient(*probe.T), CL_TRUE.gradient(*probe.T),
+                                   rtol=1e-8, atol=1e-9)
+        assert g.metrics.vaf == pytest.approx(100.0, abs=1e-8) and g.target_met
+
+
+def test_gradient_rows_identify_what_values_alone_cannot():
+    """p = 0.3 + 2 alpha - 0.5 delta_e with every training point at alpha = delta_e = 0: the
+    values fix only the constant; the exact partials at one point fix the slopes (Hermite
+    interpolation, Davis, Interpolation and Approximation, 1963, ch. 2)."""
+    truth = Polynomial.from_terms([(0.3, {}), (2.0, {"alpha": 1}), (-0.5, {"delta_e": 1})])
+    Xz = X.copy()
+    Xz[:, :2] = 0.0
+    base = fit_polynomial(Xz, truth.evaluate(*Xz.T), candidates=CandidateSet(truth.powers),
+                          selection=Selection.ALL, validation=(XV, truth.evaluate(*XV.T)),
+                          bounds=BOUNDS)
+    assert base.metrics.vaf < 99.0  # the slopes are not identified by the values
+    one = XV[:1]
+    data = GradientData(one, truth.evaluate(*one.T), truth.gradient(*one.T))
+    g = gradient_enhanced_fit(base, Xz, truth.evaluate(*Xz.T), data, weight=1.0,
+                              validation=(XV, truth.evaluate(*XV.T)), target_vaf=99.9)
+    np.testing.assert_allclose(g.polynomial.coefficients, truth.coefficients, rtol=1e-9,
+                               atol=1e-12)
+
+
+def test_gradient_data_checks_shapes_and_drops_non_finite_rows():
+    g = np.zeros((3, 5))
+    g[1, 2] = np.nan
+    data = GradientData(XV[:3], np.ones(3), g)
+    assert data.n_points == 2
+    with pytest.raises(InputError, match="gradient_data"):
+        GradientData(XV[:3], np.ones(2), np.zeros((3, 5)))
+    base = _selected_fit(CL_TRUE, X)
+    with pytest.raises(InputError, match="weight"):
+        gradient_enhanced_fit(base, X, CL_TRUE.evaluate(*X.T), data, weight=np.nan,
+                              validation=(XV, CL_TRUE.evaluate(*XV.T)), target_vaf=99.9)

@@ -29,11 +29,13 @@ from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimStatus
 from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
 from hypergap.robust import nu_gap, scale_plant
+from hypergap.surrogate.fitting import GradientData
 from hypergap.surrogate.refinement import refit, sub_box, subbox_samples
-from hypergap.validation import InputError, check_range
+from hypergap.validation import InputError, check_array, check_range
+from hypergap.vocabulary import COEFFICIENT_NAMES
 
-__all__ = ["FidelityRefinement", "LoopPlants", "ModelGap", "loop_plants", "model_gap",
-           "refine_surrogate"]
+__all__ = ["FidelityRefinement", "LoopPlants", "ModelGap", "corridor_gradients", "loop_plants",
+           "model_gap", "refine_surrogate"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,12 +173,38 @@ class FidelityRefinement:
     best_round: int = 0
 
 
+def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData]:
+    """The reference model's coefficients and their partial derivatives at ``points``.
+
+    Parameters
+    ----------
+    reference : FlightModel
+        The original (full) model; its partials are central differences
+        (:meth:`hypergap.dynamics.FlightModel.coefficient_gradient`).
+    points : array_like (m, 5)
+        Database coordinates (alpha, delta_e, Mach, phi, h) [rad, rad, -, -, m].
+
+    Returns
+    -------
+    dict of str to GradientData
+        Per coefficient (``CL``, ``CD``, ``Cm``, ``CT``).
+    """
+    x = check_array("corridor", points, ndim=2)
+    if x.shape[1] != 5 or not np.all(np.isfinite(x)):
+        raise InputError("corridor", f"corridor must be finite, shape (m, 5); got {x.shape}")
+    c = reference.evaluate(*x.T)
+    grad = reference.coefficient_gradient(*x.T)          # (4, m, 5)
+    return {k: GradientData(x, np.asarray(getattr(c, k), dtype=float), grad[i])
+            for i, k in enumerate(COEFFICIENT_NAMES)}
+
+
 def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, velocity,
                      altitude, gamma=0.0, *, target: float, bounds: TrimBounds, input_scale,
                      output_scale, max_rounds: int, samples_per_round: int,
                      box_fraction: float = 0.25, seed: int = 0, guess=None,
                      grid=None, g: float = 9.80665, earth=None, cache_dir=None,
-                     cache_key: object = "") -> FidelityRefinement:
+                     cache_key: object = "", corridor=None, gradient_weight: float = 0.0,
+                     selection_vaf: float | None = None) -> FidelityRefinement:
     """Refine the surrogate until its nu-gap to the full model meets ``target`` (module doc).
 
     Parameters
@@ -207,6 +235,19 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         Extra conditions (the envelope grid) reported before and after, not refined on.
     g, earth
         Gravity [m/s^2] and Earth model of the surrogate's flight models (as ``reference``).
+    cache_dir, cache_key
+        Database cache, as ``build_surrogate``.
+    corridor : array_like (m, 5), optional
+        Points of the flight corridor in database coordinates (alpha, delta_e, Mach, phi, h)
+        [rad, rad, -, -, m], e.g. the planned ascent's schedule between the judged
+        conditions.  With ``gradient_weight`` > 0 the reference model's coefficients and
+        partial derivatives there (:func:`corridor_gradients`) join the fits from the first
+        round on (gradient-enhanced least squares, module doc).
+    gradient_weight : float
+        Weight of the corridor rows relative to the database's value rows, >= 0.
+    selection_vaf : float, optional
+        Held-out VAF at which the refits' term selection stops (default: the surrogate's
+        ``target_vaf``).
     """
     target = check_range("target", target, 0.0, 1.0, lo_open=True)
     for name, v, lo in (("max_rounds", max_rounds, 0), ("samples_per_round", samples_per_round,
@@ -214,6 +255,8 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < lo:
             raise InputError(name, f"{name} = {v!r} must be an integer >= {lo}")
     kw = dict(bounds=bounds, input_scale=input_scale, output_scale=output_scale)
+    weight = check_range("gradient_weight", gradient_weight, 0.0, None)
+    grads = corridor_gradients(reference, corridor) if corridor is not None and weight else {}
 
     def flight(res):
         kw_e = {} if earth is None else {"earth": earth}
@@ -231,7 +274,9 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
     while gap.max_nu > target and rounds < max_rounds:
         box = sub_box(current.bounds, gap.points[gap.worst], box_fraction)
         pts = subbox_samples(box, samples_per_round, seed=seed + rounds)
-        current = refit(current, func, pts, cache_dir=cache_dir, cache_key=cache_key)
+        current = refit(current, func, pts, cache_dir=cache_dir, cache_key=cache_key,
+                        gradient_data=grads if rounds == 0 else None,
+                        gradient_weight=weight if grads else None, selection_vaf=selection_vaf)
         added.append(pts)
         rounds += 1
         gap = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,

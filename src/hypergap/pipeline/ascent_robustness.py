@@ -33,6 +33,14 @@ __all__ = ["StageTables", "boundary_stage", "fidelity_stage", "path_indices",
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
 FIDELITY_PATH_POINTS = 12
+#: Points of the planned ascent (midway between the judged samples) where the full model's
+#: coefficients and partial derivatives join the refits (gradient-enhanced least squares,
+#: docs/surrogate-fidelity.md).
+FIDELITY_CORRIDOR_POINTS = 36
+#: Held-out VAF at which the refits' term selection stops: above any reachable VAF, so terms
+#: enter while each lowers the held-out error by ``min_improvement`` (up to ``max_terms``);
+#: the VAF target itself is unchanged.
+SELECTION_VAF = 100.0
 #: (Mach, altitude) points of the envelope grid where the nu-gap is reported (not refined on).
 FIDELITY_GRID = (3, 3)
 
@@ -80,6 +88,15 @@ def path_indices(plan, n: int) -> np.ndarray:
     return np.unique(np.linspace(0, plan.t.size - 1, n).round().astype(int))
 
 
+def corridor_points(plan, n: int) -> np.ndarray:
+    """(m, 5) the plan's schedule (alpha, delta_e, Mach, phi, h) midway between ``n + 1``
+    evenly spread samples: database coordinates along the ascent [rad, rad, -, -, m]."""
+    edges = path_indices(plan, n + 1)
+    mid = np.unique((edges[:-1] + edges[1:]) // 2)
+    return np.stack([np.asarray(getattr(plan, k), dtype=float)[mid]
+                     for k in ("alpha", "delta_e", "mach", "phi", "altitude")], axis=-1)
+
+
 def _path(plan, idx):
     cond = tuple(np.asarray(a)[idx] for a in (plan.velocity, plan.altitude,
                                                plan.flight_path_angle))
@@ -105,7 +122,8 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
     settings = {"surrogate": cfg.section_settings("surrogate"),
                 "robustness": cfg.section_settings("robustness"),
                 "envelope": cfg.section_settings("envelope"),
-                "points": FIDELITY_PATH_POINTS, "grid": FIDELITY_GRID}
+                "points": FIDELITY_PATH_POINTS, "grid": FIDELITY_GRID,
+                "corridor": FIDELITY_CORRIDOR_POINTS, "fit": "gradient-enhanced/1"}
 
     def compute():
         res = fit_full_model(cfg, full, cache_dir=cache / "database")
@@ -133,8 +151,9 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
             max_rounds=sg.refinement_rounds, samples_per_round=sg.refinement_samples,
             box_fraction=sg.refinement_box_fraction, seed=cfg.run.seed + 16, guess=guess,
             grid=(v2.ravel(), h2.ravel(), np.zeros(h2.size)), earth=cfg.run.earth,
-            cache_dir=cache / "database",
-            cache_key=vehicle_hash(cfg))
+            cache_dir=cache / "database", cache_key=vehicle_hash(cfg),
+            corridor=corridor_points(plan, FIDELITY_CORRIDOR_POINTS),
+            gradient_weight=sg.refinement_gradient_weight, selection_vaf=SELECTION_VAF)
         refined = None
         if out.best_round:
             refined = dumps_model_file(out.surrogate.model_file(

@@ -11,6 +11,7 @@ paper's own Eq. 20 term structure is fitted on the same data for comparison.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import datetime as _dt
 import io
 import json
@@ -29,7 +30,14 @@ from hypergap.hashing import content_hash
 from hypergap.records import Record
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, PAPER_EQ20, CandidateSet
 from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_database
-from hypergap.surrogate.fitting import FitMethod, PolynomialFit, Selection, fit_polynomial
+from hypergap.surrogate.fitting import (
+    FitMethod,
+    GradientData,
+    PolynomialFit,
+    Selection,
+    fit_polynomial,
+    gradient_enhanced_fit,
+)
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.surrogate.screening import ScreeningResult, iffd_analyze, iffd_design
@@ -168,6 +176,12 @@ class SurrogateResult:
         Fits of the rate derivatives ``CL_q``, ``Cm_q`` (dC/dq_hat) when the function returns
         them (the full model's ``FullModelResult.CL_q`` / ``.Cm_q``); empty otherwise.  They
         become the q_hat terms of the model file (format 2).
+    gradient_data : Mapping[str, GradientData]
+        The original model's values and partial derivatives the fits were also fitted to
+        (gradient-enhanced least squares, :func:`~hypergap.surrogate.fitting.
+        gradient_enhanced_fit`), per coefficient; empty for the plain fit.
+    gradient_weight : float
+        Their weight relative to the value rows (0: the plain fit).
     """
 
     bounds: Mapping[str, tuple[float, float]]
@@ -181,6 +195,8 @@ class SurrogateResult:
     cache_key: str
     n_screening_failed: int = field(default=0)
     rate_fits: Mapping[str, PolynomialFit] = field(default_factory=dict)
+    gradient_data: Mapping[str, GradientData] = field(default_factory=dict)
+    gradient_weight: float = 0.0
 
     def model_file(self, vehicle: VehicleConstants, name: str = "hypergap surrogate",
                    config_hash: str = "") -> ModelFile:
@@ -318,10 +334,19 @@ def build_surrogate(
 
 def fit_all(train: SampleDatabase, val: SampleDatabase, screening: Mapping[str, ScreeningResult],
             s: SurrogateSettings, cands: Mapping[str, CandidateSet], b: np.ndarray, *,
-            progress: StageProgress | None = None) -> tuple[dict, dict, list, dict]:
+            progress: StageProgress | None = None,
+            gradients: Mapping[str, GradientData] | None = None, gradient_weight: float = 0.0,
+            selection_vaf: float | None = None) -> tuple[dict, dict, list, dict]:
     """The fits of every coefficient on a training database (the term selection guided by the
     screening ranking), if requested of the paper's Eq. 20 structure, and of the rate
     derivatives when both databases carry them.
+
+    ``gradients`` (per coefficient name) and ``gradient_weight`` > 0 refit the selected terms
+    of those coefficients to the original model's values and derivatives as well
+    (:func:`~hypergap.surrogate.fitting.gradient_enhanced_fit`).  ``selection_vaf`` is the
+    held-out VAF at which term selection stops (default ``s.target_vaf``; a larger value lets
+    selection go on to ``s.max_terms`` or until a term brings less than
+    ``s.min_improvement``); the target reported stays ``s.target_vaf``.
 
     Returns
     -------
@@ -333,10 +358,16 @@ def fit_all(train: SampleDatabase, val: SampleDatabase, screening: Mapping[str, 
     Xt, Xv = train.points[train.valid], val.points[val.valid]
     for k in COEFFICIENT_NAMES:
         yt, yv = train.coefficient(k)[train.valid], val.coefficient(k)[val.valid]
+        stop = s.target_vaf if selection_vaf is None else selection_vaf
         fit = fit_polynomial(Xt, yt, candidates=cands[k], ranking=screening[k].ranking,
-                             target_vaf=s.target_vaf, validation=(Xv, yv), method=s.method,
+                             target_vaf=stop, validation=(Xv, yv), method=s.method,
                              selection=s.selection, max_terms=s.max_terms,
                              min_improvement=s.min_improvement, bounds=b)
+        if gradients and k in gradients and gradient_weight > 0.0:
+            fit = gradient_enhanced_fit(fit, Xt, yt, gradients[k], weight=gradient_weight,
+                                        validation=(Xv, yv), target_vaf=s.target_vaf)
+        elif stop != s.target_vaf:
+            fit = dataclasses.replace(fit, target_met=bool(fit.metrics.vaf >= s.target_vaf))
         fits[k] = fit
         rows.append(_row(k, "selected", fit))
         done += 1

@@ -32,6 +32,7 @@ increased until the fitting performance is satisfied"):
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -41,12 +42,17 @@ from scipy.optimize import least_squares
 
 from hypergap.surrogate.candidates import CandidateSet, monomial_name
 from hypergap.surrogate.metrics import FitMetrics, fit_metrics
-from hypergap.surrogate.polynomial import MACH_INDEX, Polynomial, monomial_matrix
+from hypergap.surrogate.polynomial import (
+    MACH_INDEX,
+    Polynomial,
+    monomial_gradient_matrix,
+    monomial_matrix,
+)
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import VARIABLES
 
-__all__ = ["FitMethod", "FitStep", "PolynomialFit", "Selection", "fit_polynomial",
-           "order_by_ranking"]
+__all__ = ["FitMethod", "FitStep", "GradientData", "PolynomialFit", "Selection",
+           "fit_polynomial", "gradient_enhanced_fit", "order_by_ranking"]
 
 _N_VAR = len(VARIABLES)
 
@@ -379,3 +385,102 @@ def fit_polynomial(
                          terms=sel.names, selected=sel, history=tuple(history),
                          target_met=bool(metrics.vaf >= target_vaf), scale=scale,
                          condition=condition, method=method, n_dropped=n_drop)
+
+
+@dataclass(frozen=True, eq=False)
+class GradientData:
+    """Values and partial derivatives of the original model at some points, for a
+    gradient-enhanced fit (:func:`gradient_enhanced_fit`).
+
+    Attributes
+    ----------
+    points : numpy.ndarray
+        (m, 5) points, columns in :data:`VARIABLES` order [rad, rad, -, -, m].
+    values : numpy.ndarray
+        (m,) the coefficient there [-].
+    gradients : numpy.ndarray
+        (m, 5) its partial derivatives [per rad, per rad, per unit Mach, per unit phi, per m].
+    """
+
+    points: np.ndarray
+    values: np.ndarray
+    gradients: np.ndarray
+
+    def __post_init__(self) -> None:
+        x = check_array("points", self.points, ndim=2)
+        m = x.shape[0]
+        v = np.asarray(self.values, dtype=float).reshape(-1)
+        g = np.asarray(self.gradients, dtype=float)
+        if x.shape[1] != _N_VAR or v.shape != (m,) or g.shape != (m, _N_VAR):
+            raise InputError("gradient_data", f"gradient_data: points (m, {_N_VAR}), values (m,), "
+                                              f"gradients (m, {_N_VAR}) expected; got {x.shape}, "
+                                              f"{v.shape}, {g.shape}")
+        ok = np.all(np.isfinite(x), 1) & np.isfinite(v) & np.all(np.isfinite(g), 1)
+        object.__setattr__(self, "points", x[ok])
+        object.__setattr__(self, "values", v[ok])
+        object.__setattr__(self, "gradients", g[ok])
+
+    @property
+    def n_points(self) -> int:
+        """Points with finite data."""
+        return int(self.points.shape[0])
+
+
+def gradient_enhanced_fit(fit: PolynomialFit, X, y, data: GradientData, *, weight: float,
+                          validation: tuple, target_vaf: float) -> PolynomialFit:
+    """Refit the selected terms of ``fit`` to values and derivatives (Hermite least squares).
+
+    The coefficients minimize, in the scaled variables ``s = x / f`` of ``fit``,
+
+    ``sum_i (p(s_i) - y_i)^2 + w^2 sum_k [(p(s_k) - y_k)^2 + sum_j (dp/ds_j(s_k) - f_j g_kj)^2]``
+
+    over the training points i and the points k of ``data`` (gradient-enhanced polynomial
+    regression: Roderick, Anitescu & Fischer 2010, *Nucl. Sci. Eng.* 164, 122-139, their
+    "polynomial regression with derivative information"), with
+    ``w^2 = weight * n / (6 m)``: ``weight`` is the share of the derivative rows relative to
+    the ``n`` value rows (6 rows per point of ``data``: value and five partials).  The term
+    structure is kept, so the model-file format does not change.
+
+    Parameters
+    ----------
+    fit : PolynomialFit
+        The fit whose terms (``fit.selected``) and scaling (``fit.scale``) are kept.
+    X, y : array_like
+        Its training points (n, 5) and responses (n,); non-finite rows are dropped.
+    data : GradientData
+        Values and partial derivatives of the original model.
+    weight : float
+        Relative weight of ``data``, >= 0 (0 reproduces the plain least-squares fit).
+    validation : (X_val, y_val)
+        Held-out points for the metrics.
+    target_vaf : float
+        Held-out VAF target [%] (``target_met``).
+
+    Returns
+    -------
+    PolynomialFit
+        Same terms and history; new coefficients, metrics and condition number.
+    """
+    w2 = check_range("weight", weight, 0.0, None)
+    X = check_array("X", X, ndim=2)
+    y = np.asarray(y, dtype=float).reshape(-1)
+    X, y, _ = _finite_rows(X, y)
+    Xv, yv, _ = _finite_rows(check_array("validation X", validation[0], ndim=2),
+                             np.asarray(validation[1], dtype=float).reshape(-1))
+    P, f = fit.selected.powers, np.asarray(fit.scale, dtype=float)
+    rows, rhs = [monomial_matrix(P, X / f)], [y]
+    if data.n_points and w2 > 0.0:
+        w = np.sqrt(w2 * X.shape[0] / (6.0 * data.n_points))
+        S = data.points / f
+        D = monomial_gradient_matrix(P, S)                 # (m, 5, terms): d/ds_j
+        rows += [w * monomial_matrix(P, S)] + [w * D[:, j, :] for j in range(_N_VAR)]
+        rhs += [w * data.values] + [w * f[j] * data.gradients[:, j] for j in range(_N_VAR)]
+    A, b = np.vstack(rows), np.concatenate(rhs)
+    c_scaled = _solve(A, b, fit.method)
+    norms = np.linalg.norm(A, axis=0)
+    norms[norms == 0.0] = 1.0
+    poly = Polynomial(c_scaled, P).scaled(1.0 / f)
+    metrics = fit_metrics(yv, poly.evaluate(*Xv.T))
+    return dataclasses.replace(
+        fit, polynomial=poly, metrics=metrics, train_metrics=fit_metrics(y, poly.evaluate(*X.T)),
+        target_met=bool(metrics.vaf >= target_vaf), condition=float(np.linalg.cond(A / norms)))

@@ -315,3 +315,34 @@ def monomial_matrix(powers: np.ndarray, X: np.ndarray) -> np.ndarray:
             if row[j] != 0:
                 out[:, t] *= cache.get(j, int(row[j]))
     return out
+
+
+def monomial_gradient_matrix(powers: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """Partial derivatives of the monomials: entry (i, j, t) is d/dX_j of
+    ``prod_k X[i, k] ** powers[t, k]`` at point i.
+
+    The rows of a gradient-enhanced least-squares fit (:mod:`hypergap.surrogate.fitting`).
+
+    Parameters
+    ----------
+    powers : array_like of int, shape (n_terms, 5)
+        Powers per term over :data:`VARIABLES`.
+    X : array_like, shape (n, 5)
+        Points (scaled or physical; the derivative is in the same variables).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n, 5, n_terms).
+    """
+    P = np.asarray(powers, dtype=np.int64).reshape(-1, _N_VAR)
+    X = np.asarray(X, dtype=float)
+    out = np.zeros((X.shape[0], _N_VAR, P.shape[0]))
+    for j in range(_N_VAR):
+        has = P[:, j] != 0
+        if not np.any(has):
+            continue
+        lowered = P[has].copy()
+        lowered[:, j] -= 1
+        out[:, j, has] = P[has, j][None, :] * monomial_matrix(lowered, X)
+    return out

@@ -28,6 +28,7 @@ from hypergap.model.constants import VARIABLES
 from hypergap.surrogate.build import SurrogateResult, bounds_array, fit_all
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, CandidateSet
 from hypergap.surrogate.database import SampleDatabase, build_database
+from hypergap.surrogate.fitting import GradientData
 from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.validation import InputError, check_array, check_range
 
@@ -68,8 +69,12 @@ def subbox_samples(box, n: int, *, seed: int, n_outer: int = 10) -> np.ndarray:
 
 def refit(result: SurrogateResult, func: Callable, new_points, *,
           candidates: Mapping[str, CandidateSet] | None = None,
-          cache_dir: str | os.PathLike | None = None, cache_key: object = "") -> SurrogateResult:
-    """The surrogate refitted on its training database plus ``new_points``.
+          cache_dir: str | os.PathLike | None = None, cache_key: object = "",
+          gradient_data: Mapping[str, GradientData] | None = None,
+          gradient_weight: float | None = None,
+          selection_vaf: float | None = None) -> SurrogateResult:
+    """The surrogate refitted on its training database plus ``new_points`` (and, with
+    ``gradient_data``, to the original model's derivatives as well).
 
     Parameters
     ----------
@@ -84,6 +89,14 @@ def refit(result: SurrogateResult, func: Callable, new_points, *,
         as ``build_surrogate``).
     cache_dir, cache_key
         Database cache, as ``build_surrogate``.
+    gradient_data : mapping of str to GradientData, optional
+        Values and partial derivatives of the original model to add, per coefficient (appended
+        to ``result.gradient_data``); the fits become gradient-enhanced least squares
+        (:func:`hypergap.surrogate.fitting.gradient_enhanced_fit`).
+    gradient_weight : float, optional
+        Their relative weight, >= 0 (default ``result.gradient_weight``).
+    selection_vaf : float, optional
+        Held-out VAF at which term selection stops (:func:`hypergap.surrogate.build.fit_all`).
 
     Returns
     -------
@@ -112,12 +125,32 @@ def refit(result: SurrogateResult, func: Callable, new_points, *,
                            key=content_hash("hypergap-database-refined/1", tr.key, added.key),
                            rates=rates)
     cands = dict(DEFAULT_CANDIDATES if candidates is None else candidates)
+    grads = _merge_gradients(getattr(result, "gradient_data", {}) or {}, gradient_data or {})
+    weight = (float(getattr(result, "gradient_weight", 0.0)) if gradient_weight is None
+              else check_range("gradient_weight", gradient_weight, 0.0, None))
     fits, paper, rows, rate_fits = fit_all(train, result.validation, result.screening,
-                                           result.settings, cands, b)
+                                           result.settings, cands, b, gradients=grads,
+                                           gradient_weight=weight, selection_vaf=selection_vaf)
     if not rate_fits:  # the added points carry no rates: keep the run's rate fits
         rate_fits = dict(getattr(result, "rate_fits", {}) or {})
     return dataclasses.replace(
         result, training=train, fits=MappingProxyType(fits), paper_fits=MappingProxyType(paper),
-        rate_fits=MappingProxyType(rate_fits),
-        table=tuple(rows), cache_key=content_hash("hypergap-surrogate-refined/1",
-                                                  result.cache_key, added.key))
+        rate_fits=MappingProxyType(rate_fits), gradient_data=MappingProxyType(grads),
+        gradient_weight=weight,
+        table=tuple(rows), cache_key=content_hash(
+            "hypergap-surrogate-refined/2", result.cache_key, added.key, weight, selection_vaf,
+            *[(k, g.points, g.values, g.gradients) for k, g in sorted(grads.items())]))
+
+
+def _merge_gradients(old: Mapping[str, GradientData], new: Mapping[str, GradientData]
+                     ) -> dict[str, GradientData]:
+    """Per coefficient, the points of ``old`` followed by those of ``new``."""
+    out = dict(old)
+    for k, g in new.items():
+        if k in out:
+            o = out[k]
+            g = GradientData(np.vstack([o.points, g.points]),
+                             np.concatenate([o.values, g.values]),
+                             np.vstack([o.gradients, g.gradients]))
+        out[k] = g
+    return out
