@@ -320,11 +320,12 @@ def test_fuzz_model_file_bytes(tmp_path_factory, data):
                                        "999999999999", "", " ", "0x10", "1e3"]),
                       st.text(max_size=12)))
 def test_fuzz_surrogate_flags(tmp_path_factory, flag, text):
-    from hypergap.cli.surrogate import _FLAGS, _option
+    from hypergap.cli.common import config_option
+    from hypergap.cli.surrogate import _FLAGS
     from hypergap.options import flag_value
 
     try:
-        flag_value(text, _option(_FLAGS[flag]), flag=flag, dotted=_FLAGS[flag])
+        flag_value(text, config_option(_FLAGS[flag]), flag=flag, dotted=_FLAGS[flag])
     except InputError:
         d = tmp_path_factory.mktemp("flags")
         assert_refused_by_cli(["surrogate", "--out", d / "out", "--no-cache", f"{flag}={text}"],
