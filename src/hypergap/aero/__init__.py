@@ -22,7 +22,8 @@ from hypergap.aero.integration import (
     load_weights,
     local_inclination,
 )
-from hypergap.aero.loads import FrictionInputs, PanelLoads, panel_chunk_loads, panel_loads
+from hypergap.aero.kernel import FrictionInputs, panel_chunk_loads
+from hypergap.aero.loads import PanelLoads, panel_loads
 from hypergap.aero.pressure import PanelFlag, PanelMethod, panel_pressure_coefficients
 from hypergap.aero.viscous import (
     Freestream,

@@ -29,32 +29,15 @@ from hypergap.aero.integration import (
     coefficients_from_body_vectors,
     freestream_direction,
     load_weights,
-    local_inclination,
 )
-from hypergap.aero.pressure import (
-    N_FLAGS,
-    PanelFlag,
-    PanelMethod,
-    _pressure_kernel,
-    check_conditions,
-)
-from hypergap.aero.viscous import (
-    Freestream,
-    ViscousSettings,
-    friction_coefficients,
-    friction_stress,
-    running_lengths,
-)
+from hypergap.aero.kernel import FrictionInputs, panel_chunk_loads
+from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, check_conditions
+from hypergap.aero.viscous import Freestream, ViscousSettings, running_lengths
 from hypergap.mesh.panel_mesh import PanelMesh
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError, check_range, readonly
 
-__all__ = [
-    "FrictionInputs",
-    "PanelLoads",
-    "panel_chunk_loads",
-    "panel_loads",
-]
+__all__ = ["PanelLoads", "panel_loads"]
 
 #: Elements (conditions x panels) evaluated per chunk: bounds temporaries to a few MiB.
 CHUNK_ELEMENTS = 1 << 16
@@ -122,103 +105,6 @@ class PanelLoads:
         return np.zeros_like(self.CD) if self.friction is None else self.friction.CD
 
 
-@dataclass(frozen=True)
-class FrictionInputs:
-    """What the friction kernel needs for one chunk of conditions (see :mod:`.viscous`).
-
-    Attributes
-    ----------
-    running_length : numpy.ndarray, shape (m, n)
-        Running length of each panel [m] (:func:`hypergap.aero.viscous.running_lengths`).
-    pressure, temperature : numpy.ndarray, shape (m, 1)
-        Freestream static pressure [Pa] and temperature [K].
-    gas_constant : float
-        [J/(kg K)].
-    settings : ViscousSettings
-    """
-
-    running_length: np.ndarray
-    pressure: np.ndarray
-    temperature: np.ndarray
-    gas_constant: float
-    settings: ViscousSettings
-
-
-def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: PanelMethod,
-                      reference: Reference, *, weights=None, q_hat=None,
-                      friction: FrictionInputs | None = None, include=None):
-    """Pressure (and friction) coefficients of one chunk of conditions: the shared kernel of
-    :func:`panel_loads` and :class:`hypergap.model.FullModel` (unchecked inputs).
-
-    Parameters
-    ----------
-    normals, centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
-        Outward unit normals and centroids [m].
-    areas : numpy.ndarray, shape (n,) or (m, n)
-        Areas [m^2].
-    dirs : numpy.ndarray, shape (m, 3)
-        Freestream directions.
-    mach : numpy.ndarray, shape (m, 1)
-        Freestream Mach numbers.
-    gamma : float or numpy.ndarray, shape (m, 1)
-    method : PanelMethod
-    reference : Reference
-    weights : numpy.ndarray, shape (n, 6), optional
-        Precomputed :func:`load_weights` (fixed panels).
-    q_hat : numpy.ndarray, shape (m,), optional
-        Pitch rate q c / (2 V) (see :func:`panel_loads`, Notes).
-    friction : FrictionInputs, optional
-        Given: the friction coefficients are computed too.
-    include : numpy.ndarray of bool, shape (n,), optional
-        Panels to integrate (others get cp and flags but add nothing).
-
-    Returns
-    -------
-    pressure : numpy.ndarray, shape (m, 6)
-        Pressure force and moment coefficients (FAILED panels left out).
-    friction : numpy.ndarray, shape (m, 6) or None
-    cp : numpy.ndarray, shape (m, n)
-        Pressure coefficients on the freestream dynamic pressure.
-    flags : numpy.ndarray of int8, shape (m, n)
-    """
-    if q_hat is not None:
-        r = np.asarray(centroids) - np.asarray(reference.moment_point)
-        ycr = np.stack([r[..., 2], np.zeros(r.shape[:-1]), -r[..., 0]], axis=-1)  # y x r
-        u = dirs[:, None, :] - (2.0 * q_hat / reference.length)[:, None, None] * ycr
-        speed = np.linalg.norm(u, axis=-1)
-        flow = u / speed[..., None]
-        theta = np.arcsin(np.clip(-np.sum(flow * normals, axis=-1), -1.0, 1.0))
-        mloc = mach * speed
-        if np.any(mloc <= 1.0):
-            raise InputError("q_hat", "q_hat makes the flow some panels see subsonic "
-                                      f"(local Mach down to {float(mloc.min()):.4g})")
-        cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
-        cp = cp_loc * speed**2
-    else:
-        flow = dirs
-        theta = local_inclination(normals, dirs)
-        mloc = mach
-        cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
-        cp = cp_loc
-    w = load_weights(normals, areas, centroids, reference) if weights is None else weights
-    if include is not None:
-        w = w * include[:, None]
-    cpi = np.where(flags == PanelFlag.FAILED, 0.0, cp) if np.any(
-        flags == PanelFlag.FAILED) else cp
-    pressure = cpi @ w if w.ndim == 2 else np.einsum("mn,mnk->mk", cpi, w)
-    fric = None
-    if friction is not None:
-        tau = friction_stress(mloc, gamma, cp_loc, flags, friction.running_length,
-                              friction.pressure, friction.temperature, friction.gas_constant,
-                              friction.settings)
-        if q_hat is not None:
-            tau = tau * speed**2
-        if include is not None:
-            tau = tau * include
-        fric = friction_coefficients(tau, normals, areas, centroids, flow, reference)
-    return pressure, fric, cp, flags
-
-
 def _check_mask(mesh: PanelMesh, mask) -> np.ndarray | None:
     if mask is None:
         return None
@@ -232,6 +118,183 @@ def _check_mask(mesh: PanelMesh, mask) -> np.ndarray | None:
     if not np.any(m):
         raise InputError("mask", "mask excludes every face; nothing to integrate")
     return m
+
+
+@dataclass(frozen=True)
+class _Conditions:
+    """The flight conditions of :func:`panel_loads`, broadcast and flattened to shape (m,)."""
+
+    shape: tuple[int, ...]
+    mach: np.ndarray
+    alpha: np.ndarray
+    beta: np.ndarray
+    gamma: np.ndarray
+    q_hat: np.ndarray
+    pressure: np.ndarray
+    temperature: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Panels:
+    """The panels :func:`panel_loads` evaluates and how they enter the integration.
+
+    ``sub``: mesh indices of the panels (``None``: all faces, in order); ``include``: which of
+    them are integrated (``None``: all; a mask when every face is evaluated for ``return_cp``).
+    """
+
+    normals: np.ndarray
+    areas: np.ndarray
+    centroids: np.ndarray
+    weights: np.ndarray
+    sub: np.ndarray | None
+    include: np.ndarray | None
+
+
+@dataclass(frozen=True)
+class _Sums:
+    """Per-condition sums of the chunk loop: pressure (and friction) body coefficients
+    (m, 6), panel counts per flag (m, N_FLAGS) and the per-face cp and flags (``return_cp``)."""
+
+    pressure: np.ndarray
+    friction: np.ndarray | None
+    counts: np.ndarray
+    cp: np.ndarray | None
+    flags: np.ndarray | None
+
+
+def _check_viscous(freestream, viscous) -> tuple[ViscousSettings, bool]:
+    """The friction settings (default :class:`ViscousSettings`) and whether friction is on."""
+    if freestream is not None and not isinstance(freestream, Freestream):
+        raise InputError("freestream", f"freestream must be a Freestream, got "
+                                       f"{type(freestream).__name__}")
+    viscous = ViscousSettings() if viscous is None else viscous
+    if not isinstance(viscous, ViscousSettings):
+        raise InputError("viscous", "viscous must be a ViscousSettings")
+    return viscous, freestream is not None and viscous.enabled
+
+
+def _check_components(mesh: PanelMesh, components) -> np.ndarray:
+    """Component label per face for the running length (default: the mesh's shells)."""
+    comp = mesh.face_component if components is None else np.asarray(components)
+    if comp.shape != (mesh.n_faces,) or not np.issubdtype(comp.dtype, np.integer) or (
+            comp.size and comp.min() < 0):
+        raise InputError("components", f"components must be {mesh.n_faces} non-negative "
+                                       f"integer labels (one per face), got {comp.dtype} "
+                                       f"shape {comp.shape}")
+    return comp
+
+
+def _flat_conditions(mach, alpha, beta, gamma, q_hat, freestream: Freestream | None
+                     ) -> _Conditions:
+    """Broadcast the (checked) conditions and the freestream state (1 without friction)."""
+    fs_p = 1.0 if freestream is None else freestream.pressure
+    fs_t = 1.0 if freestream is None else freestream.temperature
+    try:
+        bcast = np.broadcast_arrays(
+            *(np.asarray(x, float) for x in (mach, alpha, beta, gamma, q_hat, fs_p, fs_t))
+        )
+    except ValueError as exc:
+        raise InputError("mach", f"conditions do not broadcast: {exc}") from exc
+    flat = (np.ascontiguousarray(x).reshape(-1) for x in bcast)
+    return _Conditions(bcast[0].shape, *flat)
+
+
+def _integrated_panels(mesh: PanelMesh, sel: np.ndarray | None, return_cp: bool,
+                       reference: Reference) -> _Panels:
+    """The panels to evaluate: all faces when ``return_cp`` (excluded ones integrate nothing),
+    else only the selected ones; with their :func:`load_weights`."""
+    if return_cp or sel is None:
+        normals, areas, centroids = mesh.normals, mesh.areas, mesh.centroids
+        sub = None
+        include = None if sel is None else sel
+    else:
+        normals, areas, centroids = mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel]
+        sub, include = np.flatnonzero(sel), None
+    return _Panels(normals, areas, centroids, load_weights(normals, areas, centroids, reference),
+                   sub, include)
+
+
+def _count_flags(flags: np.ndarray) -> np.ndarray:
+    """Number of panels per :class:`PanelFlag` in each row of ``flags`` (m, n) -> (m, N_FLAGS)."""
+    m = flags.shape[0]
+    rows = np.arange(m, dtype=np.int64)[:, None] * N_FLAGS
+    return np.bincount((flags + rows).ravel(), minlength=m * N_FLAGS).reshape(m, N_FLAGS)
+
+
+def _chunk_sums(mesh: PanelMesh, panels: _Panels, cond: _Conditions, method: PanelMethod,
+                reference: Reference, *, rotating: bool, friction: tuple | None,
+                return_cp: bool, chunk_elements: int) -> _Sums:
+    """Run :func:`panel_chunk_loads` over chunks of about ``chunk_elements`` condition x panel
+    elements; ``friction``: ``(components, gas constant, ViscousSettings)`` or ``None``."""
+    ncond, npan = cond.mach.size, panels.normals.shape[0]
+    scalar_gamma = bool(np.all(cond.gamma == cond.gamma[0]))
+    sums = _Sums(np.empty((ncond, 6)), None if friction is None else np.zeros((ncond, 6)),
+                 np.zeros((ncond, N_FLAGS), dtype=np.int64),
+                 np.empty((ncond, npan)) if return_cp else None,
+                 np.empty((ncond, npan), dtype=np.int8) if return_cp else None)
+    step = max(1, chunk_elements // max(npan, 1))
+    dirs = freestream_direction(cond.alpha, cond.beta)
+    for i0 in range(0, ncond, step):
+        i1 = min(ncond, i0 + step)
+        g = float(cond.gamma[0]) if scalar_gamma else cond.gamma[i0:i1, None]
+        fr = None
+        if friction is not None:
+            comp, gas_constant, viscous = friction
+            x = running_lengths(mesh.vertices, mesh.faces, comp, panels.centroids,
+                                dirs[i0:i1], panels.sub)
+            fr = FrictionInputs(x, cond.pressure[i0:i1, None], cond.temperature[i0:i1, None],
+                                gas_constant, viscous)
+        pres, fric, cp, flags = panel_chunk_loads(
+            panels.normals, panels.areas, panels.centroids, dirs[i0:i1], cond.mach[i0:i1, None],
+            g, method, reference, weights=panels.weights,
+            q_hat=cond.q_hat[i0:i1] if rotating else None, friction=fr, include=panels.include)
+        sums.pressure[i0:i1] = pres
+        if friction is not None:
+            sums.friction[i0:i1] = fric
+        sums.counts[i0:i1] = _count_flags(flags if panels.include is None
+                                          else flags[:, panels.include])
+        if return_cp:
+            sums.cp[i0:i1] = cp
+            sums.flags[i0:i1] = flags
+    return sums
+
+
+def _shaped(x, shape: tuple[int, ...]) -> np.ndarray:
+    """A read-only copy of ``x`` in the conditions' shape."""
+    y = np.array(x).reshape(shape)
+    y.flags.writeable = False
+    return y
+
+
+def _loads_result(sums: _Sums, cond: _Conditions, method: PanelMethod) -> PanelLoads:
+    """Add friction to pressure, blank the conditions with a FAILED panel, rotate to wind
+    axes and freeze into a :class:`PanelLoads`."""
+    coeffs, coeffs_f = sums.pressure, sums.friction
+    failed = sums.counts[:, PanelFlag.FAILED] > 0
+    if coeffs_f is not None:
+        coeffs += coeffs_f
+    if np.any(failed):
+        coeffs[failed] = np.nan
+        if coeffs_f is not None:
+            coeffs_f[failed] = np.nan
+    af, bf, shape = cond.alpha, cond.beta, cond.shape
+    c = coefficients_from_body_vectors(coeffs[:, :3], coeffs[:, 3:], af, bf)
+    friction = None if coeffs_f is None else PanelCoefficients(**{
+        k: _shaped(v, shape) for k, v in vars(coefficients_from_body_vectors(
+            coeffs_f[:, :3], coeffs_f[:, 3:], af, bf)).items()})
+    per_face = (*shape, -1)
+    return PanelLoads(
+        **{k: _shaped(getattr(c, k), shape) for k in ("CL", "CD", "Cm", "CX", "CY", "CZ",
+                                                        "Cl", "Cn")},
+        mach=_shaped(cond.mach, shape), alpha=_shaped(af, shape), beta=_shaped(bf, shape),
+        gamma=_shaped(cond.gamma, shape), method=method, friction=friction,
+        q_hat=_shaped(cond.q_hat, shape),
+        flag_counts=readonly(sums.counts.reshape(*shape, N_FLAGS), copy=False),
+        valid=_shaped(~failed, shape),
+        cp=None if sums.cp is None else readonly(sums.cp.reshape(per_face), copy=False),
+        method_flags=None if sums.flags is None else readonly(sums.flags.reshape(per_face),
+                                                              copy=False),
+    )
 
 
 def panel_loads(
@@ -318,116 +381,12 @@ def panel_loads(
     beta = check_range("beta", beta, -np.pi / 2, np.pi / 2, lo_open=True, hi_open=True, unit="rad")
     chunk_elements = int(check_range("chunk_elements", chunk_elements, 1, None))
     sel = _check_mask(mesh, mask)
-    rotating = q_hat is not None
     qh = 0.0 if q_hat is None else check_range("q_hat", q_hat, -0.05, 0.05)
-    if freestream is not None and not isinstance(freestream, Freestream):
-        raise InputError("freestream", f"freestream must be a Freestream, got "
-                                       f"{type(freestream).__name__}")
-    viscous = ViscousSettings() if viscous is None else viscous
-    if not isinstance(viscous, ViscousSettings):
-        raise InputError("viscous", "viscous must be a ViscousSettings")
-    viscid = freestream is not None and viscous.enabled
-    comp = mesh.face_component if components is None else np.asarray(components)
-    if comp.shape != (mesh.n_faces,) or not np.issubdtype(comp.dtype, np.integer) or (
-            comp.size and comp.min() < 0):
-        raise InputError("components", f"components must be {mesh.n_faces} non-negative "
-                                       f"integer labels (one per face), got {comp.dtype} "
-                                       f"shape {comp.shape}")
-    fs_p = freestream.pressure if viscid else 1.0
-    fs_t = freestream.temperature if viscid else 1.0
-    try:
-        bcast = np.broadcast_arrays(
-            *(np.asarray(x, float) for x in (mach, alpha, beta, gamma, qh, fs_p, fs_t))
-        )
-    except ValueError as exc:
-        raise InputError("mach", f"conditions do not broadcast: {exc}") from exc
-    shape = bcast[0].shape
-    mf, af, bf, gf, qf, pf, tf = (np.ascontiguousarray(x).reshape(-1) for x in bcast)
-    ncond = mf.size
-    scalar_gamma = bool(np.all(gf == gf[0]))
-
-    if return_cp or sel is None:
-        normals, areas, centroids = mesh.normals, mesh.areas, mesh.centroids
-        weights = load_weights(normals, areas, centroids, reference)
-    else:
-        normals, areas, centroids = mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel]
-        weights = load_weights(normals, areas, centroids, reference)
-    npan = normals.shape[0]
-    sub = None if (return_cp or sel is None) else np.flatnonzero(sel)
-    keep = None if (sel is None or not return_cp) else sel
-    coeffs_f = np.zeros((ncond, 6)) if viscid else None
-    counted = np.ones(npan, dtype=bool) if (sel is None or not return_cp) else sel
-
-    coeffs = np.empty((ncond, 6))
-    counts = np.zeros((ncond, N_FLAGS), dtype=np.int64)
-    valid = np.ones(ncond, dtype=bool)
-    cp_all = np.empty((ncond, npan)) if return_cp else None
-    flags_all = np.empty((ncond, npan), dtype=np.int8) if return_cp else None
-
-    step = max(1, chunk_elements // max(npan, 1))
-    dirs = freestream_direction(af, bf)
-    for i0 in range(0, ncond, step):
-        i1 = min(ncond, i0 + step)
-        g = float(gf[0]) if scalar_gamma else gf[i0:i1, None]
-        fr = None
-        if viscid:
-            x = running_lengths(mesh.vertices, mesh.faces, comp, centroids, dirs[i0:i1], sub)
-            fr = FrictionInputs(x, pf[i0:i1, None], tf[i0:i1, None], freestream.gas_constant,
-                                viscous)
-        pres, fric, cp, flags = panel_chunk_loads(
-            normals, areas, centroids, dirs[i0:i1], mf[i0:i1, None], g, method, reference,
-            weights=weights, q_hat=qf[i0:i1] if rotating else None, friction=fr,
-            include=keep)
-        coeffs[i0:i1] = pres
-        if viscid:
-            coeffs_f[i0:i1] = fric
-        fl = flags if counted.all() else flags[:, counted]
-        rows = np.arange(i1 - i0, dtype=np.int64)[:, None] * N_FLAGS
-        counts[i0:i1] = np.bincount((fl + rows).ravel(), minlength=(i1 - i0) * N_FLAGS).reshape(
-            i1 - i0, N_FLAGS
-        )
-        if return_cp:
-            cp_all[i0:i1] = cp
-            flags_all[i0:i1] = flags
-    failed = counts[:, PanelFlag.FAILED] > 0
-    if viscid:
-        coeffs += coeffs_f
-    if np.any(failed):
-        valid &= ~failed
-        coeffs[failed] = np.nan
-        if viscid:
-            coeffs_f[failed] = np.nan
-
-    c = coefficients_from_body_vectors(coeffs[:, :3], coeffs[:, 3:], af, bf)
-
-    def out(x):
-        y = np.array(x).reshape(shape)
-        y.flags.writeable = False
-        return y
-
-    return PanelLoads(
-        CL=out(c.CL),
-        CD=out(c.CD),
-        Cm=out(c.Cm),
-        CX=out(c.CX),
-        CY=out(c.CY),
-        CZ=out(c.CZ),
-        Cl=out(c.Cl),
-        Cn=out(c.Cn),
-        mach=out(mf),
-        alpha=out(af),
-        beta=out(bf),
-        gamma=out(gf),
-        method=method,
-        friction=None if not viscid else PanelCoefficients(**{
-            k: out(v) for k, v in vars(coefficients_from_body_vectors(
-                coeffs_f[:, :3], coeffs_f[:, 3:], af, bf)).items()}),
-        q_hat=out(qf),
-        flag_counts=readonly(counts.reshape(*shape, N_FLAGS), copy=False),
-        valid=out(valid),
-        cp=None if cp_all is None else readonly(cp_all.reshape(*shape, npan), copy=False),
-        method_flags=None if flags_all is None else readonly(flags_all.reshape(*shape, npan),
-                                                                  copy=False),
-    )
-
-
+    viscous, viscid = _check_viscous(freestream, viscous)
+    comp = _check_components(mesh, components)
+    cond = _flat_conditions(mach, alpha, beta, gamma, qh, freestream if viscid else None)
+    panels = _integrated_panels(mesh, sel, return_cp, reference)
+    sums = _chunk_sums(mesh, panels, cond, method, reference, rotating=q_hat is not None,
+                       friction=(comp, freestream.gas_constant, viscous) if viscid else None,
+                       return_cp=return_cp, chunk_elements=chunk_elements)
+    return _loads_result(sums, cond, method)
