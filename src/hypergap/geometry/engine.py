@@ -144,6 +144,126 @@ def _shocks(cfg: EngineConfig):
     return tuple(sigmas)
 
 
+def _ramp_angles(cfg: EngineConfig, length: float) -> np.ndarray:
+    """The ramp inclinations [rad], checked to increase, and the lip checked to lie on the body."""
+    th = np.asarray(cfg.ramp_angles, dtype=float)
+    if np.any(np.diff(th) <= 0.0):
+        raise InputError("engine.ramp_angles_deg",
+                         f"engine.ramp_angles_deg = {np.degrees(th).round(4).tolist()} must "
+                         "increase from ramp to ramp")
+    if cfg.cowl_lip_x >= length:
+        raise InputError("engine.cowl_lip_x", f"engine.cowl_lip_x = {cfg.cowl_lip_x:.6g} m lies "
+                                              f"beyond the body length {length:.6g} m")
+    return th
+
+
+def _shock_on_lip(th: np.ndarray, sig: tuple[float, ...], x_lip: float
+                  ) -> tuple[float, list[float], list[float], float]:
+    """Lip z, ramp start points and roof z [m] that put every design shock on the lip.
+
+    The lip lies on shock 0 at ``x_lip``; ramp k starts where ramp k-1 meets the line through the
+    lip at ``sigma_k`` below x (module docstring); the roof is where the last ramp reaches x_lip.
+    """
+    if np.any(np.diff(sig) <= 0.0):
+        raise InputError("engine.ramp_angles_deg",
+                         "engine.ramp_angles_deg: a ramp shock is shallower than the one before "
+                         "it, the shocks cannot meet on the lip")
+    z_lip = -np.tan(sig[0]) * x_lip
+    xs, zs = [0.0], [0.0]
+    for k in range(1, th.size):
+        ts, tp = np.tan(sig[k]), np.tan(th[k - 1])
+        xk = (z_lip + ts * x_lip - zs[-1] - tp * xs[-1]) / (ts - tp)
+        if not (xs[-1] < xk < x_lip):
+            raise InputError(
+                "engine.ramp_angles_deg",
+                f"engine.ramp_angles_deg: ramp {k} would have to start at x = {xk:.4g} m for "
+                f"shock-on-lip, outside ({xs[-1]:.4g}, {x_lip:.4g}) m",
+            )
+        zs.append(float(zs[-1] - tp * (xk - xs[-1])))
+        xs.append(float(xk))
+    roof = zs[-1] - np.tan(th[-1]) * (x_lip - xs[-1])
+    return z_lip, xs, zs, roof
+
+
+def _duct_heights(cfg: EngineConfig, h1: float) -> tuple[float, float, float]:
+    """Isolator, combustor-exit and nozzle-exit heights h2, h4, h5 [m], checked against the
+    lip-plane height ``h1`` (the intake compresses, the combustor and nozzle do not)."""
+    if not h1 > 0.0:
+        raise InputError("engine.cowl_lip_x", f"engine.cowl_lip_x = {cfg.cowl_lip_x:.6g} m: the "
+                                              "first shock lies above the ramp at the lip")
+    h2, h4, h5 = cfg.isolator_height, cfg.combustor_exit_height, cfg.nozzle_exit_height
+    if h2 >= h1:
+        raise InputError("engine.isolator_height",
+                         f"engine.isolator_height = {h2:.6g} m must be below the lip-plane "
+                         f"height h1 = {h1:.6g} m (the intake must compress)")
+    if h4 < h2:
+        raise InputError("engine.combustor_exit_height",
+                         f"engine.combustor_exit_height = {h4:.6g} m is smaller than the "
+                         f"isolator height {h2:.6g} m")
+    if h5 < h4:
+        raise InputError("engine.nozzle_exit_height",
+                         f"engine.nozzle_exit_height = {h5:.6g} m is smaller than the nozzle "
+                         f"throat (combustor exit) height {h4:.6g} m")
+    return h2, h4, h5
+
+
+def _station_x(cfg: EngineConfig, length: float) -> tuple[float, float, float, float, float]:
+    """x of stations 1 (lip) ... 5 (nozzle exit) [m], checked to leave an aft body."""
+    x2 = cfg.cowl_lip_x + cfg.intake_length
+    x3 = x2 + cfg.isolator_length
+    x4 = x3 + cfg.combustor_length
+    x5 = x4 + cfg.nozzle_length
+    if x5 >= 0.98 * length:
+        raise InputError("engine.nozzle_length",
+                         f"engine: the nozzle exit at x = {x5:.6g} m (cowl lip + intake + "
+                         f"isolator + combustor + nozzle lengths) leaves no aft body in the "
+                         f"body length {length:.6g} m (allowed up to {0.98 * length:.6g} m)")
+    return float(cfg.cowl_lip_x), float(x2), float(x3), float(x4), float(x5)
+
+
+def _check_cowl_clearance(layout: EngineLayout) -> None:
+    """The duct floor must stay above the cowl's outer surface at stations 2, 3 and 4."""
+    roof, (_, x2, x3, x4, _) = layout.roof_z, layout.station_x
+    _, h2, _, h4, _ = layout.heights
+    for name, xk, hk in (("isolator_height", x2, h2), ("isolator_height", x3, h2),
+                         ("combustor_exit_height", x4, h4)):
+        floor = roof - hk
+        outer = float(layout.cowl(xk))
+        if not floor > outer:
+            raise InputError(f"engine.{name}",
+                             f"engine.{name}: the duct floor at x = {xk:.4g} m (z = {floor:.4g} "
+                             f"m) lies below the cowl's outer surface (z = {outer:.4g} m); "
+                             "raise the nozzle exit height or lower the duct height")
+
+
+def _flowpath_stations(cfg: EngineConfig, layout: EngineLayout) -> FlowpathStations:
+    """The 1-D flowpath description of the layout (station areas = heights x width)."""
+    w = cfg.width
+    h1, h2, _, h4, h5 = layout.heights
+    return FlowpathStations(
+        width=float(w),
+        forebody_leading_point=(0.0, 0.0),
+        ramp_angles=layout.ramp_angles,
+        ramp_start_x=layout.ramp_start_x,
+        cowl_lip=(layout.lip_x, layout.lip_z),
+        design_mach=float(cfg.design_mach),
+        design_alpha=float(cfg.design_alpha),
+        capture_area=float(w * layout.capture_height),
+        inlet_area=float(w * h1),
+        isolator_area=float(w * h2),
+        isolator_length=float(cfg.isolator_length),
+        combustor_exit_area=float(w * h4),
+        combustor_length=float(cfg.combustor_length),
+        nozzle_exit_area=float(w * h5),
+        nozzle_exit_x=layout.nozzle_exit_x,
+        thrust_line_z=float(layout.roof_z - 0.5 * h2),
+        intake_length=float(cfg.intake_length),
+        nozzle_length=float(cfg.nozzle_length),
+        station_x=layout.station_x,
+        ramp_shock_angles=layout.shock_angles,
+    )
+
+
 def design_engine(cfg: EngineConfig, length: float) -> tuple[EngineLayout, FlowpathStations]:
     """Derive the engine layout and the flowpath stations from the engine parameters.
 
@@ -165,103 +285,22 @@ def design_engine(cfg: EngineConfig, length: float) -> tuple[EngineLayout, Flowp
         lip, a duct that does not compress, a nozzle exit smaller than its throat, a cowl
         thinner than the duct or an engine longer than the underside.
     """
-    th = np.asarray(cfg.ramp_angles, dtype=float)
-    if np.any(np.diff(th) <= 0.0):
-        raise InputError("engine.ramp_angles_deg",
-                         f"engine.ramp_angles_deg = {np.degrees(th).round(4).tolist()} must "
-                         "increase from ramp to ramp")
-    if cfg.cowl_lip_x >= length:
-        raise InputError("engine.cowl_lip_x", f"engine.cowl_lip_x = {cfg.cowl_lip_x:.6g} m lies "
-                                              f"beyond the body length {length:.6g} m")
+    th = _ramp_angles(cfg, length)
     sig = _shocks(cfg)
-    if np.any(np.diff(sig) <= 0.0):
-        raise InputError("engine.ramp_angles_deg",
-                         "engine.ramp_angles_deg: a ramp shock is shallower than the one before "
-                         "it, the shocks cannot meet on the lip")
     x_lip = cfg.cowl_lip_x
-    z_lip = -np.tan(sig[0]) * x_lip
-    xs, zs = [0.0], [0.0]
-    for k in range(1, th.size):
-        ts, tp = np.tan(sig[k]), np.tan(th[k - 1])
-        xk = (z_lip + ts * x_lip - zs[-1] - tp * xs[-1]) / (ts - tp)
-        if not (xs[-1] < xk < x_lip):
-            raise InputError(
-                "engine.ramp_angles_deg",
-                f"engine.ramp_angles_deg: ramp {k} would have to start at x = {xk:.4g} m for "
-                f"shock-on-lip, outside ({xs[-1]:.4g}, {x_lip:.4g}) m",
-            )
-        zs.append(float(zs[-1] - tp * (xk - xs[-1])))
-        xs.append(float(xk))
-    roof = zs[-1] - np.tan(th[-1]) * (x_lip - xs[-1])
+    z_lip, xs, zs, roof = _shock_on_lip(th, sig, x_lip)
     h1 = roof - z_lip
-    if not h1 > 0.0:
-        raise InputError("engine.cowl_lip_x", f"engine.cowl_lip_x = {x_lip:.6g} m: the first "
-                                              "shock lies above the ramp at the lip")
-    h2, h4, h5 = cfg.isolator_height, cfg.combustor_exit_height, cfg.nozzle_exit_height
-    if h2 >= h1:
-        raise InputError("engine.isolator_height",
-                         f"engine.isolator_height = {h2:.6g} m must be below the lip-plane "
-                         f"height h1 = {h1:.6g} m (the intake must compress)")
-    if h4 < h2:
-        raise InputError("engine.combustor_exit_height",
-                         f"engine.combustor_exit_height = {h4:.6g} m is smaller than the "
-                         f"isolator height {h2:.6g} m")
-    if h5 < h4:
-        raise InputError("engine.nozzle_exit_height",
-                         f"engine.nozzle_exit_height = {h5:.6g} m is smaller than the nozzle "
-                         f"throat (combustor exit) height {h4:.6g} m")
-    x2 = x_lip + cfg.intake_length
-    x3 = x2 + cfg.isolator_length
-    x4 = x3 + cfg.combustor_length
-    x5 = x4 + cfg.nozzle_length
-    if x5 >= 0.98 * length:
-        raise InputError("engine.nozzle_length",
-                         f"engine: the nozzle exit at x = {x5:.6g} m (cowl lip + intake + "
-                         f"isolator + combustor + nozzle lengths) leaves no aft body in the "
-                         f"body length {length:.6g} m (allowed up to {0.98 * length:.6g} m)")
-    cowl_te = roof - h5
-    s_tot = length - x5
+    h2, h4, h5 = _duct_heights(cfg, h1)
+    stations_x = _station_x(cfg, length)
     s0 = np.tan(cfg.aftbody_initial_angle)
-    kk = (np.tan(cfg.aftbody_final_angle) - s0) / (2.0 * s_tot)
+    kk = (np.tan(cfg.aftbody_final_angle) - s0) / (2.0 * (length - stations_x[4]))
     layout = EngineLayout(
         length=float(length), width=float(cfg.width), ramp_angles=tuple(float(t) for t in th),
         ramp_start_x=tuple(xs), ramp_start_z=tuple(zs), shock_angles=tuple(sig),
-        lip_x=float(x_lip), lip_z=float(z_lip), roof_z=float(roof),
-        station_x=(float(x_lip), float(x2), float(x3), float(x4), float(x5)),
+        lip_x=float(x_lip), lip_z=float(z_lip), roof_z=float(roof), station_x=stations_x,
         heights=(float(h1), float(h2), float(h2), float(h4), float(h5)),
-        cowl_te_z=float(cowl_te), aft_slope0=float(s0), aft_curvature=float(kk),
+        cowl_te_z=float(roof - h5), aft_slope0=float(s0), aft_curvature=float(kk),
         capture_height=float(x_lip * np.sin(cfg.design_alpha) - z_lip * np.cos(cfg.design_alpha)),
     )
-    for name, xk, hk in (("isolator_height", x2, h2), ("isolator_height", x3, h2),
-                         ("combustor_exit_height", x4, h4)):
-        floor = roof - hk
-        outer = float(layout.cowl(xk))
-        if not floor > outer:
-            raise InputError(f"engine.{name}",
-                             f"engine.{name}: the duct floor at x = {xk:.4g} m (z = {floor:.4g} "
-                             f"m) lies below the cowl's outer surface (z = {outer:.4g} m); "
-                             "raise the nozzle exit height or lower the duct height")
-    w = cfg.width
-    stations = FlowpathStations(
-        width=float(w),
-        forebody_leading_point=(0.0, 0.0),
-        ramp_angles=layout.ramp_angles,
-        ramp_start_x=layout.ramp_start_x,
-        cowl_lip=(layout.lip_x, layout.lip_z),
-        design_mach=float(cfg.design_mach),
-        design_alpha=float(cfg.design_alpha),
-        capture_area=float(w * layout.capture_height),
-        inlet_area=float(w * h1),
-        isolator_area=float(w * h2),
-        isolator_length=float(cfg.isolator_length),
-        combustor_exit_area=float(w * h4),
-        combustor_length=float(cfg.combustor_length),
-        nozzle_exit_area=float(w * h5),
-        nozzle_exit_x=float(x5),
-        thrust_line_z=float(roof - 0.5 * h2),
-        intake_length=float(cfg.intake_length),
-        nozzle_length=float(cfg.nozzle_length),
-        station_x=layout.station_x,
-        ramp_shock_angles=layout.shock_angles,
-    )
-    return layout, stations
+    _check_cowl_clearance(layout)
+    return layout, _flowpath_stations(cfg, layout)
