@@ -179,7 +179,8 @@ def test_random_polynomials_in_the_candidate_span_come_back(seed):
 
 
 # -- gradient-enhanced (Hermite) least squares, issue #16 ---------------------------------------
-from hypergap.surrogate.fitting import GradientData, gradient_enhanced_fit  # noqa: E402
+from hypergap.surrogate.fitting import GradientData  # noqa: E402
+from hypergap.surrogate.gradient_fit import gradient_enhanced_fit  # noqa: E402
 from hypergap.surrogate.polynomial import monomial_gradient_matrix  # noqa: E402
 
 

@@ -36,8 +36,8 @@ from hypergap.surrogate.fitting import (
     PolynomialFit,
     Selection,
     fit_polynomial,
-    gradient_enhanced_fit,
 )
+from hypergap.surrogate.gradient_fit import gradient_enhanced_fit
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.surrogate.screening import ScreeningResult, iffd_analyze, iffd_design
@@ -179,7 +179,7 @@ class SurrogateResult:
         become the q_hat terms of the model file (format 2).
     gradient_data : Mapping[str, GradientData]
         The original model's values and partial derivatives the fits were also fitted to
-        (gradient-enhanced least squares, :func:`~hypergap.surrogate.fitting.
+        (gradient-enhanced least squares, :func:`~hypergap.surrogate.gradient_fit.
         gradient_enhanced_fit`), per coefficient; empty for the plain fit.
     gradient_weight : float
         Their weight relative to the value rows (0: the plain fit).
@@ -340,7 +340,7 @@ def fit_all(train: SampleDatabase, val: SampleDatabase, screening: Mapping[str, 
 
     ``gradients`` (per coefficient name) and ``gradient_weight`` > 0 refit the selected terms
     of those coefficients to the original model's values and derivatives as well
-    (:func:`~hypergap.surrogate.fitting.gradient_enhanced_fit`).  ``selection_vaf`` is the
+    (:func:`~hypergap.surrogate.gradient_fit.gradient_enhanced_fit`).  ``selection_vaf`` is the
     held-out VAF at which term selection stops (default ``s.target_vaf``; a larger value lets
     selection go on to ``s.max_terms`` or until a term brings less than
     ``s.min_improvement``); the target reported stays ``s.target_vaf``.

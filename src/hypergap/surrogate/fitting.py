@@ -32,7 +32,6 @@ increased until the fitting performance is satisfied"):
 
 from __future__ import annotations
 
-import dataclasses
 import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -45,14 +44,13 @@ from hypergap.surrogate.metrics import FitMetrics, fit_metrics
 from hypergap.surrogate.polynomial import (
     MACH_INDEX,
     Polynomial,
-    monomial_gradient_matrix,
     monomial_matrix,
 )
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import VARIABLES
 
 __all__ = ["FitMethod", "FitStep", "GradientData", "PolynomialFit", "Selection",
-           "fit_polynomial", "gradient_enhanced_fit", "order_by_ranking"]
+           "fit_polynomial", "order_by_ranking"]
 
 _N_VAR = len(VARIABLES)
 
@@ -182,8 +180,9 @@ def _groups(candidates: CandidateSet, ranking, order: np.ndarray) -> list[list[i
     return [groups[k] for k in sorted(groups)]
 
 
-def _solve(A: np.ndarray, y: np.ndarray, method: FitMethod) -> np.ndarray:
-    """Least-squares coefficients of the column-equilibrated matrix ``A``."""
+def solve_least_squares(A: np.ndarray, y: np.ndarray, method: FitMethod) -> np.ndarray:
+    """Least-squares coefficients of ``A c = y`` solved on the column-equilibrated matrix
+    (module docstring, step 3)."""
     norms = np.linalg.norm(A, axis=0)
     norms[norms == 0.0] = 1.0
     B = A / norms
@@ -216,9 +215,145 @@ def _split(X, y, validation, seed):
     return X[tr], y[tr], X[va], y[va]
 
 
-def _finite_rows(X, y):
+def finite_rows(X, y):
+    """The rows of ``X`` and ``y`` with finite values, and how many were dropped."""
     ok = np.isfinite(y) & np.all(np.isfinite(X), axis=1)
     return X[ok], y[ok], int(np.count_nonzero(~ok))
+
+
+def _check_samples(X, y, candidates: CandidateSet) -> tuple[np.ndarray, np.ndarray]:
+    """``X`` (n, 5) and ``y`` (n,) as float arrays, and the candidates, checked."""
+    X = check_array("X", X, ndim=2)
+    y = np.asarray(y, dtype=float).reshape(-1)
+    if X.shape[1] != _N_VAR or X.shape[0] != y.shape[0]:
+        raise InputError("X", f"X must be (n, {_N_VAR}) with n = len(y); got {X.shape} and "
+                              f"{y.shape}")
+    if not isinstance(candidates, CandidateSet) or candidates.n_terms == 0:
+        raise InputError("candidates", "candidates must be a non-empty CandidateSet")
+    return X, y
+
+
+def _fit_data(X, y, candidates: CandidateSet, validation, seed):
+    """Finite training and held-out points ``(Xt, yt, Xv, yv, n_dropped)`` (Mach > 0 where a
+    candidate has a negative Mach power)."""
+    X, y, n_drop = finite_rows(X, y)
+    Xt, yt, Xv, yv = _split(X, y, validation, seed)
+    Xv, yv, n_drop_v = finite_rows(Xv, yv)
+    if Xt.shape[0] < 1 or Xv.shape[0] < 1:
+        raise InputError("X", "no finite training or held-out points")
+    if candidates.powers[:, MACH_INDEX].min() < 0 and (np.any(Xt[:, MACH_INDEX] <= 0)
+                                                       or np.any(Xv[:, MACH_INDEX] <= 0)):
+        raise InputError("mach", "Mach must be > 0 for candidates with negative Mach powers")
+    return Xt, yt, Xv, yv, n_drop + n_drop_v
+
+
+def _variable_scale(Xt: np.ndarray, Xv: np.ndarray, bounds) -> np.ndarray:
+    """The factors ``f_j``: largest magnitude of each variable over ``bounds`` (default: the
+    data), 1 for a variable that is zero throughout (module docstring, step 3)."""
+    if bounds is None:
+        scale = np.max(np.abs(np.vstack([Xt, Xv])), axis=0)
+    else:
+        b = check_array("bounds", bounds, shape=(_N_VAR, 2))
+        scale = np.max(np.abs(b), axis=1)
+    return np.where(scale > 0.0, scale, 1.0)
+
+
+class _Selector:
+    """The term selection of :func:`fit_polynomial` (module docstring, step 2): the chosen
+    columns of the scaled design matrices, the held-out squared error and the step log."""
+
+    def __init__(self, At, yt, Av, yv, powers, *, limit: int, target_vaf: float):
+        self.At, self.yt, self.Av, self.yv, self.powers = At, yt, Av, yv, powers
+        self.limit, self.target_vaf = limit, target_vaf
+        self.yv_norm2 = float(yv @ yv)
+        self.exact_floor = 1e-26 * max(self.yv_norm2, 1e-300)
+        self.current = self.yv_norm2  # the empty model predicts zero
+        self.chosen: list[int] = []
+        self.history: list[FitStep] = []
+
+    def sse(self, cols) -> float:
+        """Held-out sum of squared errors of the least-squares fit on ``cols``."""
+        c = solve_least_squares(self.At[:, cols], self.yt, FitMethod.LSTSQ)
+        r = self.yv - self.Av[:, cols] @ c
+        return float(r @ r)
+
+    def vaf_of(self, s: float) -> float:
+        """Held-out VAF [%] of a model with squared error ``s``."""
+        n2 = self.yv_norm2
+        return (1.0 - s / n2) * 100.0 if n2 > 0 else (100.0 if s == 0 else -np.inf)
+
+    def done(self) -> bool:
+        """Term limit, target VAF or an exact fit reached."""
+        return (len(self.chosen) >= self.limit or self.vaf_of(self.current) >= self.target_vaf
+                or self.current <= self.exact_floor)
+
+    def log(self, t: int, accepted: bool, label: str = "") -> None:
+        """Record a step: term ``t`` tried (``label`` prefixes its name), kept or not."""
+        self.history.append(FitStep(label + monomial_name(self.powers[t]), accepted,
+                                    len(self.chosen), self.vaf_of(self.current),
+                                    float(np.sqrt(self.current / len(self.yv)))))
+
+    def forward(self, groups: list[list[int]], min_improvement: float) -> None:
+        """Group by group, the best remaining term enters while it improves enough."""
+        for group in groups:
+            remaining = list(group)
+            while remaining and not self.done():
+                errs = [self.sse(self.chosen + [t]) for t in remaining]
+                k = int(np.argmin(errs))
+                t = remaining.pop(k)
+                keep = errs[k] < self.current * (1.0 - min_improvement)
+                if keep:
+                    self.chosen.append(t)
+                    self.current = errs[k]
+                self.log(t, bool(keep))
+                if not keep:
+                    break
+
+    def stepwise(self, order: np.ndarray, min_improvement: float, rounds: int) -> None:
+        """Stepwise refinement (Efroymson 1960) when the target is not met: add the best
+        candidate of all, then drop terms that no longer matter, at most ``rounds`` times."""
+        for _ in range(rounds):
+            if self.done():
+                break
+            pool = [int(t) for t in order if int(t) not in self.chosen]
+            if not pool:
+                break
+            errs = [self.sse(self.chosen + [t]) for t in pool]
+            k = int(np.argmin(errs))
+            if not errs[k] < self.current * (1.0 - min_improvement):
+                break
+            self.chosen.append(pool[k])
+            self.current = errs[k]
+            self.log(pool[k], True)
+            self.drop_unneeded(min_improvement)
+
+    def drop_unneeded(self, min_improvement: float) -> None:
+        """Remove terms whose removal costs less than a tenth of ``min_improvement``."""
+        while len(self.chosen) > 1:
+            errs = [self.sse([u for u in self.chosen if u != t]) for t in self.chosen]
+            k = int(np.argmin(errs))
+            if not (errs[k] <= self.current * (1.0 + 0.1 * min_improvement)
+                    or errs[k] <= self.exact_floor):
+                break
+            t = self.chosen.pop(k)
+            self.current = errs[k]
+            self.log(t, False, "drop ")
+
+
+def fit_terms(A: np.ndarray, b: np.ndarray, powers: np.ndarray, scale: np.ndarray,
+              method: FitMethod) -> tuple[Polynomial, float]:
+    """Fit the terms ``powers`` whose scaled design matrix is ``A`` (module docstring, step 3).
+
+    Returns
+    -------
+    (Polynomial, float)
+        The fit in physical units and the condition number of the equilibrated ``A``.
+    """
+    c_scaled = solve_least_squares(A, b, method)
+    norms = np.linalg.norm(A, axis=0)
+    norms[norms == 0.0] = 1.0
+    # sum c_s prod (x/f)^p = sum (c_s prod f^-p) x^p: the physical coefficients
+    return Polynomial(c_scaled, powers).scaled(1.0 / scale), float(np.linalg.cond(A / norms))
 
 
 def fit_polynomial(
@@ -269,120 +404,34 @@ def fit_polynomial(
     -------
     PolynomialFit
     """
-    X = check_array("X", X, ndim=2)
-    y = np.asarray(y, dtype=float).reshape(-1)
-    if X.shape[1] != _N_VAR or X.shape[0] != y.shape[0]:
-        raise InputError("X", f"X must be (n, {_N_VAR}) with n = len(y); got {X.shape} and "
-                              f"{y.shape}")
-    if not isinstance(candidates, CandidateSet) or candidates.n_terms == 0:
-        raise InputError("candidates", "candidates must be a non-empty CandidateSet")
+    X, y = _check_samples(X, y, candidates)
     method, selection = FitMethod(method), Selection(selection)
     check_range("target_vaf", target_vaf, None, 100.0)
-    X, y, n_drop = _finite_rows(X, y)
-    Xt, yt, Xv, yv = _split(X, y, validation, seed)
-    Xv, yv, n_drop_v = _finite_rows(Xv, yv)
-    n_drop += n_drop_v
-    if Xt.shape[0] < 1 or Xv.shape[0] < 1:
-        raise InputError("X", "no finite training or held-out points")
+    Xt, yt, Xv, yv, n_drop = _fit_data(X, y, candidates, validation, seed)
+    scale = _variable_scale(Xt, Xv, bounds)
     P = candidates.powers
-    if P[:, MACH_INDEX].min() < 0 and (np.any(Xt[:, MACH_INDEX] <= 0)
-                                       or np.any(Xv[:, MACH_INDEX] <= 0)):
-        raise InputError("mach", "Mach must be > 0 for candidates with negative Mach powers")
-    if bounds is None:
-        allx = np.vstack([Xt, Xv])
-        scale = np.max(np.abs(allx), axis=0)
-    else:
-        b = check_array("bounds", bounds, shape=(_N_VAR, 2))
-        scale = np.max(np.abs(b), axis=1)
-    scale = np.where(scale > 0.0, scale, 1.0)
     At = monomial_matrix(P, Xt / scale)
     Av = monomial_matrix(P, Xv / scale)
     limit = candidates.n_terms if max_terms is None else int(max_terms)
     if limit < 1:
         raise InputError("max_terms", f"max_terms = {max_terms} must be >= 1")
-    yv_norm2 = float(yv @ yv)
-    exact_floor = 1e-26 * max(yv_norm2, 1e-300)
-
-    def sse(cols):
-        c = _solve(At[:, cols], yt, FitMethod.LSTSQ)
-        r = yv - Av[:, cols] @ c
-        return float(r @ r)
-
-    def vaf_of(s):
-        return (1.0 - s / yv_norm2) * 100.0 if yv_norm2 > 0 else (100.0 if s == 0 else -np.inf)
-
-    history: list[FitStep] = []
+    sel = _Selector(At, yt, Av, yv, P, limit=limit, target_vaf=target_vaf)
     order = order_by_ranking(candidates, ranking)
-    chosen: list[int] = []
-    current = yv_norm2  # the empty model predicts zero
     if selection is Selection.ALL:
-        chosen = list(order[:limit])
+        sel.chosen = list(order[:limit])
     else:
-        groups = (_groups(candidates, ranking, order) if selection is Selection.RANKED
-                  else [[int(t) for t in order]])
-
-        def done():
-            return (len(chosen) >= limit or vaf_of(current) >= target_vaf
-                    or current <= exact_floor)
-
-        def log(t, accepted, label=""):
-            history.append(FitStep(label + monomial_name(P[t]), accepted, len(chosen),
-                                   vaf_of(current), float(np.sqrt(current / len(yv)))))
-
-        for group in groups:                       # forward, group by group
-            remaining = list(group)
-            while remaining and not done():
-                errs = [sse(chosen + [t]) for t in remaining]
-                k = int(np.argmin(errs))
-                t = remaining.pop(k)
-                keep = errs[k] < current * (1.0 - min_improvement)
-                if keep:
-                    chosen.append(t)
-                    current = errs[k]
-                log(t, bool(keep))
-                if not keep:
-                    break
-        # Stepwise refinement (Efroymson 1960) when the target is not met: add the best
-        # candidate of all, then drop terms that no longer matter, a bounded number of times.
-        for _ in range(2 * candidates.n_terms):
-            if done():
-                break
-            pool = [int(t) for t in order if int(t) not in chosen]
-            if not pool:
-                break
-            errs = [sse(chosen + [t]) for t in pool]
-            k = int(np.argmin(errs))
-            if not errs[k] < current * (1.0 - min_improvement):
-                break
-            chosen.append(pool[k])
-            current = errs[k]
-            log(pool[k], True)
-            while len(chosen) > 1:
-                errs = [sse([u for u in chosen if u != t]) for t in chosen]
-                k = int(np.argmin(errs))
-                if not (errs[k] <= current * (1.0 + 0.1 * min_improvement)
-                        or errs[k] <= exact_floor):
-                    break
-                t = chosen.pop(k)
-                current = errs[k]
-                log(t, False, "drop ")
-    if not chosen:
-        chosen = [int(order[0])]
-    cols = np.array(chosen)
-    c_scaled = _solve(At[:, cols], yt, method)
-    sub = At[:, cols]
-    norms = np.linalg.norm(sub, axis=0)
-    norms[norms == 0.0] = 1.0
-    condition = float(np.linalg.cond(sub / norms))
-    poly = Polynomial(c_scaled, P[cols]).scaled(1.0 / scale)
-    # sum c_s prod (x/f)^p = sum (c_s prod f^-p) x^p: the physical coefficients
+        sel.forward(_groups(candidates, ranking, order) if selection is Selection.RANKED
+                    else [[int(t) for t in order]], min_improvement)
+        sel.stepwise(order, min_improvement, 2 * candidates.n_terms)
+    cols = np.array(sel.chosen if sel.chosen else [int(order[0])])
+    poly, condition = fit_terms(At[:, cols], yt, P[cols], scale, method)
     metrics = fit_metrics(yv, poly.evaluate(*Xv.T))
     train = fit_metrics(yt, poly.evaluate(*Xt.T))
-    sel = CandidateSet(P[cols], candidates.name)
+    selected = CandidateSet(P[cols], candidates.name)
     scale = scale.copy()
     scale.flags.writeable = False
     return PolynomialFit(polynomial=poly, metrics=metrics, train_metrics=train,
-                         terms=sel.names, selected=sel, history=tuple(history),
+                         terms=selected.names, selected=selected, history=tuple(sel.history),
                          target_met=bool(metrics.vaf >= target_vaf), scale=scale,
                          condition=condition, method=method, n_dropped=n_drop)
 
@@ -390,7 +439,7 @@ def fit_polynomial(
 @dataclass(frozen=True, eq=False)
 class GradientData:
     """Values and partial derivatives of the original model at some points, for a
-    gradient-enhanced fit (:func:`gradient_enhanced_fit`).
+    gradient-enhanced fit (:func:`hypergap.surrogate.gradient_fit.gradient_enhanced_fit`).
 
     Attributes
     ----------
@@ -424,63 +473,3 @@ class GradientData:
     def n_points(self) -> int:
         """Points with finite data."""
         return int(self.points.shape[0])
-
-
-def gradient_enhanced_fit(fit: PolynomialFit, X, y, data: GradientData, *, weight: float,
-                          validation: tuple, target_vaf: float) -> PolynomialFit:
-    """Refit the selected terms of ``fit`` to values and derivatives (Hermite least squares).
-
-    The coefficients minimize, in the scaled variables ``s = x / f`` of ``fit``,
-
-    ``sum_i (p(s_i) - y_i)^2 + w^2 sum_k [(p(s_k) - y_k)^2 + sum_j (dp/ds_j(s_k) - f_j g_kj)^2]``
-
-    over the training points i and the points k of ``data`` (gradient-enhanced polynomial
-    regression: Roderick, Anitescu & Fischer 2010, *Nucl. Sci. Eng.* 164, 122-139, their
-    "polynomial regression with derivative information"), with
-    ``w^2 = weight * n / (6 m)``: ``weight`` is the share of the derivative rows relative to
-    the ``n`` value rows (6 rows per point of ``data``: value and five partials).  The term
-    structure is kept, so the model-file format does not change.
-
-    Parameters
-    ----------
-    fit : PolynomialFit
-        The fit whose terms (``fit.selected``) and scaling (``fit.scale``) are kept.
-    X, y : array_like
-        Its training points (n, 5) and responses (n,); non-finite rows are dropped.
-    data : GradientData
-        Values and partial derivatives of the original model.
-    weight : float
-        Relative weight of ``data``, >= 0 (0 reproduces the plain least-squares fit).
-    validation : (X_val, y_val)
-        Held-out points for the metrics.
-    target_vaf : float
-        Held-out VAF target [%] (``target_met``).
-
-    Returns
-    -------
-    PolynomialFit
-        Same terms and history; new coefficients, metrics and condition number.
-    """
-    w2 = check_range("weight", weight, 0.0, None)
-    X = check_array("X", X, ndim=2)
-    y = np.asarray(y, dtype=float).reshape(-1)
-    X, y, _ = _finite_rows(X, y)
-    Xv, yv, _ = _finite_rows(check_array("validation X", validation[0], ndim=2),
-                             np.asarray(validation[1], dtype=float).reshape(-1))
-    P, f = fit.selected.powers, np.asarray(fit.scale, dtype=float)
-    rows, rhs = [monomial_matrix(P, X / f)], [y]
-    if data.n_points and w2 > 0.0:
-        w = np.sqrt(w2 * X.shape[0] / (6.0 * data.n_points))
-        S = data.points / f
-        D = monomial_gradient_matrix(P, S)                 # (m, 5, terms): d/ds_j
-        rows += [w * monomial_matrix(P, S)] + [w * D[:, j, :] for j in range(_N_VAR)]
-        rhs += [w * data.values] + [w * f[j] * data.gradients[:, j] for j in range(_N_VAR)]
-    A, b = np.vstack(rows), np.concatenate(rhs)
-    c_scaled = _solve(A, b, fit.method)
-    norms = np.linalg.norm(A, axis=0)
-    norms[norms == 0.0] = 1.0
-    poly = Polynomial(c_scaled, P).scaled(1.0 / f)
-    metrics = fit_metrics(yv, poly.evaluate(*Xv.T))
-    return dataclasses.replace(
-        fit, polynomial=poly, metrics=metrics, train_metrics=fit_metrics(y, poly.evaluate(*X.T)),
-        target_met=bool(metrics.vaf >= target_vaf), condition=float(np.linalg.cond(A / norms)))

@@ -349,7 +349,7 @@ def monomial_gradient_matrix(powers: np.ndarray, X: np.ndarray) -> np.ndarray:
     """Partial derivatives of the monomials: entry (i, j, t) is d/dX_j of
     ``prod_k X[i, k] ** powers[t, k]`` at point i.
 
-    The rows of a gradient-enhanced least-squares fit (:mod:`hypergap.surrogate.fitting`).
+    The rows of a gradient-enhanced least-squares fit (:mod:`hypergap.surrogate.gradient_fit`).
 
     Parameters
     ----------

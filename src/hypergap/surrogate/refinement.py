@@ -92,7 +92,7 @@ def refit(result: SurrogateResult, func: Callable, new_points, *,
     gradient_data : mapping of str to GradientData, optional
         Values and partial derivatives of the original model to add, per coefficient (appended
         to ``result.gradient_data``); the fits become gradient-enhanced least squares
-        (:func:`hypergap.surrogate.fitting.gradient_enhanced_fit`).
+        (:func:`hypergap.surrogate.gradient_fit.gradient_enhanced_fit`).
     gradient_weight : float, optional
         Their relative weight, >= 0 (default ``result.gradient_weight``).
     selection_vaf : float, optional
