@@ -75,3 +75,13 @@ def test_bad_input_refused():
         latin_hypercube(10, [[1.0, 0.0]], seed=0)
     with pytest.raises(InputError, match="bounds"):
         latin_hypercube(10, [1.0, 0.0], seed=0)
+
+
+@pytest.mark.parametrize("kwargs,field", [({"n_candidates": 0}, "n_candidates = 0"),
+                                          ({"n_candidates": -2}, "n_candidates = -2"),
+                                          ({"n_inner": 0}, "n_inner = 0")])
+def test_bad_search_sizes_refused_naming_the_field(kwargs, field):
+    # J = 0 candidate exchanges once divided by zero in the default n_inner; each size is
+    # refused by name with its value
+    with pytest.raises(InputError, match=field):
+        latin_hypercube(10, BOUNDS, seed=0, **kwargs)

@@ -110,6 +110,111 @@ def _check_bounds(bounds) -> np.ndarray:
     return b
 
 
+def _ese_sizes(n: int, d: int, n_inner, n_candidates) -> tuple[int, int]:
+    """Candidate exchanges per step ``J`` and steps per outer iteration ``M`` (defaults of
+    Jin et al. 2005: ``J = min(max(n_e / 5, 1), 50)``, ``M = min(2 n_e d / J, 100)``)."""
+    n_pairs = n * (n - 1) // 2
+    J = int(n_candidates) if n_candidates is not None else int(min(max(n_pairs // 5, 1), 50))
+    if J < 1:
+        raise InputError("n_candidates", f"n_candidates = {n_candidates!r} must be >= 1")
+    M = int(n_inner) if n_inner is not None else int(min(max(2 * n_pairs * d // J, 1), 100))
+    if M < 1:
+        raise InputError("n_inner", f"n_inner = {n_inner!r} must be >= 1")
+    return J, M
+
+
+class _Design:
+    """A Latin hypercube on the unit cube being improved by element exchanges, with its
+    pairwise squared distances ``D`` (diagonal inf), ``Inv = 1 / D``, the row sums ``S`` of
+    ``Inv`` and the energy ``E = S.sum() / 2`` (Eq. 14), kept up to date incrementally."""
+
+    def __init__(self, U: np.ndarray):
+        self.U = U
+        self.resync()
+
+    def resync(self) -> None:
+        """Recompute the running sums from ``U`` (bounds the drift of incremental updates)."""
+        self.D = _squared_distances(self.U)
+        self.Inv = 1.0 / self.D
+        self.S = self.Inv.sum(axis=1)
+        self.E = 0.5 * float(self.S.sum())
+
+    def candidates(self, k: int, i1: np.ndarray, i2: np.ndarray):
+        """Energy changes ``dE`` (J,) of swapping ``U[i1, k]`` and ``U[i2, k]``, and the new
+        distance rows ``D1``, ``D2`` (J, n) of points i1 and i2: O(n) per candidate."""
+        col = self.U[:, k]
+        rows = np.arange(i1.size)
+        a = col[i1][:, None]
+        bb = col[i2][:, None]
+        delta = (bb - col[None, :]) ** 2 - (a - col[None, :]) ** 2
+        delta[rows, i1] = 0.0
+        delta[rows, i2] = 0.0
+        D1 = self.D[i1] + delta
+        D2 = self.D[i2] - delta
+        dE = (np.sum(1.0 / D1, axis=1) - self.S[i1]) + (np.sum(1.0 / D2, axis=1) - self.S[i2])
+        return dE, D1, D2
+
+    def exchange(self, k: int, p: int, q: int, d_p: np.ndarray, d_q: np.ndarray,
+                 dE: float) -> None:
+        """Swap ``U[p, k]`` and ``U[q, k]`` given their new distance rows and energy change."""
+        U, D, Inv, S = self.U, self.D, self.Inv, self.S
+        U[p, k], U[q, k] = U[q, k], U[p, k]
+        D[p], D[q] = d_p, d_q
+        D[:, p], D[:, q] = d_p, d_q
+        inv_p, inv_q = 1.0 / d_p, 1.0 / d_q
+        S += (inv_p - Inv[p]) + (inv_q - Inv[q])
+        S[p], S[q] = inv_p.sum(), inv_q.sum()
+        Inv[p], Inv[q] = inv_p, inv_q
+        Inv[:, p], Inv[:, q] = inv_p, inv_q
+        self.E += dE
+
+
+def _ese_inner(design: _Design, rng: np.random.Generator, *, steps: int, n_candidates: int,
+               threshold: float, best: tuple[float, np.ndarray]):
+    """``steps`` ESE steps: the best of ``n_candidates`` random exchanges in column
+    ``step % d`` is accepted if ``dE <= threshold * u``, u ~ U(0, 1) (Jin et al. 2005).
+
+    Returns
+    -------
+    (int, int, (float, numpy.ndarray))
+        Accepted exchanges, accepted ones that improved on the best design, and the best
+        (energy, design) so far.
+    """
+    n, d = design.U.shape
+    best_E, best_U = best
+    n_acc = n_imp = 0
+    for step in range(steps):
+        k = step % d
+        i1 = rng.integers(0, n, size=n_candidates)
+        i2 = (i1 + rng.integers(1, n, size=n_candidates)) % n
+        dE, D1, D2 = design.candidates(k, i1, i2)
+        r = int(np.argmin(dE))
+        if dE[r] <= threshold * rng.random():
+            design.exchange(k, int(i1[r]), int(i2[r]), D1[r], D2[r], float(dE[r]))
+            n_acc += 1
+            if design.E < best_E:
+                best_E, best_U = design.E, design.U.copy()
+                n_imp += 1
+    return n_acc, n_imp, (best_E, best_U)
+
+
+def _next_threshold(T: float, improved: bool, ratio: float, n_acc: int, n_imp: int) -> float:
+    """Threshold update between outer iterations (Jin et al. 2005): the improvement phase
+    cools while most accepted exchanges do not improve; the exploration phase heats when few
+    are accepted and cools slowly when most are."""
+    if improved:                                 # improvement phase
+        if ratio > 0.1 and n_imp < n_acc:
+            T *= 0.8
+        elif ratio <= 0.1:
+            T /= 0.8
+    else:                                        # exploration phase
+        if ratio < 0.1:
+            T /= 0.7
+        elif ratio > 0.8:
+            T *= 0.9
+    return T
+
+
 def latin_hypercube(
     n: int,
     bounds,
@@ -152,76 +257,22 @@ def latin_hypercube(
     if n_outer < 0:
         raise InputError("n_outer", f"n_outer = {n_outer} must be >= 0")
     rng = np.random.default_rng(seed)
-    n_pairs = n * (n - 1) // 2
-    J = int(n_candidates) if n_candidates is not None else int(min(max(n_pairs // 5, 1), 50))
-    M = int(n_inner) if n_inner is not None else int(min(max(2 * n_pairs * d // J, 1), 100))
-    if J < 1 or M < 1:
-        raise InputError("n_candidates", "n_candidates and n_inner must be >= 1")
-
+    J, M = _ese_sizes(n, d, n_inner, n_candidates)
     levels = np.stack([rng.permutation(n) for _ in range(d)], axis=1)
-    U = (levels + 0.5) / n
-    D = _squared_distances(U)
-    Inv = 1.0 / D
-    S = Inv.sum(axis=1)  # row sums: E = S.sum() / 2
-    E = 0.5 * float(S.sum())
-    E0 = E
-    best_U, best_E = U.copy(), E
+    design = _Design((levels + 0.5) / n)
+    E0 = design.E
+    best = (E0, design.U.copy())
     T = threshold_factor * E0
-    rows = np.arange(J)
-    n_acc_total, n_steps = 0, 0
-
+    n_acc_total = 0
     for outer in range(n_outer):
-        E_best_old = best_E
-        n_acc = n_imp = 0
-        for step in range(M):
-            k = step % d
-            col = U[:, k]
-            i1 = rng.integers(0, n, size=J)
-            i2 = (i1 + rng.integers(1, n, size=J)) % n
-            a = col[i1][:, None]
-            bb = col[i2][:, None]
-            delta = (bb - col[None, :]) ** 2 - (a - col[None, :]) ** 2
-            delta[rows, i1] = 0.0
-            delta[rows, i2] = 0.0
-            D1 = D[i1] + delta
-            D2 = D[i2] - delta
-            dE = (np.sum(1.0 / D1, axis=1) - S[i1]) + (np.sum(1.0 / D2, axis=1) - S[i2])
-            r = int(np.argmin(dE))
-            n_steps += 1
-            if dE[r] <= T * rng.random():
-                p, q = int(i1[r]), int(i2[r])
-                U[p, k], U[q, k] = U[q, k], U[p, k]
-                D[p], D[q] = D1[r], D2[r]
-                D[:, p], D[:, q] = D1[r], D2[r]
-                inv_p, inv_q = 1.0 / D1[r], 1.0 / D2[r]
-                S += (inv_p - Inv[p]) + (inv_q - Inv[q])
-                S[p], S[q] = inv_p.sum(), inv_q.sum()
-                Inv[p], Inv[q] = inv_p, inv_q
-                Inv[:, p], Inv[:, q] = inv_p, inv_q
-                E += float(dE[r])
-                n_acc += 1
-                if E < best_E:
-                    best_E, best_U = E, U.copy()
-                    n_imp += 1
+        E_best_old = best[0]
+        n_acc, n_imp, best = _ese_inner(design, rng, steps=M, n_candidates=J, threshold=T,
+                                        best=best)
         n_acc_total += n_acc
-        ratio = n_acc / M
-        if best_E < E_best_old * (1.0 - 1e-9):      # improvement phase
-            if ratio > 0.1 and n_imp < n_acc:
-                T *= 0.8
-            elif ratio <= 0.1:
-                T /= 0.8
-        else:                                        # exploration phase
-            if ratio < 0.1:
-                T /= 0.7
-            elif ratio > 0.8:
-                T *= 0.9
+        T = _next_threshold(T, best[0] < E_best_old * (1.0 - 1e-9), n_acc / M, n_acc, n_imp)
         if (outer + 1) % 10 == 0:
-            # resynchronize the running sums (bounds the drift of the incremental updates)
-            D = _squared_distances(U)
-            Inv = 1.0 / D
-            S = Inv.sum(axis=1)
-            E = 0.5 * float(S.sum())
-
+            design.resync()
+    best_U = best[1]
     best_U.flags.writeable = False
     pts = b[:, 0] + best_U * (b[:, 1] - b[:, 0])
     pts.flags.writeable = False
@@ -229,4 +280,4 @@ def latin_hypercube(
     b.flags.writeable = False
     return LatinHypercube(points=pts, unit_points=best_U, criterion=audze_eglais(best_U),
                           initial_criterion=E0, bounds=b, n_exchanges=n_acc_total,
-                          n_steps=n_steps, seed=seed)
+                          n_steps=n_outer * M, seed=seed)
