@@ -2,9 +2,9 @@
 lines without a stated reason.
 
 A function's length is counted from its first statement after the docstring to its last line
-(the numpydoc docstring is documentation, not logic).  Files that other parts of the project
-own are listed by ``python tests/test_code_size.py`` but not failed here (their owners split
-them); every other long function needs an entry in ``REASONS``.
+(the numpydoc docstring is documentation, not logic).  Every file of src/hypergap is checked;
+a long function kept whole needs an entry in ``REASONS``.  ``python tests/test_code_size.py``
+lists the modules and functions over the limits.
 """
 
 from __future__ import annotations
@@ -16,10 +16,6 @@ from pathlib import Path
 SRC = Path(__file__).parents[1] / "src" / "hypergap"
 MAX_MODULE_LINES = 500
 MAX_FUNCTION_LINES = 80
-
-#: Paths (relative to src/hypergap, prefix match) owned by other parts of the project.
-OTHERS = ("report/", "pipeline/report_page.py", "pipeline/run.py", "aero/", "geometry/",
-          "surrogate/", "model/full.py", "study/", "cli/")
 
 #: Long functions kept whole, with the reason.
 REASONS = {
@@ -54,10 +50,6 @@ def oversize() -> tuple[list[tuple[str, int]], list[tuple[str, int]]]:
     return modules, functions
 
 
-def _mine(name: str) -> bool:
-    return not name.startswith(OTHERS)
-
-
 def test_the_counter_sees_a_long_function():
     # the measure itself: a 90-statement body after a docstring counts 90 lines
     src = "def f():\n    '''doc\n    more'''\n" + "    x = 1\n" * 90
@@ -65,14 +57,22 @@ def test_the_counter_sees_a_long_function():
     assert _body_length(node) == 90
 
 
+def test_the_walk_reaches_the_source_tree():
+    # the limits below would pass vacuously on a wrong SRC path: the walk must find the real
+    # tree, the modules split last for issue #13 among them (no part of src is exempt)
+    seen = {p.relative_to(SRC).as_posix() for p in SRC.rglob("*.py")}
+    assert {"aero/loads.py", "geometry/engine.py", "surrogate/fitting.py",
+            "surrogate/sampling.py", "export/jsbsim.py"} <= seen
+
+
 def test_no_module_over_500_lines():
     modules, _ = oversize()
-    assert [m for m in modules if _mine(m[0])] == []
+    assert modules == []
 
 
 def test_no_function_over_80_lines_without_a_reason():
     _, functions = oversize()
-    assert [f for f in functions if _mine(f[0]) and f[0] not in REASONS] == []
+    assert [f for f in functions if f[0] not in REASONS] == []
 
 
 def test_every_stated_reason_is_still_needed():
@@ -80,11 +80,10 @@ def test_every_stated_reason_is_still_needed():
     assert set(REASONS) <= {name for name, _ in functions}
 
 
-if __name__ == "__main__":  # list everything, the other parts' files included
+if __name__ == "__main__":  # list everything over the limits, with the stated reasons
     mods, funcs = oversize()
     for name, n in mods:
-        print(f"module   {n:5d}  {name}{'' if _mine(name) else '  (other part)'}")
+        print(f"module   {n:5d}  {name}")
     for name, n in funcs:
-        why = REASONS.get(name, "" if _mine(name) else "(other part)")
-        print(f"function {n:5d}  {name}  {why}")
+        print(f"function {n:5d}  {name}  {REASONS.get(name, '')}")
     sys.exit(0)
