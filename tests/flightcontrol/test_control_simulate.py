@@ -136,3 +136,29 @@ def test_scheduled_controller_flies_the_plan(toy, toy_plant_and_plan):
                                 [plan.altitude[0], plan.altitude[-1] + 1.0])
     sim = simulate_ascent(toy, plan, sched, output_dt=1.0)
     assert sim.metrics.meets(altitude_error=50.0, velocity_error=5.0)
+
+
+def test_progress_counts_flight_time_and_changes_nothing(toy, toy_plant_and_plan, cruise):
+    # issue 14: the progress callback only observes; the same solver steps must give the same
+    # floats bit for bit (exact equality is the property under test, not a tolerance choice)
+    plant, plan = toy_plant_and_plan
+    k = design_lqi(plant)
+    seen = []
+    sim = simulate_ascent(toy, plan, k, progress=lambda d, n: seen.append((d, n)))
+    ref = simulate_ascent(toy, plan, k)
+    for name in ("t", "x", "u", "integrator", "altitude_error", "velocity_error"):
+        assert np.array_equal(getattr(sim, name), getattr(ref, name)), name
+    total = int(np.ceil(plan.duration))
+    done = [d for d, _ in seen]
+    assert {n for _, n in seen} == {total} and done == sorted(set(done))  # each second once
+    assert done[0] == 0 and done[-1] == total and len(done) > total // 2
+
+    class NoControl:  # no feedback on the statically unstable toy: the run aborts early
+        def gains_at(self, velocity, altitude):
+            return np.zeros((2, 7)), np.zeros((2, 2))
+
+    seen.clear()
+    aborted = simulate_ascent(toy, cruise[0], NoControl(), initial_offset=[0, 0, 1e-3, 1e-3, 0],
+                              progress=lambda d, n: seen.append((d, n)))
+    assert not aborted.completed
+    assert seen[-1] == (100, 100) and seen[-2][0] < 100  # the bar still ends

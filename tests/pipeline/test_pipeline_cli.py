@@ -77,7 +77,7 @@ def test_unreadable_config_exits_2(tmp_path):
 
 
 @pytest.mark.slow
-def test_small_run_writes_everything_and_reruns_from_cache(tmp_path):
+def test_small_run_writes_everything_and_reruns_from_cache(tmp_path, capsys):
     cfg = tmp_path / "small.toml"
     cfg.write_text(SMALL)
     out = tmp_path / "out"
@@ -125,8 +125,22 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path):
     assert first["figures"]["cached"] is False  # issue 14: the report's figures are cached
     figures = {p.name: p.read_bytes() for p in (out / "figures").iterdir()}
 
-    assert main(["run", str(cfg), "--out", str(out), "--quiet"]) == code
+    capsys.readouterr()
+    # issue 14: --verbose on a fully cached run prints every step, each cached one as cached
+    assert main(["run", str(cfg), "--out", str(out), "--verbose"]) == code
+    err = capsys.readouterr().err
     again = {s["name"]: s for s in json.loads((out / "manifest.json").read_text())["stages"]}
+    lines = err.splitlines()
+    for name, step in again.items():
+        expected = f"  {name}: cached" if step["cached"] else None
+        assert (expected in lines if expected else
+                any(re.fullmatch(rf"  {re.escape(name)}: \d+\.\d\d s", x) for x in lines)), \
+            (name, err)
+    cached = {n for n, st in again.items() if st["cached"]}
+    assert {"surrogate", "surrogate fidelity", "full-model trim", "closed-loop ascent",
+            "scheduled control", "boundary validation", "robustness (ascent start)",
+            "figures"} <= cached
+    assert " ..." not in err and "" not in lines  # nothing computed, no blank lines
     assert again["surrogate"]["cached"] is True
     assert again["figures"]["cached"] is True and again["figures"]["key"] == \
         first["figures"]["key"]

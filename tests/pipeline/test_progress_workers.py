@@ -15,7 +15,7 @@ from hypergap.pipeline.store import StageStore
 from hypergap.pipeline.workers import map_forked
 from hypergap.records import Record
 
-LINE = re.compile(r"^  (?P<step>[^:]+): (?P<done>\d+)/(?P<total>\d+) \(\d+\.\d s\)$")
+LINE = re.compile(r"^  (?P<step>.+): (?P<done>\d+)/(?P<total>\d+) \(\d+\.\d s\)$")
 
 
 @dataclass(frozen=True)
@@ -92,3 +92,82 @@ def test_forked_map_propagates_a_worker_exception():
         map_forked(_fails, range(4), workers=2)
     with pytest.raises(ValueError, match="workers"):
         map_forked(_fails, range(4), workers=0)
+
+
+@pytest.fixture(scope="module")
+def toy_ascent():
+    """The analytic toy vehicle (tests/guidance/toy_vehicle.py), a short constant-q ascent on
+    it and the default run's ascent-start controller there."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "guidance"))
+    from toy_vehicle import toy_model
+
+    from hypergap.config import load_run_config
+    from hypergap.guidance import ConstantDynamicPressurePhase, CruisePhase, plan_ascent
+    from hypergap.pipeline import stages
+
+    model = toy_model()
+    cfg = load_run_config(None, overrides={"control.schedule_points": 8})
+    plan = plan_ascent(model, (ConstantDynamicPressurePhase(95e3, 6.5, 6.6), CruisePhase(5.0)))
+    design = stages.design_controller(
+        model, cfg, "ascent start", float(plan.velocity[0]), float(plan.altitude[0]),
+        guess=(plan.alpha[0], plan.delta_e[0], plan.phi[0]))
+    return model, cfg, plan, design
+
+
+def _progress_lines(text: str, stage: str) -> dict[str, list[tuple[int, int]]]:
+    """The plain progress lines of one computed stage, by step: [(done, total), ...]."""
+    lines = text.splitlines()
+    assert lines[0] == f"{stage} ..." and re.fullmatch(rf"  {stage}: \d+\.\d\d s", lines[-1])
+    assert "" not in lines and "\x1b" not in text  # no blank lines, no escape codes
+    steps: dict[str, list[tuple[int, int]]] = {}
+    for line in lines[1:-1]:
+        m = LINE.match(line)
+        assert m, line
+        steps.setdefault(m["step"], []).append((int(m["done"]), int(m["total"])))
+    return steps
+
+
+def _assert_counts_rise_to_total(counts):
+    done = [d for d, _ in counts]
+    assert len({t for _, t in counts}) == 1 and done == sorted(done)
+    assert done[0] == 0 and done[-1] == counts[0][1]
+
+
+def test_closed_loop_ascent_and_scheduled_control_print_plain_progress(tmp_path, toy_ascent):
+    from hypergap.pipeline.ascent_robustness import schedule_stage
+    from hypergap.pipeline.run import _simulation_stage
+
+    model, cfg, plan, design = toy_ascent
+    runner, buf = _runner(tmp_path)
+    _simulation_stage(runner, cfg, model, plan, design, "upstream")
+    steps = _progress_lines(buf.getvalue(), "closed-loop ascent")
+    assert list(steps) == ["closed-loop ascent: flight time [s]"]
+    counts = steps["closed-loop ascent: flight time [s]"]
+    _assert_counts_rise_to_total(counts)
+    assert counts[0][1] == int(np.ceil(plan.duration))  # whole seconds of the plan's flight
+    assert len(counts) == 5  # start, the three quarters, end
+
+    runner, buf = _runner(tmp_path)
+    schedule_stage(runner, cfg, model, plan, "upstream")
+    steps = _progress_lines(buf.getvalue(), "scheduled control")
+    assert list(steps) == ["scheduled control: ascent samples covered",
+                           "scheduled control: flight time [s]"]
+    for counts in steps.values():
+        _assert_counts_rise_to_total(counts)
+    assert steps["scheduled control: ascent samples covered"][0][1] == 8
+
+
+def test_dumb_terminal_gets_plain_lines(tmp_path, monkeypatch):
+    # rich cannot redraw a line on TERM=dumb: a live display there would leave one blank line
+    # per stage (the stray line after "surrogate ..." of issue 14), so progress is plain lines
+    monkeypatch.setenv("TERM", "dumb")
+    buf = io.StringIO()
+    runner = Runner(StageStore(tmp_path), console=Console(file=buf, force_terminal=True,
+                                                          width=100))
+    assert runner.console.is_terminal and not runner.live
+    _work(runner)
+    lines = buf.getvalue().splitlines()
+    assert "" not in lines and all(LINE.match(s) for s in lines[1:-1]), lines

@@ -279,10 +279,30 @@ def _output_times(plan, t1: float, output_dt: float | None) -> np.ndarray:
     return np.linspace(0.0, t1, int(np.ceil(t1 / output_dt)) + 1)
 
 
-def _fly(loop: _Loop, controller, segments, y0, t_eval, **solver):
+def _ticker(progress: Callable[[int, int], None], total: int):
+    """A never-triggering event function calling ``progress(seconds, total)`` each time an
+    accepted step reaches a new whole second of flight time.  ``solve_ivp`` evaluates event
+    functions once per accepted step (the right-hand side is also probed at trial times, e.g.
+    far ahead when choosing the first step, so it cannot tell the time reached); the event
+    never changes sign, so the integration is unchanged."""
+    reached = [-1]
+
+    def tick(t, y):
+        second = min(int(t), total)
+        if second > reached[0]:
+            reached[0] = second
+            progress(second, total)
+        return 1.0
+    return tick
+
+
+def _fly(loop: _Loop, controller, segments, y0, t_eval, progress=None, **solver):
     """Integrate segment by segment; at each switch the integrators are reset for bumpless
     transfer (:meth:`SwitchedLQI.bumpless`).  Returns the per-segment times, states and
-    controllers, and the last solver status, message and events."""
+    controllers, and the last solver status, message and events.  ``progress(done, total)``
+    counts the whole seconds of flight time reached of ``total`` = ceil(t_eval[-1])."""
+    total = int(np.ceil(t_eval[-1]))
+    ticks = () if progress is None else (_ticker(progress, total),)
     ts, ys, laws, y_start, prev = [], [], [], y0, None
     status, message, events = 0, "", None
     for k, (ta, tb, ctrl) in enumerate(segments):
@@ -293,16 +313,18 @@ def _fly(loop: _Loop, controller, segments, y0, t_eval, **solver):
         last = k == len(segments) - 1
         te = t_eval[(t_eval > ta) & ((t_eval <= tb) if last else (t_eval < tb))]
         te = np.concatenate([[ta], te, [] if last and te.size and te[-1] >= tb else [tb]])
-        sol = solve_ivp(loop.rhs(ctrl), (ta, tb), y_start, t_eval=te, events=loop.events(),
-                        **solver)
+        sol = solve_ivp(loop.rhs(ctrl), (ta, tb), y_start, t_eval=te,
+                        events=(*loop.events(), *ticks), **solver)
         keep = slice(0 if k == 0 else 1, None)  # the segment start is the previous end
         ts.append(sol.t[keep])
         ys.append(sol.y.T[keep])
         laws.append(ctrl)
-        status, message, events = sol.status, sol.message, sol.t_events
+        status, message, events = sol.status, sol.message, sol.t_events[:2]
         if any(ev.size for ev in sol.t_events) or sol.status != 0:
             break
         y_start, prev = sol.y[:, -1], ctrl
+    if progress is not None:
+        progress(total, total)  # the flight ended (at t_end, or aborted earlier)
     return ts, ys, laws, status, message, events
 
 
@@ -314,7 +336,8 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
                     command_offset: Callable | None = None, initial_offset=None,
                     t_end: float | None = None, output_dt: float | None = None,
                     max_step: float = 1.0, rtol: float = 1e-7, atol=None, method: str = "RK45",
-                    abort_altitude_error: float = 2000.0) -> AscentSimulation:
+                    abort_altitude_error: float = 2000.0,
+                    progress: Callable[[int, int], None] | None = None) -> AscentSimulation:
     """Fly the plan with the nonlinear model and the LQI law (see the module docstring).
 
     Parameters
@@ -350,6 +373,10 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
         ones change the tracking figures by < 1e-6 m at twice the cost).
     abort_altitude_error : float
         The run stops (``completed = False``) when |h - h_c| exceeds this [m].
+    progress : callable, optional
+        ``progress(done, total)``: whole seconds of flight time reached [s] of the run's
+        ``ceil(t_end)`` [s], after each newly reached second and once at the end (it does
+        not change the integration).
 
     Returns
     -------
@@ -382,8 +409,8 @@ def simulate_ascent(model: FlightModel, plan, controller, *,
     segments = controller.segments(t1) if callable(getattr(controller, "segments", None)) \
         else [(0.0, t1, controller)]
     ts, ys, laws, status, message, events = _fly(
-        loop, controller, segments, y0, t_eval, method=method, max_step=max_step, rtol=rtol,
-        atol=tol)
+        loop, controller, segments, y0, t_eval, progress, method=method, max_step=max_step,
+        rtol=rtol, atol=tol)
     t = np.concatenate(ts)
     y = np.concatenate(ys)
     x, xe = y[:, :5], y[:, 5:7]

@@ -110,7 +110,7 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                 "points": FIDELITY_PATH_POINTS, "grid": FIDELITY_GRID,
                 "corridor": FIDELITY_CORRIDOR_POINTS, "fit": "gradient-enhanced/1"}
 
-    def compute():
+    def compute(progress):
         res = fit_full_model(cfg, full, cache_dir=cache / "database")
         plant_at = stages.design_plant_family(model, cfg, design)
         b0 = float(ncf_margin(plant_at(design.trim.velocity, design.trim.altitude),
@@ -135,7 +135,9 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
             grid=(v2.ravel(), h2.ravel(), np.zeros(h2.size)), earth=cfg.run.earth,
             cache_dir=cache / "database", cache_key=vehicle_hash(cfg),
             corridor=corridor_points(plan, FIDELITY_CORRIDOR_POINTS),
-            gradient_weight=sg.refinement_gradient_weight, selection_vaf=SELECTION_VAF)
+            gradient_weight=sg.refinement_gradient_weight, selection_vaf=SELECTION_VAF,
+            progress=lambda i, n: progress(
+                "surrogate fidelity: steps (reference plants, nu-gap, refits)", i, n))
         refined = None
         if out.best_round:
             refined = dumps_model_file(out.surrogate.model_file(
@@ -154,7 +156,8 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                   "grid_nu_after": out.grid_after.nu_upper, "added_points": out.added_points}
         return StageTables(meta, arrays)
 
-    return runner.stage("surrogate fidelity", settings, (upstream,), compute, StageTables)
+    return runner.progress_stage("surrogate fidelity", settings, (upstream,), compute,
+                                 StageTables)
 
 
 def schedule_stage(runner, cfg, model, plan, upstream: str):
@@ -166,20 +169,26 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
                 "envelope": cfg.section_settings("envelope"),
                 "ascent": cfg.section_settings("ascent")}
 
-    def compute():
+    def compute(progress):
         path = path_samples(plan, c.schedule_points)
         (vel, alt, gam), guess, idx = path.conditions, path.guess, path.index
         plants = scaled_plants(model, stages.trim_bounds(cfg), stages.plant_scaling(cfg),
                                vel, alt, gam, guess=guess)
+        covered = "scheduled control: ascent samples covered"
 
         def design_at(j):
+            # the greedy cover designs at the first sample not yet covered: j samples are
+            progress(covered, j, idx.size)
             d = stages.design_controller(model, cfg, f"scheduled {j}", float(vel[j]),
                                          float(alt[j]), float(gam[j]), guess=tuple(guess[j]))
             return d.controller, _scaled_controller(d, cfg)
 
         sch = schedule_ascent(path.t, plants, design_at,
                               safety=c.schedule_safety)
-        sim = simulate_ascent(model, plan, sch.switched, actuator=stages.actuator_limits(cfg))
+        progress(covered, idx.size, idx.size)
+        sim = simulate_ascent(model, plan, sch.switched, actuator=stages.actuator_limits(cfg),
+                              progress=lambda i, n: progress(
+                                  "scheduled control: flight time [s]", i, n))
         m = sim.metrics
         di = list(sch.coverage.design_indices)
         meta = {"design_points": [{"t": float(plan.t[idx[j]]), "velocity": float(vel[j]),
@@ -196,7 +205,8 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
                   "altitude_error": sim.altitude_error, "velocity_error": sim.velocity_error}
         return StageTables(meta, arrays)
 
-    return runner.stage("scheduled control", settings, (upstream,), compute, StageTables)
+    return runner.progress_stage("scheduled control", settings, (upstream,), compute,
+                                 StageTables)
 
 
 def boundary_stage(runner, cfg, model, design, upstream: str):
@@ -218,13 +228,12 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
             hold_time=rb.nonlinear_hold_s,
             guess=(design.trim.alpha, design.trim.delta_e, design.trim.phi))
 
-    def compute():
+    def compute(progress):
         axes = ((Axis.ALTITUDE, rb.altitude_span_m, rb.altitude_precision_m),
                 (Axis.VELOCITY, rb.velocity_span_mps, rb.velocity_precision_mps))
         # the two axes are independent searches (mostly held nonlinear flights): one per core
-        with runner.multi_progress() as progress:
-            done = map_forked(validate, axes, progress=lambda i, n: progress(
-                "boundary validation: axes (gap margin, linear, nonlinear)", i, n))
+        done = map_forked(validate, axes, progress=lambda i, n: progress(
+            "boundary validation: axes (gap margin, linear, nonlinear)", i, n))
         meta = {"hold_time_s": rb.nonlinear_hold_s}
         for (axis, span, prec), val in zip(axes, done):
             g = val.gap_margin
@@ -247,5 +256,5 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
             }
         return StageTables(meta, {})
 
-    return runner.stage("boundary validation", settings, (upstream,), compute, StageTables,
-                        spinner=False)
+    return runner.progress_stage("boundary validation", settings, (upstream,), compute,
+                                 StageTables)

@@ -31,7 +31,7 @@ from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.report_figures import Surface, make_figures, map_slug
 from hypergap.pipeline.report_page import RunTimings, render
 from hypergap.pipeline.results import build_results, requirement_checks
-from hypergap.pipeline.runner import StageRecord, peak_memory_mib
+from hypergap.pipeline.runner import peak_memory_mib
 from hypergap.pipeline.stages import DesignPoint, RobustnessStudy, TrimRow, TrimRows
 from hypergap.pipeline.store import to_json
 from hypergap.pipeline.surrogate_stage import SurrogateStage, write_table1
@@ -120,13 +120,17 @@ def _figures(o: Outputs, figs: Path, surface, runner, cache: FigureCache | None)
     """The report's figures, rendered or from the cache; the step's time recorded."""
     t0 = time.perf_counter()
     key, hit = "", False
-    if cache is None:
-        figures = make_figures(o, figs, surface)
-    else:
-        key = f"figures-{outputs_digest(o)}"
-        figures, hit = cache.figures(key, figs,
-                                     lambda: make_figures(o, figs, surface))
-    runner.records.append(StageRecord("figures", key, time.perf_counter() - t0, hit))
+    with runner.multi_progress() as progress:  # shows nothing when the figures are cached
+        def render() -> dict:
+            return make_figures(o, figs, surface, progress=lambda i, n: progress(
+                "figures rendered", i, n))
+
+        if cache is None:
+            figures = render()
+        else:
+            key = f"figures-{outputs_digest(o)}"
+            figures, hit = cache.figures(key, figs, render)
+    runner.record("figures", key, time.perf_counter() - t0, hit)
     return figures
 
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from hypergap.fileio import atomic_write_bytes
 from hypergap.mesh import PanelMesh
-from hypergap.pipeline.surrogate_stage import fit_figures
+from hypergap.pipeline.surrogate_stage import fit_figure
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
 from hypergap.report.cp_field import cp_field_png
 from hypergap.report.figures import figure_bytes, image_format
@@ -23,6 +23,7 @@ from hypergap.report.model_curves import plot_model_curves
 from hypergap.report.robustness_plots import gap_margin_figure, ncsm_nu_figure, path_margin_figure
 from hypergap.report.vehicle_views import plot_isometric, plot_three_view
 from hypergap.units import DEG
+from hypergap.vocabulary import COEFFICIENT_NAMES
 
 __all__ = ["Surface", "make_figures", "map_slug"]
 
@@ -66,58 +67,93 @@ def _ascent_path(o):
     return out
 
 
-def make_figures(o, figs: Path, surface: Surface | None) -> dict:
-    """Render every figure to ``figs/*.png`` or ``*.svg``; return {name: Figure} for the page."""
+def make_figures(o, figs: Path, surface: Surface | None, progress=None) -> dict:
+    """Render every figure to ``figs/*.png`` or ``*.svg``; return {name: Figure} for the page.
+
+    ``progress(done, total)`` counts the figures rendered (it does not change them).
+    """
     out: dict[str, Figure] = {}
-    if surface is not None:
-        _vehicle_figures(o, figs, surface, out)
-    if o.surrogate is not None:
-        for name, png in fit_figures(o.surrogate).items():
-            _save(figs, name, png, f"{name[4:]}: surrogate against the full model "
-                  "(paper Figures 2-3 analogue)", out)
-    if o.full is not None:
-        alphas, deltas = o.surrogate.curve_alphas, o.surrogate.curve_deltas
-        paper_curves = o.full.curves(4.0, 25.9e3, alphas, deltas,
-                                     phi=o.surrogate.curve_condition[2])
-        fig = plot_model_curves(paper_curves, title="Full model at the paper's Figures 2-3 "
-                                                    "condition: Mach 4, 25.9 km")
-        _save(figs, "model_curves_mach4", _figure_bytes(fig), "Full model at Mach 4, 25.9 km, "
-              "the paper's Figures 2-3 condition (below this run's database, so no fit is "
-              "drawn)", out)
-    _flight_figures(o, figs, out)
+    jobs = _figure_jobs(o, figs, surface, out)
+    for done, job in enumerate(jobs):
+        if progress is not None:
+            progress(done, len(jobs))
+        job()
+    if progress is not None:
+        progress(len(jobs), len(jobs))
     return out
 
 
-def _vehicle_figures(o, figs: Path, surface: Surface, out: dict) -> None:
+def _figure_jobs(o, figs: Path, surface: Surface | None, out: dict) -> list:
+    """One callable per figure, in the page's order, each rendering its figure into ``out``."""
+    jobs = [] if surface is None else _vehicle_figures(o, figs, surface, out)
+    if o.surrogate is not None:
+        for name in COEFFICIENT_NAMES:
+            jobs.append(_job(figs, f"fit_{name}", lambda name=name: fit_figure(
+                o.surrogate, name), f"{name}: surrogate against the full model (paper "
+                "Figures 2-3 analogue)", out))
+    if o.full is not None:
+        jobs.append(_job(figs, "model_curves_mach4", lambda: _model_curves(o),
+                         "Full model at Mach 4, 25.9 km, the paper's Figures 2-3 condition "
+                         "(below this run's database, so no fit is drawn)", out))
+    return jobs + _flight_figures(o, figs, out)
+
+
+def _model_curves(o):
+    alphas, deltas = o.surrogate.curve_alphas, o.surrogate.curve_deltas
+    paper_curves = o.full.curves(4.0, 25.9e3, alphas, deltas,
+                                 phi=o.surrogate.curve_condition[2])
+    return plot_model_curves(paper_curves, title="Full model at the paper's Figures 2-3 "
+                                                 "condition: Mach 4, 25.9 km")
+
+
+def _vehicle_figures(o, figs: Path, surface: Surface, out: dict) -> list:
     mesh = surface.mesh
-    three = plot_three_view(mesh, figs / "vehicle_three_view.png", title=o.vehicle.config.name
-                            if hasattr(o.vehicle.config, "name") else "")
-    out["vehicle_three_view"] = Figure("Vehicle three-view (tags coloured)", three.read_bytes())
-    iso = plot_isometric(mesh, figs / "vehicle_isometric.png")
-    out["vehicle_isometric"] = Figure("Vehicle, isometric views", iso.read_bytes())
-    mach, alpha, delta_e = surface.condition
-    _save(figs, "cp_field", cp_field_png(
-        mesh, surface.cp, title=f"Cp at Mach {mach:.2f}, alpha {alpha * RAD2DEG:.2f} deg, "
-                                f"delta_e {delta_e * RAD2DEG:.2f} deg"),
-          "Surface pressure coefficient (oblique shock windward, Prandtl-Meyer leeward)", out)
+
+    def three_view():
+        three = plot_three_view(mesh, figs / "vehicle_three_view.png",
+                                title=o.vehicle.config.name
+                                if hasattr(o.vehicle.config, "name") else "")
+        out["vehicle_three_view"] = Figure("Vehicle three-view (tags coloured)",
+                                           three.read_bytes())
+
+    def isometric():
+        iso = plot_isometric(mesh, figs / "vehicle_isometric.png")
+        out["vehicle_isometric"] = Figure("Vehicle, isometric views", iso.read_bytes())
+
+    def cp_field():
+        mach, alpha, delta_e = surface.condition
+        return cp_field_png(mesh, surface.cp,
+                            title=f"Cp at Mach {mach:.2f}, alpha {alpha * RAD2DEG:.2f} deg, "
+                                  f"delta_e {delta_e * RAD2DEG:.2f} deg")
+
+    return [three_view, isometric, _job(
+        figs, "cp_field", cp_field, "Surface pressure coefficient (oblique shock windward, "
+        "Prandtl-Meyer leeward)", out)]
 
 
-def _flight_figures(o, figs: Path, out: dict) -> None:
+def _job(figs: Path, name: str, render, caption: str, out: dict):
+    """A figure job: ``render()`` (PNG/SVG bytes or a matplotlib figure) saved as ``name``."""
+    return lambda: _save(figs, name, _figure_bytes(render()), caption, out)
+
+
+def _flight_figures(o, figs: Path, out: dict) -> list:
+    jobs = []
     analyses = [r.modes for r in o.trim_rows if r.modes is not None]
     if analyses:
         labels = [f"Ma {r.mach:g}, {r.altitude / 1e3:g} km" for r in o.trim_rows
                   if r.modes is not None]
-        fig = plot_pole_zero_map(analyses, labels, title="Poles and zeros at the Table 2 points")
-        _save(figs, "pole_zero", _figure_bytes(fig), "Poles and transmission zeros "
-              "(paper Figure 5)", out)
-    fig = plot_neighbour_gap_field(o.lpv)
-    _save(figs, "lpv_gaps", _figure_bytes(fig), f"LPV grid chosen by the {o.cfg.lpv.metric}-gap "
-          f"(eps_max = {o.cfg.lpv.eps_max:g}): neighbour gaps", out)
+        jobs.append(_job(figs, "pole_zero", lambda: plot_pole_zero_map(
+            analyses, labels, title="Poles and zeros at the Table 2 points"),
+            "Poles and transmission zeros (paper Figure 5)", out))
+    jobs.append(_job(figs, "lpv_gaps", lambda: plot_neighbour_gap_field(o.lpv),
+                     f"LPV grid chosen by the {o.cfg.lpv.metric}-gap "
+                     f"(eps_max = {o.cfg.lpv.eps_max:g}): neighbour gaps", out))
     if o.plan is not None:
-        _save(figs, "ascent_plan", ascent_plan_figure(o.plan), "Velocity-driven ascent plan", out)
+        jobs.append(_job(figs, "ascent_plan", lambda: ascent_plan_figure(o.plan),
+                         "Velocity-driven ascent plan", out))
     if o.simulation is not None:
-        _save(figs, "ascent_tracking", ascent_figure(o.simulation, o.plan),
-              "Closed-loop ascent tracking (paper Figure 6 analogue)", out)
+        jobs.append(_job(figs, "ascent_tracking", lambda: ascent_figure(o.simulation, o.plan),
+                         "Closed-loop ascent tracking (paper Figure 6 analogue)", out))
     path = _ascent_path(o)
     terminal = start = None
     if o.designs:
@@ -126,15 +162,16 @@ def _flight_figures(o, figs: Path, out: dict) -> None:
         terminal = (o.designs[1].trim.velocity, o.designs[1].trim.altitude)
     maps = o.maps
     for m in maps:
-        slug = map_slug(m.name)
-        _save(figs, f"ncsm_nu_{slug}", ncsm_nu_figure(m, path=path, terminal=terminal, start=start),
-              f"NCSM and nu-gap, controller designed at the {m.name} (paper Figures 7-8)", out)
+        jobs.append(_job(figs, f"ncsm_nu_{map_slug(m.name)}", lambda m=m: ncsm_nu_figure(
+            m, path=path, terminal=terminal, start=start),
+            f"NCSM and nu-gap, controller designed at the {m.name} (paper Figures 7-8)", out))
     paths = [(s.name, s.path.t, s.path.margins.ncsm, s.path.margins.nu_gap)
              for s in o.robustness if s.path is not None]
     if paths:
-        _save(figs, "path_margins", path_margin_figure(paths),
-              "NCSM, nu-gap and gap margin along the planned ascent", out)
+        jobs.append(_job(figs, "path_margins", lambda: path_margin_figure(paths),
+                         "NCSM, nu-gap and gap margin along the planned ascent", out))
     if maps:
-        _save(figs, "gap_margin", gap_margin_figure(list(maps), path=path, terminal=terminal,
-                                                 start=start),
-              "Gap margin mu - nu; black line: where it vanishes (paper Figure 9)", out)
+        jobs.append(_job(figs, "gap_margin", lambda: gap_margin_figure(
+            list(maps), path=path, terminal=terminal, start=start),
+            "Gap margin mu - nu; black line: where it vanishes (paper Figure 9)", out))
+    return jobs

@@ -124,8 +124,10 @@ def _simulation_stage(runner: Runner, cfg: RunConfig, model, plan, design,
     settings = {"ascent": cfg.section_settings("ascent"),
                 "control": cfg.section_settings("control"),
                 "envelope": cfg.section_settings("envelope")}
-    return runner.stage("closed-loop ascent", settings, (upstream,),
-                        lambda: stages.simulate(model, plan, design, cfg), AscentSimulation)[1]
+    return runner.progress_stage(
+        "closed-loop ascent", settings, (upstream,),
+        lambda progress: stages.simulate(model, plan, design, cfg, progress=lambda i, n: progress(
+            "closed-loop ascent: flight time [s]", i, n)), AscentSimulation)[1]
 
 
 def _robustness_settings(cfg: RunConfig, design) -> dict:

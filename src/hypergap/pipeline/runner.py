@@ -28,7 +28,7 @@ from rich.progress import (
 )
 
 from hypergap.pipeline.store import StageStore
-from hypergap.progress import no_progress
+from hypergap.progress import StageProgress, no_progress
 from hypergap.records import Record, StaleRecord
 
 __all__ = ["Runner", "StageRecord", "Verbosity"]
@@ -92,8 +92,11 @@ class Runner:
 
     @property
     def live(self) -> bool:
-        """Whether progress is drawn live (rich bars, spinners): a terminal, not quiet."""
-        return self.verbosity >= Verbosity.NORMAL and self.console.is_terminal
+        """Whether progress is drawn live (rich bars, spinners): an interactive terminal, not
+        quiet.  A dumb terminal (``TERM=dumb`` or ``unknown``, e.g. an editor's shell or a CI
+        log on a pseudo-terminal) cannot redraw a line: rich would print one blank line per
+        live display there, so it gets the plain lines of a log instead."""
+        return self.verbosity >= Verbosity.NORMAL and self.console.is_interactive
 
     @contextmanager
     def multi_progress(self):
@@ -163,11 +166,33 @@ class Runner:
                 raise TypeError(f"stage {name!r} returned a {type(result).__name__}, not a "
                                 f"{result_type.__name__}")
             self.store.save(key, *result.to_record())
-        seconds = time.perf_counter() - t0
-        self.records.append(StageRecord(name, key, seconds, hit))
-        note = "cached" if hit else f"{seconds:.2f} s"
-        self.log(f"  {name}: {note}", Verbosity.VERBOSE if hit else Verbosity.NORMAL)
+        self.record(name, key, time.perf_counter() - t0, hit)
         return key, result
+
+    def progress_stage(
+        self,
+        name: str,
+        settings,
+        upstream: tuple[str, ...],
+        compute: Callable[[StageProgress], R],
+        result_type: type[R],
+    ) -> tuple[str, R]:
+        """:meth:`stage` whose ``compute(progress)`` reports its counts to a
+        :class:`~hypergap.progress.StageProgress` (:meth:`multi_progress`: bars in a
+        terminal, plain lines otherwise); nothing is drawn when the result is cached."""
+
+        def run() -> R:
+            with self.multi_progress() as progress:
+                return compute(progress)
+
+        return self.stage(name, settings, upstream, run, result_type, spinner=False)
+
+    def record(self, name: str, key: str, seconds: float, cached: bool) -> None:
+        """Record a step's time and print it: ``  name: cached`` when verbose (a step taken
+        from a cache), ``  name: t s`` otherwise."""
+        self.records.append(StageRecord(name, key, seconds, cached))
+        note = "cached" if cached else f"{seconds:.2f} s"
+        self.log(f"  {name}: {note}", Verbosity.VERBOSE if cached else Verbosity.NORMAL)
 
     def cached(self, name: str, settings, upstream: tuple[str, ...],
                result_type: type[R]) -> bool:

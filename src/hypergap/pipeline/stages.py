@@ -221,9 +221,12 @@ def actuator_limits(cfg: RunConfig) -> ActuatorLimits:
     return ActuatorLimits(delta_e=env.delta_e_limit, phi=env.phi_limit)
 
 
-def simulate(model: FlightModel, plan, design: DesignPoint, cfg: RunConfig):
-    """Nonlinear closed-loop ascent with the design-point gains (paper section 5.2)."""
-    return simulate_ascent(model, plan, design.controller, actuator=actuator_limits(cfg))
+def simulate(model: FlightModel, plan, design: DesignPoint, cfg: RunConfig, *,
+             progress=None):
+    """Nonlinear closed-loop ascent with the design-point gains (paper section 5.2);
+    ``progress(done, total)``: flight time reached [s] (:func:`simulate_ascent`)."""
+    return simulate_ascent(model, plan, design.controller, actuator=actuator_limits(cfg),
+                           progress=progress)
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,7 @@ from hypergap.surrogate.modelfile import ModelFile
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
 __all__ = ["FULL_MODEL_REVISION", "ScreeningSummary", "SurrogateStage", "database_function",
-           "fit_figures", "fit_full_model",
+           "fit_figure", "fit_figures", "fit_full_model",
            "run_surrogate_stage", "surrogate_bounds", "surrogate_settings", "vehicle_hash",
            "write_fit_figures", "write_table1"]
 
@@ -203,12 +203,9 @@ def run_surrogate_stage(runner: Runner, cfg: RunConfig, full: FullModel,
     settings = {"database": cfg.section_settings("database"),
                 "surrogate": cfg.section_settings("surrogate"), "seed": cfg.run.seed}
 
-    def compute() -> SurrogateStage:
-        with runner.multi_progress() as progress:
-            return _compute(cfg, full, progress, cache)
-
-    return runner.stage("surrogate", settings, (vehicle_hash(cfg),), compute, SurrogateStage,
-                        spinner=False)
+    return runner.progress_stage("surrogate", settings, (vehicle_hash(cfg),),
+                                 lambda progress: _compute(cfg, full, progress, cache),
+                                 SurrogateStage)
 
 
 def write_table1(result: SurrogateStage, csv_path: Path, json_path: Path | None = None,
@@ -228,21 +225,24 @@ def write_table1(result: SurrogateStage, csv_path: Path, json_path: Path | None 
     write_table_json(result.table, json_path, extra=extra)
 
 
+def fit_figure(result: SurrogateStage, name: str) -> bytes:
+    """PNG of coefficient ``name``'s fit against the full model (held-out scatter and curves
+    at the stage's curve condition)."""
+    k = COEFFICIENT_NAMES.index(name)
+    r = result.selected()[name]
+    mach, alt, phi = result.curve_condition
+    return fit_figure_png(
+        name, result.validation_model[:, k], result.validation_fit[:, k],
+        alphas_deg=np.rad2deg(result.curve_alphas),
+        delta_es_deg=np.rad2deg(result.curve_deltas),
+        model_curves=result.curves_model[k], fit_curves=result.curves_fit[k],
+        condition=f"Mach {mach:g}, {alt / 1e3:g} km, phi {phi:g}",
+        metrics_text=f"held-out VAF {r.vaf:.2f} %, RMSE {r.rmse:.3g}")
+
+
 def fit_figures(result: SurrogateStage) -> dict[str, bytes]:
     """PNG of each coefficient's fit against the full model: ``{"fit_CL": png, ...}``."""
-    rows = result.selected()
-    mach, alt, phi = result.curve_condition
-    out = {}
-    for k, name in enumerate(COEFFICIENT_NAMES):
-        r = rows[name]
-        out[f"fit_{name}"] = fit_figure_png(
-            name, result.validation_model[:, k], result.validation_fit[:, k],
-            alphas_deg=np.rad2deg(result.curve_alphas),
-            delta_es_deg=np.rad2deg(result.curve_deltas),
-            model_curves=result.curves_model[k], fit_curves=result.curves_fit[k],
-            condition=f"Mach {mach:g}, {alt / 1e3:g} km, phi {phi:g}",
-            metrics_text=f"held-out VAF {r.vaf:.2f} %, RMSE {r.rmse:.3g}")
-    return out
+    return {f"fit_{name}": fit_figure(result, name) for name in COEFFICIENT_NAMES}
 
 
 def write_fit_figures(result: SurrogateStage, folder: Path) -> list[Path]:
