@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._harness import Measurement, best_time, peak_traced_mib
+from benchmarks._harness import Measurement, best_cpu_time, best_time, peak_traced_mib
 from hypergap.dynamics import load_model
 from hypergap.dynamics.linearize import StateSet, linearize_arrays
 from hypergap.flightcontrol import ActuatorLimits, design_lqi, simulate_ascent
@@ -67,4 +67,10 @@ def run() -> list[Measurement]:
                                m.completed and m.max_altitude_error < 50.0))
         out.append(Measurement(f"  max |V error| ({name})", m.max_velocity_error, "m/s",
                                "< 5 m/s", m.completed and m.max_velocity_error < 5.0))
+    # issue 14: the flight-time progress (an event function per accepted step) costs little
+    plain = best_cpu_time(lambda: simulate_ascent(model, plan, k), repeat=2)
+    counted = best_cpu_time(lambda: simulate_ascent(model, plan, k,
+                                                    progress=lambda d, n: None), repeat=2)
+    out.append(Measurement("simulate_ascent CPU time with / without progress", counted / plain,
+                           "-", "< 1.1", counted / plain < 1.1))
     return out

@@ -51,19 +51,26 @@ def crude(toy):
 
 
 def test_refinement_respects_the_budget_and_reports_rounds(toy, toy_vehicle, crude):
+    seen = []
     out = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=1e-9,
-                           bounds=BOUNDS, max_rounds=2, samples_per_round=12, seed=5, **SCALE)
+                           bounds=BOUNDS, max_rounds=2, samples_per_round=12, seed=5, **SCALE,
+                           progress=lambda d, n: seen.append((d, n)))
     # a target no fit of <= 4 terms meets: the whole budget is spent and reported
     assert not out.met and out.rounds == 2 and out.samples_added == 24
+    # issue 14: steps reference plants, nu-gap before, 2 rounds, in order, ending at the total
+    assert seen[:-1] == [(0, 4), (1, 4), (2, 4), (3, 4), (4, 4)] and seen[-1] == (4, 4)
     assert out.added_points.shape == (24, 5) and len(out.history) == 3
     assert out.history[0] == pytest.approx(out.before.max_nu)
     # the best round's surrogate is kept
     assert out.after.max_nu == pytest.approx(min(out.history))
     assert out.surrogate.training.n_points == crude.training.n_points + 12 * out.best_round
     # a target already met: no round
+    seen.clear()
     easy = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=0.99,
-                            bounds=BOUNDS, max_rounds=3, samples_per_round=12, **SCALE)
+                            bounds=BOUNDS, max_rounds=3, samples_per_round=12, **SCALE,
+                            progress=lambda d, n: seen.append((d, n)))
     assert easy.met and easy.rounds == 0 and easy.samples_added == 0
+    assert seen[-1] == (5, 5) and seen[-2] == (2, 5)  # the rounds not needed end the bar
     assert easy.after is easy.before
     with pytest.raises(InputError, match="samples_per_round"):
         refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, target=0.1,

@@ -251,10 +251,10 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         Held-out VAF at which the refits' term selection stops (default: the surrogate's
         ``target_vaf``).
     progress : callable, optional
-        ``progress(done, total)`` over the steps: the reference plants, the nu-gap before,
-        each round's refit and nu-gap (``max_rounds`` of them; rounds not needed are counted
-        done when the target is met) and, with ``grid``, the grid after.  It does not change
-        the computation.
+        ``progress(done, total)`` over the steps: the reference plants along the ascent (and,
+        with ``grid``, on the grid), the nu-gap before, each round's refit and nu-gap
+        (``max_rounds`` of them; rounds not needed are counted done when the target is met)
+        and, with ``grid``, the grid after.  It does not change the computation.
     """
     target = check_range("target", target, 0.0, 1.0, lo_open=True)
     for name, v, lo in (("max_rounds", max_rounds, 0), ("samples_per_round", samples_per_round,
@@ -269,18 +269,22 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         kw_e = {} if earth is None else {"earth": earth}
         return FlightModel.from_model_file(res.model_file(vehicle), g=g, **kw_e)
 
-    steps = 2 + max_rounds + (grid is not None)
+    steps = 2 + max_rounds + 2 * (grid is not None)
     report = progress if progress is not None else (lambda done, total: None)
     report(0, steps)
     ref_path = loop_plants(reference, velocity, altitude, gamma, guess=guess, **kw)
-    ref_grid = loop_plants(reference, *grid, **kw) if grid is not None else None
     report(1, steps)
+    ref_grid = None
+    if grid is not None:
+        ref_grid = loop_plants(reference, *grid, **kw)
+        report(2, steps)
+    first = 1 + (grid is not None)  # steps done before the nu-gap of the fitted surrogate
     current = result
     before = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
                        reference_plants=ref_path, **kw)
     grid_before = model_gap(flight(current), reference, *grid, reference_plants=ref_grid,
                             **kw) if grid is not None else None
-    report(2, steps)
+    report(first + 1, steps)
     gap, history, added, rounds = before, [before.max_nu], [], 0
     best = (before.max_nu, 0, before, current)
     while gap.max_nu > target and rounds < max_rounds:
@@ -296,7 +300,7 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         history.append(gap.max_nu)
         if gap.max_nu < best[0]:
             best = (gap.max_nu, rounds, gap, current)
-        report(2 + rounds, steps)
+        report(first + 1 + rounds, steps)
     # a round may make the fit worse where it matters: the best surrogate is kept
     _, best_round, gap, current = best
     grid_after = (grid_before if best_round == 0 else

@@ -111,7 +111,10 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                 "corridor": FIDELITY_CORRIDOR_POINTS, "fit": "gradient-enhanced/1"}
 
     def compute(progress):
-        res = fit_full_model(cfg, full, cache_dir=cache / "database")
+        # the run's surrogate again (its databases come from the cache), then the refinement
+        res = fit_full_model(cfg, full, cache_dir=cache / "database",
+                             progress=lambda step, i, n: progress(
+                                 f"surrogate fidelity: {step}", i, n))
         plant_at = stages.design_plant_family(model, cfg, design)
         b0 = float(ncf_margin(plant_at(design.trim.velocity, design.trim.altitude),
                               _scaled_controller(design, cfg)).value)
