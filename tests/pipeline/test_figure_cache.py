@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from hypergap.pipeline.ascent_robustness import StageTables
+from hypergap.pipeline.ascent_results import ScheduledDesign, ScheduleResult
 from hypergap.pipeline.figure_cache import FigureCache, outputs_digest, value_digest
 from hypergap.pipeline.store import StageStore
 from hypergap.records import Record
@@ -111,12 +111,15 @@ def test_stored_and_computed_results_digest_alike():
 
 def test_results_through_the_stage_store_digest_alike(tmp_path):
     """Saved to and loaded from the real stage store (JSON + npz, NaN as null, the store's
-    completeness marker added), a stage table and a record digest like the computed ones."""
-    table = StageTables({"met": False, "x": float("nan"), "pair": (1.5, None),
-                         "nested": {"a": [1, 2.25]}}, {"t": np.linspace(0.0, 1.0, 5)})
+    completeness marker added), stage results with NaN, inf and nested records digest like
+    the computed ones."""
+    t = np.linspace(0.0, 1.0, 5)
+    table = ScheduleResult((ScheduledDesign(0.0, 1933.0, 23494.5),), False, float("nan"), 0.1,
+                           5, (float("inf"),), 1.5, 0.02, True, "done", t, t, t.astype(int),
+                           t, t, t)
     store = StageStore(tmp_path)
-    for value, cls in ((table, StageTables), (FakeResult(np.array([np.inf, 3.0]), "r"),
-                                              FakeResult)):
+    for value, cls in ((table, ScheduleResult), (FakeResult(np.array([np.inf, 3.0]), "r"),
+                                                 FakeResult)):
         store.save("k", *value.to_record())
         got = store.load("k")
         loaded = cls.from_record(got.meta, got.arrays)

@@ -38,6 +38,7 @@ from hypergap.analysis.closed_loop import closed_loop_poles
 from hypergap.analysis.robustness import Axis, MarginBoundary, along_axis, margin_boundary
 from hypergap.dynamics.trim import TrimBounds, trim
 from hypergap.flightcontrol.simulate import ActuatorLimits, simulate_ascent
+from hypergap.records import Record
 from hypergap.validation import (
     InputError,
     TrimInfeasible,
@@ -70,7 +71,7 @@ class Criterion(Enum):
 
 
 @dataclass(frozen=True)
-class AxisBoundary:
+class AxisBoundary(Record):
     """Deviations from the design point where one criterion is first violated.
 
     Attributes
@@ -269,7 +270,7 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
 
 
 @dataclass(frozen=True)
-class BoundaryValidation:
+class BoundaryValidation(Record):
     """The three boundaries along one axis and their ratios.
 
     Attributes

@@ -2,15 +2,12 @@
 controllers over the whole ascent, and the boundaries checked three ways.
 
 Each ``*_stage`` function runs (or loads from the stage store) one cached stage and returns
-``(key, StageTables)``; the numerics are library functions of :mod:`hypergap.analysis`
-(see docs/robustness.md).
+``(key, result)``, the result a typed record of :mod:`hypergap.pipeline.ascent_results`
+(``FidelityResult``, ``ScheduleResult``, ``BoundaryValidationResult``); the numerics are
+library functions of :mod:`hypergap.analysis` (see docs/robustness.md).
 """
 
 from __future__ import annotations
-
-from collections.abc import Mapping
-from dataclasses import dataclass
-from types import MappingProxyType
 
 import numpy as np
 
@@ -23,14 +20,18 @@ from hypergap.analysis.scheduling import schedule_ascent
 from hypergap.dynamics import FlightModel
 from hypergap.flightcontrol import simulate_ascent
 from hypergap.pipeline import stages
+from hypergap.pipeline.ascent_results import (
+    BoundaryValidationResult,
+    FidelityResult,
+    ScheduledDesign,
+    ScheduleResult,
+)
 from hypergap.pipeline.surrogate_stage import database_function, fit_full_model, vehicle_hash
 from hypergap.pipeline.workers import map_forked
-from hypergap.records import FORMAT_KEY, Record, StaleRecord
 from hypergap.robust import ncf_margin
-from hypergap.surrogate.modelfile import dumps_model_file
 from hypergap.vocabulary import OperatingPoint
 
-__all__ = ["StageTables", "boundary_stage", "fidelity_stage", "schedule_stage"]
+__all__ = ["boundary_stage", "fidelity_stage", "schedule_stage"]
 
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
@@ -45,44 +46,6 @@ FIDELITY_CORRIDOR_POINTS = 36
 SELECTION_VAF = 100.0
 #: (Mach, altitude) points of the envelope grid where the nu-gap is reported (not refined on).
 FIDELITY_GRID = (3, 3)
-
-
-@dataclass(frozen=True)
-class StageTables(Record):
-    """Result of one stage of this module: the JSON-able summary that results.json and the
-    report read, and its named arrays (the layout is the one documented in docs/results.md,
-    keys ``surrogate_fidelity``, ``scheduled_control``, ``boundary_validation``).
-
-    Attributes
-    ----------
-    meta : Mapping
-        JSON-able summary (numbers in SI units, as listed in docs/results.md).
-    arrays : Mapping of str to numpy.ndarray
-        Named arrays (time series along the ascent, grids).
-    """
-
-    FORMAT_VERSION = 1
-
-    meta: Mapping
-    arrays: Mapping
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "meta", MappingProxyType(dict(self.meta)))
-        object.__setattr__(self, "arrays", MappingProxyType(
-            {str(k): np.asarray(v) for k, v in self.arrays.items()}))
-
-    def to_record(self) -> tuple[dict, dict[str, np.ndarray]]:
-        """``(meta, arrays)`` with the format stamp added to ``meta``."""
-        return {**self.meta, FORMAT_KEY: self.format_stamp()}, dict(self.arrays)
-
-    @classmethod
-    def from_record(cls, meta: Mapping, arrays: Mapping[str, np.ndarray]) -> StageTables:
-        """Inverse of :meth:`to_record`; :class:`~hypergap.records.StaleRecord` on another
-        format stamp (e.g. a cache written before the stamp existed)."""
-        stamp = meta.get(FORMAT_KEY) if isinstance(meta, Mapping) else None
-        if stamp != cls.format_stamp():
-            raise StaleRecord(f"stored {stamp!r}, expected {cls.format_stamp()!r}")
-        return cls({k: v for k, v in meta.items() if k != FORMAT_KEY}, dict(arrays))
 
 
 def corridor_points(plan, n: int) -> np.ndarray:
@@ -143,24 +106,23 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                 "surrogate fidelity: steps (reference plants, nu-gap, refits)", i, n))
         refined = None
         if out.best_round:
-            refined = dumps_model_file(out.surrogate.model_file(
+            refined = out.surrogate.model_file(
                 full.vehicle_constants, name="hypergap default-vehicle surrogate (nu-refined)",
-                config_hash=cfg.hash))
-        meta = {"target": out.target, "fraction": sg.max_nu_gap_fraction,
-                "ncsm_ascent_start": b0, "met": out.met, "rounds": out.rounds,
-                "samples_added": out.samples_added, "history": list(out.history),
-                "best_round": out.best_round,
-                "max_rounds": sg.refinement_rounds, "samples_per_round": sg.refinement_samples,
-                "database_samples": int(db.samples), "model_toml": refined,
-                "table": [r.__dict__ for r in out.surrogate.table]}
-        arrays = {"path_t": path.t, "path_nu_before": out.before.nu_upper,
-                  "path_nu_after": out.after.nu_upper, "grid_mach": m2.ravel(),
-                  "grid_altitude": h2.ravel(), "grid_nu_before": out.grid_before.nu_upper,
-                  "grid_nu_after": out.grid_after.nu_upper, "added_points": out.added_points}
-        return StageTables(meta, arrays)
+                config_hash=cfg.hash)
+        return FidelityResult(
+            target=out.target, fraction=sg.max_nu_gap_fraction, ncsm_ascent_start=b0,
+            met=out.met, rounds=out.rounds, samples_added=out.samples_added,
+            history=tuple(out.history), best_round=out.best_round,
+            max_rounds=sg.refinement_rounds, samples_per_round=sg.refinement_samples,
+            database_samples=int(db.samples), refined_model=refined,
+            table=tuple(out.surrogate.table), path_t=path.t,
+            path_nu_before=out.before.nu_upper, path_nu_after=out.after.nu_upper,
+            grid_mach=m2.ravel(), grid_altitude=h2.ravel(),
+            grid_nu_before=out.grid_before.nu_upper, grid_nu_after=out.grid_after.nu_upper,
+            added_points=out.added_points)
 
     return runner.progress_stage("surrogate fidelity", settings, (upstream,), compute,
-                                 StageTables)
+                                 FidelityResult)
 
 
 def schedule_stage(runner, cfg, model, plan, upstream: str):
@@ -193,23 +155,20 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
                               progress=lambda i, n: progress(
                                   "scheduled control: flight time [s]", i, n))
         m = sim.metrics
-        di = list(sch.coverage.design_indices)
-        meta = {"design_points": [{"t": float(plan.t[idx[j]]), "velocity": float(vel[j]),
-                                   "altitude": float(alt[j])} for j in di],
-                "covered": bool(sch.coverage.covered),
-                "min_gap_margin_along_ascent": sch.coverage.min_margin,
-                "safety": sch.coverage.safety, "points": int(idx.size),
-                "ncsm_design": [float(b) for b in sch.coverage.ncsm_design],
-                "max_altitude_error_m": m.max_altitude_error,
-                "max_velocity_error_mps": m.max_velocity_error,
-                "completed": bool(m.completed), "message": sim.message}
-        arrays = {"path_t": path.t, "margin": sch.coverage.certified_margin,
-                  "active": sch.coverage.active, "sim_t": sim.t,
-                  "altitude_error": sim.altitude_error, "velocity_error": sim.velocity_error}
-        return StageTables(meta, arrays)
+        cov = sch.coverage
+        return ScheduleResult(
+            design_points=tuple(ScheduledDesign(float(plan.t[idx[j]]), float(vel[j]),
+                                                float(alt[j])) for j in cov.design_indices),
+            covered=bool(cov.covered), min_gap_margin_along_ascent=cov.min_margin,
+            safety=cov.safety, points=int(idx.size),
+            ncsm_design=tuple(float(b) for b in cov.ncsm_design),
+            max_altitude_error=m.max_altitude_error, max_velocity_error=m.max_velocity_error,
+            completed=bool(m.completed), message=sim.message, path_t=path.t,
+            margin=cov.certified_margin, active=cov.active, sim_t=sim.t,
+            altitude_error=sim.altitude_error, velocity_error=sim.velocity_error)
 
     return runner.progress_stage("scheduled control", settings, (upstream,), compute,
-                                 StageTables)
+                                 ScheduleResult)
 
 
 def boundary_stage(runner, cfg, model, design, upstream: str):
@@ -237,27 +196,7 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
         # the two axes are independent searches (mostly held nonlinear flights): one per core
         done = map_forked(validate, axes, progress=lambda i, n: progress(
             "boundary validation: axes (gap margin, linear, nonlinear)", i, n))
-        meta = {"hold_time_s": rb.nonlinear_hold_s}
-        for (axis, span, prec), val in zip(axes, done):
-            g = val.gap_margin
-            meta[axis.value] = {
-                "gap_margin": [float(x) if np.isfinite(x) else None
-                               for x in (g.decrease, g.increase)],
-                "linear_stability": val.linear_stability.as_pair(),
-                "nonlinear": val.nonlinear.as_pair(),
-                "search_range": 2 * span,
-                "precision": {"gap_margin": prec, "linear_stability": prec,
-                              "nonlinear": val.nonlinear.precision},
-                "limited_by_trim": {"gap_margin": list(g.limited_by_trim),
-                                    "linear_stability": list(val.linear_stability
-                                                             .limited_by_trim),
-                                    "nonlinear": list(val.nonlinear.limited_by_trim)},
-                "conservatism": val.conservatism(),
-                "gap_inside_linear_stability": val.gap_inside_stability(),
-                "nonlinear_agrees_with_linear": val.nonlinear_agrees(),
-                "simulations": val.nonlinear.evaluations,
-            }
-        return StageTables(meta, {})
+        return BoundaryValidationResult(rb.nonlinear_hold_s, *done)
 
     return runner.progress_stage("boundary validation", settings, (upstream,), compute,
-                                 StageTables)
+                                 BoundaryValidationResult)

@@ -27,7 +27,7 @@ import numpy as np
 
 from hypergap import __version__
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
-from hypergap.pipeline.store import COMPLETE_KEY, to_json
+from hypergap.pipeline.store import to_json
 from hypergap.records import Record
 from hypergap.report.html import Figure
 
@@ -111,9 +111,6 @@ def _stored_form(value):
     arrays), so that a result loaded from the cache digests like the same one computed."""
     if isinstance(value, Record):
         meta, arrays = value.to_record()
-        # the store's completeness marker is not part of a result (a loaded StageTables
-        # keeps it in its metadata)
-        meta = {k: v for k, v in meta.items() if k != COMPLETE_KEY}
         return {"meta": json.loads(to_json(meta)), "arrays": dict(arrays)}
     if isinstance(value, list | tuple):
         return [_stored_form(v) for v in value]

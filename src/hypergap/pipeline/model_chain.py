@@ -18,10 +18,10 @@ from hypergap.config import RunConfig
 from hypergap.dynamics import FlightModel
 from hypergap.model import FullModel
 from hypergap.pipeline import ascent_robustness, stages
-from hypergap.pipeline.ascent_robustness import StageTables
+from hypergap.pipeline.ascent_results import FidelityResult
 from hypergap.pipeline.runner import Runner
 from hypergap.pipeline.surrogate_stage import SurrogateStage, run_surrogate_stage
-from hypergap.surrogate.modelfile import ModelFile, loads_model_file
+from hypergap.surrogate.modelfile import ModelFile
 from hypergap.validation import StageFailure
 
 __all__ = ["ModelChain", "surrogate_chain"]
@@ -41,7 +41,7 @@ class ModelChain:
         Stage-cache key of the model (the upstream of the later stages).
     surrogate : SurrogateStage
         The surrogate stage's result (fits, Table 1 analogue, held-out data).
-    fidelity : StageTables or None
+    fidelity : FidelityResult or None
         The surrogate-fidelity stage's result; ``None`` when it did not run or failed.
     fidelity_error : StageFailure or None
         Why the fidelity stage (or the ascent-start controller it needs) could not complete;
@@ -54,14 +54,14 @@ class ModelChain:
     model_file: ModelFile
     key: str
     surrogate: SurrogateStage
-    fidelity: StageTables | None
+    fidelity: FidelityResult | None
     fidelity_error: StageFailure | None
     fidelity_failure: str
 
     @property
     def refined(self) -> bool:
         """The fidelity stage's refined surrogate replaced the fitted one."""
-        return self.fidelity is not None and bool(self.fidelity.meta["model_toml"])
+        return self.fidelity is not None and self.fidelity.refined_model is not None
 
 
 def surrogate_chain(runner: Runner, cfg: RunConfig, full: FullModel, cache: Path
@@ -100,8 +100,8 @@ def surrogate_chain(runner: Runner, cfg: RunConfig, full: FullModel, cache: Path
                                                      cache, key)
     except StageFailure as exc:
         return ModelChain(model, model_file, key, sur, None, exc, str(exc))
-    if not fid.meta["model_toml"]:
+    if fid.refined_model is None:
         return ModelChain(model, model_file, key, sur, fid, None, "")
-    model_file = loads_model_file(fid.meta["model_toml"], source="surrogate fidelity stage")
+    model_file = fid.refined_model
     return ModelChain(FlightModel.from_model_file(model_file, earth=cfg.run.earth), model_file,
                       fkey, sur, fid, None, "")

@@ -25,7 +25,11 @@ from hypergap.geometry import Vehicle
 from hypergap.guidance import AscentPlan, HeatingHistory
 from hypergap.lpv import LPVGrid
 from hypergap.model import FullModel
-from hypergap.pipeline.ascent_robustness import StageTables
+from hypergap.pipeline.ascent_results import (
+    BoundaryValidationResult,
+    FidelityResult,
+    ScheduleResult,
+)
 from hypergap.pipeline.figure_cache import FigureCache, outputs_digest
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.report_figures import Surface, make_figures, map_slug
@@ -69,9 +73,9 @@ class Outputs:
     robustness: tuple[RobustnessStudy, ...]
     failures: tuple[dict, ...]
     heating: HeatingHistory | None = None
-    fidelity: StageTables | None = None
-    schedule: StageTables | None = None
-    boundaries: StageTables | None = None
+    fidelity: FidelityResult | None = None
+    schedule: ScheduleResult | None = None
+    boundaries: BoundaryValidationResult | None = None
 
     @property
     def maps(self) -> tuple:
@@ -102,9 +106,8 @@ def write_outputs(o: Outputs, staging: Path, runner,
         d.mkdir(parents=True, exist_ok=True)
     # the model every later stage used: the given file, else the nu-refined surrogate (#16)
     # when the fidelity stage refined it, else the fitted one
-    refined = o.fidelity.meta["model_toml"] if o.fidelity is not None else None
     atomic_write_text(staging / "model.toml", o.cfg.model_text if o.cfg.model_path
-                      else refined or dumps_model_file(o.model_file))
+                      else dumps_model_file(o.model_file))
     surface = None if o.vehicle is None else _write_mesh(o, staging / "mesh")
     _write_tables(o, tables)
     figures = _figures(o, figs, surface, runner, figure_cache)

@@ -10,7 +10,9 @@ from __future__ import annotations
 import math
 
 from hypergap import paper
+from hypergap.analysis.boundaries import BoundaryValidation
 from hypergap.analysis.robustness import PointStatus
+from hypergap.pipeline.ascent_results import AXIS_UNITS, found_pair
 from hypergap.pipeline.results import (
     Requirement,
     dynamic_pressure_change,
@@ -160,59 +162,56 @@ def _or_none(x: float) -> float | None:
 def _scheduled(o) -> str:
     if o.schedule is None:
         return ""
-    m = o.schedule.meta
+    s = o.schedule
     n_nodes = len(o.lpv.nodes_v) * len(o.lpv.nodes_h)
-    times = ", ".join(f"{d['t']:.0f}" for d in m["design_points"])
-    verdict = ("certify every one of the" if m["covered"] else "do not certify all of the")
-    return (f"Gap-scheduled control: {len(m['design_points'])} controllers (designed at "
+    times = ", ".join(f"{d.t:.0f}" for d in s.design_points)
+    verdict = ("certify every one of the" if s.covered else "do not certify all of the")
+    return (f"Gap-scheduled control: {len(s.design_points)} controllers (designed at "
             f"t = {times} s of the plan, against the {n_nodes} nodes of the LPV grid) {verdict}"
-            f" {m['points']} ascent samples (smallest certified margin b_i {MINUS} nu = "
-            f"{eng(m['min_gap_margin_along_ascent'], 3)}, safety {m['safety']:g} b); their "
-            f"closed-loop ascent tracks to {eng(m['max_altitude_error_m'], 3)} m and "
-            f"{eng(m['max_velocity_error_mps'], 3)} m/s "
+            f" {s.points} ascent samples (smallest certified margin b_i {MINUS} nu = "
+            f"{eng(s.min_gap_margin_along_ascent, 3)}, safety {s.safety:g} b); their "
+            f"closed-loop ascent tracks to {eng(s.max_altitude_error, 3)} m and "
+            f"{eng(s.max_velocity_error, 3)} m/s "
             f"({'meets' if schedule_meets_requirements(o) else 'misses'} the tracking "
             "requirements).")
 
 
 def _fidelity(o) -> str:
-    if o.fidelity is None:
+    f = o.fidelity
+    if f is None:
         return ""
-    m, after = o.fidelity.meta, o.fidelity.arrays["path_nu_after"]
-    finite = after[after == after]
-    worst = float(finite.max()) if finite.size else None
-    verdict = "met" if m["met"] else "MISSED"
+    verdict = "met" if f.met else "MISSED"
     return (f"Surrogate fidelity target {verdict}: the largest nu-gap between the surrogate "
-            f"and the full model along the ascent is {eng(worst, 3)} after "
-            f"{m['rounds']} refinement rounds ({m['samples_added']} samples added; "
-            f"{eng(m['history'][0], 3)} before), against the target {m['fraction']:g} x b = "
-            f"{eng(m['target'], 3)} (b = {eng(m['ncsm_ascent_start'], 3)}, the NCSM at the "
+            f"and the full model along the ascent is {eng(f.max_nu_after, 3)} after "
+            f"{f.rounds} refinement rounds ({f.samples_added} samples added; "
+            f"{eng(f.history[0], 3)} before), against the target {f.fraction:g} x b = "
+            f"{eng(f.target, 3)} (b = {eng(f.ncsm_ascent_start, 3)}, the NCSM at the "
             "ascent start).")
 
 
-def _found(pair, unit: str) -> str:
-    return " / ".join("not found" if v is None else f"{eng(v, 4)}{NBSP}{unit}" for v in pair)
+def _found(boundary, unit: str) -> str:
+    return " / ".join("not found" if v is None else f"{eng(v, 4)}{NBSP}{unit}"
+                      for v in found_pair(boundary))
 
 
-def _axis_sentence(axis: str, b: dict, unit: str) -> str:
+def _axis_sentence(axis: str, v: BoundaryValidation) -> str:
     """What the three boundary searches of one axis found, in words."""
-    rng = f"\u00b1{b['search_range']:g}{NBSP}{unit}"
-    text = f"in {axis} the gap margin vanishes at {_found(b['gap_margin'], unit)} (decrease / " \
+    unit = AXIS_UNITS[axis]
+    rng = f"\u00b1{v.linear_stability.max_deviation:g}{NBSP}{unit}"
+    text = f"in {axis} the gap margin vanishes at {_found(v.gap_margin, unit)} (decrease / " \
            "increase)"
-    lin, non = b["linear_stability"], b["nonlinear"]
-    if all(v is None for v in (*lin, *non)):
+    if all(x is None for b in (v.linear_stability, v.nonlinear) for x in found_pair(b)):
         return text + (f"; the linear closed loop stays stable and the nonlinear flight does "
                        f"not diverge anywhere within the search range {rng}")
-    return text + (f"; the linear closed loop loses stability at {_found(lin, unit)} and the "
-                   f"nonlinear flight diverges at {_found(non, unit)} ('not found': not within "
-                   f"{rng})")
+    return text + (f"; the linear closed loop loses stability at "
+                   f"{_found(v.linear_stability, unit)} and the nonlinear flight diverges at "
+                   f"{_found(v.nonlinear, unit)} ('not found': not within {rng})")
 
 
 def _boundaries(o) -> str:
     if o.boundaries is None:
         return ""
-    m = o.boundaries.meta
-    parts = [_axis_sentence(axis, m[axis], unit) for axis, unit in (("altitude", "m"),
-                                                                      ("velocity", "m/s"))]
+    parts = [_axis_sentence(axis, v) for axis, v in o.boundaries.axes()]
     return ("Boundary validation of the ascent-start controller: " + "; ".join(parts) +
             ". The gap-margin boundaries are therefore conservative bounds of the stability "
             "region, as the theorem guarantees.")

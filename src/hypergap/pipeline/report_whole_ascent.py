@@ -1,83 +1,81 @@
 """The report section "Robustness over the whole ascent" of ``hypergap run`` (issue #16):
 surrogate fidelity in the nu-gap, the gap-scheduled controllers and the boundaries checked
 three ways, read from the typed stage results ``o.fidelity``, ``o.schedule`` and
-``o.boundaries`` (:class:`~hypergap.pipeline.ascent_robustness.StageTables`; their layout is
-documented in docs/results.md and docs/robustness.md).
+``o.boundaries`` (:mod:`hypergap.pipeline.ascent_results`: ``FidelityResult``,
+``ScheduleResult``, ``BoundaryValidationResult``; documented in docs/results.md and
+docs/robustness.md).
 """
 
 from __future__ import annotations
 
-import numpy as np
-
+from hypergap.pipeline.ascent_results import (
+    AXIS_UNITS,
+    BoundaryValidationResult,
+    FidelityResult,
+    finite_max,
+    found_pair,
+)
 from hypergap.report.html import Table
 from hypergap.report.numbers import NA, eng
 
 __all__ = ["whole_ascent_section"]
 
 
-def _max(values) -> float | None:
-    v = np.asarray(values, dtype=float)
-    v = v[np.isfinite(v)]
-    return float(v.max()) if v.size else None
-
-
 NOT_FOUND = "not\u00a0found"  #: a boundary not inside the search range (one unbroken cell)
 
 
-def _fidelity_tables(sec, fid) -> None:
-    m, a = fid.meta, fid.arrays
+def _fidelity_tables(sec, f: FidelityResult) -> None:
     sec.table(Table("Surrogate fidelity: nu(P_surrogate, P_full) along the ascent",
                     ("quantity", "value"), (
-        ("b(P, K) at the ascent start [-]", m["ncsm_ascent_start"]),
-        ("target = fraction x b [-]", f"{m['fraction']:g} x b = {eng(m['target'])}"),
-        ("max nu before refinement [-]", eng(m["history"][0])),
-        ("max nu after refinement [-]", eng(_max(a["path_nu_after"]))),
-        ("target met", "yes" if m["met"] else "MISSED"),
+        ("b(P, K) at the ascent start [-]", f.ncsm_ascent_start),
+        ("target = fraction x b [-]", f"{f.fraction:g} x b = {eng(f.target)}"),
+        ("max nu before refinement [-]", eng(f.history[0])),
+        ("max nu after refinement [-]", eng(f.max_nu_after)),
+        ("target met", "yes" if f.met else "MISSED"),
         ("refinement rounds / samples added",
-         f"{m['rounds']} / {m['samples_added']} (budget {m['max_rounds']} x "
-         f"{m['samples_per_round']})"),
+         f"{f.rounds} / {f.samples_added} (budget {f.max_rounds} x "
+         f"{f.samples_per_round})"),
         ("max nu on the envelope grid before / after [-]",
-         f"{eng(_max(a['grid_nu_before']))} / {eng(_max(a['grid_nu_after']))}"))))
+         f"{eng(finite_max(f.grid_nu_before))} / {eng(finite_max(f.grid_nu_after))}"))))
     rows = tuple((f"{t:.0f}", eng(b), eng(c)) for t, b, c in zip(
-        a["path_t"], a["path_nu_before"], a["path_nu_after"]))
+        f.path_t, f.path_nu_before, f.path_nu_after))
     sec.table(Table("nu along the ascent, before and after refinement",
                     ("t [s]", "nu before [-]", "nu after [-]"), rows))
 
 
 def _schedule_table(o) -> Table:
-    m, req = o.schedule.meta, o.cfg.requirements
+    s, req = o.schedule, o.cfg.requirements
     n_nodes = len(o.lpv.nodes_v) * len(o.lpv.nodes_h)
-    rows = [("controllers / LPV grid nodes", f"{len(m['design_points'])} / {n_nodes}", "")]
+    rows = [("controllers / LPV grid nodes", f"{len(s.design_points)} / {n_nodes}", "")]
     rows += [(f"design point {k + 1}: t [s], V [m/s], h [m]",
-              f"{d['t']:.0f}, {d['velocity']:.0f}, {d['altitude']:.0f}", "")
-             for k, d in enumerate(m["design_points"])]
+              f"{d.t:.0f}, {d.velocity:.0f}, {d.altitude:.0f}", "")
+             for k, d in enumerate(s.design_points)]
     rows += [
-        ("every ascent sample certified", "yes" if m["covered"] else "no", "yes"),
+        ("every ascent sample certified", "yes" if s.covered else "no", "yes"),
         ("min certified margin b_i - nu along the ascent [-]",
-         eng(m["min_gap_margin_along_ascent"]), f"> 0 (safety {m['safety']:g} b)"),
-        ("max |h error| [m]", eng(m["max_altitude_error_m"]),
+         eng(s.min_gap_margin_along_ascent), f"> 0 (safety {s.safety:g} b)"),
+        ("max |h error| [m]", eng(s.max_altitude_error),
          f"<= {req.max_altitude_error_m:g}"),
-        ("max |V error| [m/s]", eng(m["max_velocity_error_mps"]),
+        ("max |V error| [m/s]", eng(s.max_velocity_error),
          f"<= {req.max_velocity_error_mps:g}")]
     return Table("Gap-scheduled controllers (switched, bumpless transfer)",
                  ("quantity", "value", "requirement"), tuple(rows))
 
 
-def _boundary_table(bv) -> Table:
+def _boundary_table(bv: BoundaryValidationResult) -> Table:
     """Decrease and increase of each boundary in a column pair under its method's group."""
-    axes = (("altitude", "m"), ("velocity", "m/s"))
-    with_ratio = any(c is not None for a, _ in axes for c in bv[a]["conservatism"])
+    with_ratio = any(c is not None for _, v in bv.axes() for c in v.conservatism())
     rows, ranges = [], []
-    for axis, unit in axes:
-        b = bv[axis]
-        ranges.append(f"\u00b1{b['search_range']:g} {unit} in {axis}")
-        cells = [[NOT_FOUND if v is None else eng(v) for v in b[k]]
-                 for k in ("gap_margin", "linear_stability", "nonlinear")]
+    for axis, v in bv.axes():
+        unit = AXIS_UNITS[axis]
+        ranges.append(f"\u00b1{v.linear_stability.max_deviation:g} {unit} in {axis}")
+        cells = [[NOT_FOUND if x is None else eng(x) for x in found_pair(b)]
+                 for b in (v.gap_margin, v.linear_stability, v.nonlinear)]
         if with_ratio:
-            cells.append([NA if c is None else eng(c, 3) for c in b["conservatism"]])
+            cells.append([NA if c is None else eng(c, 3) for c in v.conservatism()])
         rows.append((f"{axis} [{unit}]", *(c for pair in cells for c in pair),
-                     "yes" if b["gap_inside_linear_stability"] else "no",
-                     " / ".join("yes" if x else "no" for x in b["nonlinear_agrees_with_linear"])))
+                     "yes" if v.gap_inside_stability() else "no",
+                     " / ".join("yes" if x else "no" for x in v.nonlinear_agrees())))
     groups = [("", 1), ("(a) gap margin", 2), ("(b) linear stability", 2),
               ("(c) nonlinear flight", 2)] + ([("(a) / (b) [-]", 2)] if with_ratio else [])
     return Table(
@@ -88,7 +86,7 @@ def _boundary_table(bv) -> Table:
         note=f"Searched within {' and '.join(ranges)} (twice the map margin): 'not found' "
              f"means no boundary inside that range (the ratio (a) / (b) then does not exist"
              f"{'' if with_ratio else ' and is not shown'}). (c): the nonlinear loop held at "
-             f"the off-design trim for {bv['hold_time_s']:g} s from a small offset, diverged "
+             f"the off-design trim for {bv.hold_time:g} s from a small offset, diverged "
              "when the offset grows (docs/robustness.md); the last column: decrease / increase.")
 
 
@@ -102,4 +100,4 @@ def whole_ascent_section(rep, o, figures: dict) -> None:
     if o.schedule is not None:
         sec.table(_schedule_table(o))
     if o.boundaries is not None:
-        sec.table(_boundary_table(o.boundaries.meta))
+        sec.table(_boundary_table(o.boundaries))

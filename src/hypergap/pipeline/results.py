@@ -13,8 +13,10 @@ import numpy as np
 
 from hypergap import paper
 from hypergap.analysis import MarginBoundary
+from hypergap.analysis.boundaries import BoundaryValidation
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.flightcontrol import tracking_met
+from hypergap.pipeline.ascent_results import FidelityResult, ScheduleResult, found_pair
 from hypergap.pipeline.stages import (
     PathMargins,
     RobustnessStudy,
@@ -349,51 +351,74 @@ def _vehicle_results(o) -> dict:
                                            "thrust_offset")}}
 
 
+def _fidelity_results(f: FidelityResult) -> dict:
+    return {
+        "max_nu_gap_along_ascent": f.max_nu_after,
+        "max_nu_gap_along_ascent_before": _num(f.history[0]),
+        "target": f.target, "target_fraction": f.fraction,
+        "ncsm_ascent_start": f.ncsm_ascent_start, "met": f.met,
+        "refinement_rounds": f.rounds, "samples_added": f.samples_added,
+        "best_round": f.best_round,
+        "budget": {"max_rounds": f.max_rounds, "samples_per_round": f.samples_per_round},
+        "history": [_num(x) for x in f.history],
+        "along_ascent": {"t_s": f.path_t.tolist(),
+                         "nu_before": [_num(x) for x in f.path_nu_before],
+                         "nu_after": [_num(x) for x in f.path_nu_after]},
+        "envelope_grid": {"mach": f.grid_mach.tolist(),
+                          "altitude_m": f.grid_altitude.tolist(),
+                          "nu_before": [_num(x) for x in f.grid_nu_before],
+                          "nu_after": [_num(x) for x in f.grid_nu_after]},
+    }
+
+
+def _schedule_results(o) -> dict:
+    s: ScheduleResult = o.schedule
+    return {
+        "design_points": [{"t": d.t, "velocity": d.velocity, "altitude": d.altitude}
+                          for d in s.design_points],
+        "covered": s.covered, "min_gap_margin_along_ascent": _num(s.min_gap_margin_along_ascent),
+        "max_altitude_error_m": _num(s.max_altitude_error),
+        "max_velocity_error_mps": _num(s.max_velocity_error), "safety": s.safety,
+        "points": s.points, "ncsm_design": [_num(b) for b in s.ncsm_design],
+        "completed": s.completed, "message": s.message,
+        "meets_requirements": schedule_meets_requirements(o),
+        "controllers": len(s.design_points),
+        "lpv_nodes": int(len(o.lpv.nodes_v) * len(o.lpv.nodes_h)),
+    }
+
+
+def _axis_validation(v: BoundaryValidation) -> dict:
+    """One axis of ``boundary_validation`` (docs/results.md)."""
+    crit = {"gap_margin": v.gap_margin, "linear_stability": v.linear_stability,
+            "nonlinear": v.nonlinear}
+    return {
+        **{k: list(found_pair(b)) for k, b in crit.items()},
+        "search_range": v.linear_stability.max_deviation,
+        "precision": {k: b.precision for k, b in crit.items()},
+        "limited_by_trim": {k: list(b.limited_by_trim) for k, b in crit.items()},
+        "conservatism": v.conservatism(),
+        "gap_inside_linear_stability": v.gap_inside_stability(),
+        "nonlinear_agrees_with_linear": v.nonlinear_agrees(),
+        "simulations": v.nonlinear.evaluations,
+    }
+
+
 def _issue16_results(o) -> dict:
     """``surrogate_fidelity``, ``scheduled_control``, ``boundary_validation`` (docs/results.md)."""
-    out = {"surrogate_fidelity": None, "scheduled_control": None, "boundary_validation": None}
-    if o.fidelity is not None:
-        m, a = o.fidelity.meta, o.fidelity.arrays
-        after = a["path_nu_after"]
-        out["surrogate_fidelity"] = {
-            "max_nu_gap_along_ascent": _num(np.nanmax(after)) if np.isfinite(after).any()
-            else None,
-            "max_nu_gap_along_ascent_before": _num(m["history"][0]),
-            "target": m["target"], "target_fraction": m["fraction"],
-            "ncsm_ascent_start": m["ncsm_ascent_start"], "met": m["met"],
-            "refinement_rounds": m["rounds"], "samples_added": m["samples_added"],
-            "best_round": m.get("best_round", m["rounds"]),
-            "budget": {"max_rounds": m["max_rounds"],
-                       "samples_per_round": m["samples_per_round"]},
-            "history": [_num(x) for x in m["history"]],
-            "along_ascent": {"t_s": a["path_t"].tolist(),
-                             "nu_before": [_num(x) for x in a["path_nu_before"]],
-                             "nu_after": [_num(x) for x in after]},
-            "envelope_grid": {"mach": a["grid_mach"].tolist(),
-                              "altitude_m": a["grid_altitude"].tolist(),
-                              "nu_before": [_num(x) for x in a["grid_nu_before"]],
-                              "nu_after": [_num(x) for x in a["grid_nu_after"]]},
-        }
-    if o.schedule is not None:
-        m = o.schedule.meta
-        out["scheduled_control"] = {
-            **{k: m[k] for k in ("design_points", "covered", "min_gap_margin_along_ascent",
-                                 "max_altitude_error_m", "max_velocity_error_mps", "safety",
-                                 "points", "ncsm_design", "completed", "message")},
-            "meets_requirements": schedule_meets_requirements(o),
-            "controllers": len(m["design_points"]),
-            "lpv_nodes": int(len(o.lpv.nodes_v) * len(o.lpv.nodes_h)),
-        }
-    if o.boundaries is not None:
-        out["boundary_validation"] = dict(o.boundaries.meta)
-    return out
+    bv = o.boundaries
+    return {
+        "surrogate_fidelity": None if o.fidelity is None else _fidelity_results(o.fidelity),
+        "scheduled_control": None if o.schedule is None else _schedule_results(o),
+        "boundary_validation": None if bv is None else {
+            "hold_time_s": bv.hold_time, **{a: _axis_validation(v) for a, v in bv.axes()}},
+    }
 
 
 def schedule_meets_requirements(o) -> bool:
     """Whether the gap-scheduled closed-loop ascent meets the configured tracking
     requirements (``[requirements]``; evaluated here, not in the cached stage)."""
-    m = o.schedule.meta
-    return tracking_met(m["completed"], m["max_altitude_error_m"], m["max_velocity_error_mps"],
+    s = o.schedule
+    return tracking_met(s.completed, s.max_altitude_error, s.max_velocity_error,
                         o.cfg.requirements.max_altitude_error_m,
                         o.cfg.requirements.max_velocity_error_mps)
 
