@@ -379,9 +379,11 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
             f_c, re_t = van_driest_ii_transform(me, re, te, tw, gamma, mu_e)
             ln = np.log(0.06 * np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE))
             cf = 0.455 / (ln * ln * f_c)
-            low = re_t < MIN_TURBULENT_TRANSFORMED_RE
-            return np.where(low, _eckert_laminar(me, re, te, tw, mu_e), cf) if low.any() \
-                else cf
+            low = np.flatnonzero(re_t < MIN_TURBULENT_TRANSFORMED_RE)
+            if low.size:  # relaminarized panels only (rare): the laminar law on them alone
+                cf[low] = _eckert_laminar(me[low], re[low], te[low],
+                                          np.broadcast_to(tw, te.shape)[low], mu_e[low])
+            return cf
     else:
         def law(tw):
             return _eckert_laminar(me, re, te, tw, mu_e)

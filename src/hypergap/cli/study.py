@@ -31,43 +31,27 @@ def register(sub) -> None:
 
 def _handle(args: argparse.Namespace) -> int:
     from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+
+    from hypergap.pipeline.runner import Verbosity, progress_display
 
     study = load_study_config(args.study)
     console = Console(stderr=True, quiet=args.quiet)
-    bar = Progress(TextColumn("samples"), BarColumn(), MofNCompleteColumn(),
-                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-                   console=console)
-    task = None
     shown = []
-
-    def progress(done: int, total: int, dashboard: str) -> None:
-        nonlocal task
-        if task is None:
-            if dashboard and not shown:
-                console.print(f"Dask dashboard: {dashboard}")
-                shown.append(dashboard)
-            task = bar.add_task("samples", total=total, completed=done)
-            bar.start()
-        bar.update(task, completed=done)
-
     try:
-        res = run_study(study, args.out, workers=args.workers, scheduler=args.scheduler,
-                        progress=progress)
+        with progress_display(console, Verbosity.QUIET if args.quiet else Verbosity.NORMAL
+                              ) as show:
+            def progress(done: int, total: int, dashboard: str) -> None:
+                if dashboard and not shown:
+                    console.print(f"Dask dashboard: {dashboard}")
+                    shown.append(dashboard)
+                show("samples", done, total)
+
+            res = run_study(study, args.out, workers=args.workers, scheduler=args.scheduler,
+                            progress=progress)
     except KeyboardInterrupt:
-        bar.stop()
         print(f"hypergap: interrupted; finished samples are kept in {args.out}/samples; "
               "rerun the same command to resume", file=sys.stderr)
         return 130
-    finally:
-        bar.stop()
     c = res.summary["status_counts"]
     console.print(f"{len(res.rows)} samples ({res.computed} computed now): "
                   + ", ".join(f"{v} {k}" for k, v in c.items())

@@ -216,6 +216,7 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         # a model-file run: no geometry, full model or surrogate; the model is the given file
         model_file = loads_model_file(cfg.model_text, source=str(cfg.model_path))
         key_s = content_hash("model", cfg.model_text, __version__)
+        model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
     else:
         vehicle, full = vehicle_and_full_model(runner, cfg)
         # the surrogate, judged by the nu-gap along the ascent (issue #16); a refined surrogate
@@ -223,9 +224,8 @@ def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
         chain = _required("surrogate", lambda: surrogate_chain(runner, cfg, full, cache))
         if chain.fidelity_error is not None:
             failures.append(failure_record("surrogate fidelity", chain.fidelity_error))
-        sur, fidelity, model_file, key_s = (chain.surrogate, chain.fidelity, chain.model_file,
-                                            chain.key)
-    model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
+        sur, fidelity, model_file, model, key_s = (chain.surrogate, chain.fidelity,
+                                                   chain.model_file, chain.model, chain.key)
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))

@@ -31,7 +31,7 @@ from hypergap.pipeline.store import StageStore
 from hypergap.progress import StageProgress, no_progress
 from hypergap.records import Record, StaleRecord
 
-__all__ = ["Runner", "StageRecord", "Verbosity"]
+__all__ = ["Runner", "StageRecord", "Verbosity", "progress_display"]
 
 R = TypeVar("R", bound=Record)
 
@@ -92,40 +92,13 @@ class Runner:
 
     @property
     def live(self) -> bool:
-        """Whether progress is drawn live (rich bars, spinners): an interactive terminal, not
-        quiet.  A dumb terminal (``TERM=dumb`` or ``unknown``, e.g. an editor's shell or a CI
-        log on a pseudo-terminal) cannot redraw a line: rich would print one blank line per
-        live display there, so it gets the plain lines of a log instead."""
-        return self.verbosity >= Verbosity.NORMAL and self.console.is_interactive
+        """Whether progress is drawn live (see :func:`progress_display`)."""
+        return _live(self.console, self.verbosity)
 
-    @contextmanager
     def multi_progress(self):
-        """Progress of a computation with named sub-steps.
-
-        Yields a :class:`hypergap.progress.StageProgress` callback ``progress(step, done,
-        total)`` (the convention of :func:`hypergap.surrogate.build.build_surrogate`).  In a
-        terminal: one rich bar per step name with counts, elapsed time and ETA (removed when
-        done).  Otherwise (a log file, a pipe): plain lines ``  step: done/total (t s)``, one
-        when a step starts, one per quarter of it and one when it ends, no blank lines.
-        Quiet: nothing.
-        """
-        if self.verbosity <= Verbosity.QUIET:
-            yield no_progress
-            return
-        if not self.live:
-            yield _PlainProgress(self.console)
-            return
-        columns = (TextColumn("  {task.description}"), BarColumn(), MofNCompleteColumn(),
-                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn())
-        with Progress(*columns, console=self.console, transient=True) as bar:
-            tasks: dict[str, int] = {}
-
-            def callback(step: str, done: int, total: int) -> None:
-                if step not in tasks:
-                    tasks[step] = bar.add_task(step, total=max(int(total), 1))
-                bar.update(tasks[step], completed=int(done), total=max(int(total), 1))
-
-            yield callback
+        """Progress of a computation with named sub-steps: :func:`progress_display` on this
+        runner's console at its verbosity."""
+        return progress_display(self.console, self.verbosity)
 
     def stage(
         self,
@@ -215,6 +188,44 @@ class Runner:
         self.records.append(StageRecord(name, "", seconds, False))
         self.log(f"  {name}: {seconds:.2f} s", Verbosity.VERBOSE)
         return value
+
+
+def _live(console: Console, verbosity: int) -> bool:
+    """Whether progress is drawn live (rich bars, spinners): an interactive terminal, not
+    quiet.  A dumb terminal (``TERM=dumb`` or ``unknown``, e.g. an editor's shell or a CI log
+    on a pseudo-terminal) cannot redraw a line: rich would print one blank line per live
+    display there, so it gets the plain lines of a log instead."""
+    return verbosity >= Verbosity.NORMAL and console.is_interactive
+
+
+@contextmanager
+def progress_display(console: Console, verbosity: int = Verbosity.NORMAL):
+    """Progress of a computation with named sub-steps, shown on ``console``.
+
+    Yields a :class:`hypergap.progress.StageProgress` callback ``progress(step, done,
+    total)`` (the convention of :func:`hypergap.surrogate.build.build_surrogate`).  In a
+    terminal: one rich bar per step name with counts, elapsed time and ETA (removed when
+    done).  Otherwise (a log file, a pipe): plain lines ``  step: done/total (t s)``, one when
+    a step starts, one per quarter of it and one when it ends, no blank lines.  Quiet
+    (``verbosity <= Verbosity.QUIET``): nothing.
+    """
+    if verbosity <= Verbosity.QUIET:
+        yield no_progress
+        return
+    if not _live(console, verbosity):
+        yield _PlainProgress(console)
+        return
+    columns = (TextColumn("  {task.description}"), BarColumn(), MofNCompleteColumn(),
+               TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn())
+    with Progress(*columns, console=console, transient=True) as bar:
+        tasks: dict[str, int] = {}
+
+        def callback(step: str, done: int, total: int) -> None:
+            if step not in tasks:
+                tasks[step] = bar.add_task(step, total=max(int(total), 1))
+            bar.update(tasks[step], completed=int(done), total=max(int(total), 1))
+
+        yield callback
 
 
 class _PlainProgress:
