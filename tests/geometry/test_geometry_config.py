@@ -87,6 +87,11 @@ def test_bad_toml_syntax(tmp_path):
         ({"engine.ramp_angles_deg": [11.0, 5.5]}, "engine.ramp_angles_deg", "increase"),
         ({"engine.design_mach": 2.0, "engine.ramp_angles_deg": [5.5, 30.0]},
          "engine.ramp_angles_deg", "detaches"),
+        # ramp 0 at 5 deg below a -6 deg design angle of attack turns the flow away (expansion):
+        # named as the ramp, not as oblique_shock's theta
+        ({"engine.design_alpha_deg": -6.0}, "engine.ramp_angles_deg",
+         r"ramp_angles_deg\[0\] = 5 deg turns the flow by -1 deg .* larger than "
+         r"-engine.design_alpha_deg"),
         ({"engine.width": 4.3}, "engine.width", "too wide"),
         ({"engine.cowl_lip_x": 31.0}, "engine.cowl_lip_x", "beyond the body length"),
         ({"wing.tip_chord": 12.0}, "wing.tip_chord", "exceeds the root chord"),

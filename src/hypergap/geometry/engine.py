@@ -131,6 +131,15 @@ def _shocks(cfg: EngineConfig):
     prev = -cfg.design_alpha
     for k, theta in enumerate(cfg.ramp_angles):
         turn = theta - prev
+        if not turn > 0.0:  # a compression ramp turns the flow into itself (else no shock)
+            after = ("-engine.design_alpha_deg" if k == 0
+                     else f"engine.ramp_angles_deg[{k - 1}] = {np.degrees(prev):.4g} deg")
+            raise InputError(
+                "engine.ramp_angles_deg",
+                f"engine.ramp_angles_deg[{k}] = {np.degrees(theta):.4g} deg turns the flow by "
+                f"{np.degrees(turn):.4g} deg at the design point: it must be larger than "
+                f"{after} ({np.degrees(prev):.4g} deg) for a ramp shock",
+            )
         res = oblique_shock(mach, turn, cfg.gamma)
         if not bool(res.attached):
             raise InputError(
