@@ -181,3 +181,18 @@ def test_held_nonlinear_loop_converges_with_the_design_gains_and_diverges_withou
     assert held_divergence(toy, tp, lqi, **kw) < 1.0
     open_loop = dataclasses.replace(lqi, K_x=0.0 * lqi.K_x, K_z=0.0 * lqi.K_z)
     assert held_divergence(toy, tp, open_loop, **kw) > 1.0
+
+
+def test_conservatism_has_no_ratio_where_stability_is_lost_at_the_design_point():
+    # (a)/(b) is undefined when (b) = 0 (the closed loop is already unstable at the design
+    # point): no ratio, not a ZeroDivisionError; not found (inf) gives none either
+    from types import SimpleNamespace
+
+    def pair(dec, inc):
+        return SimpleNamespace(decrease=dec, increase=inc)
+
+    val = BoundaryValidation(gap_margin=pair(0.0, 800.0),
+                             linear_stability=pair(0.0, 1600.0),
+                             nonlinear=pair(np.inf, np.inf))
+    assert val.conservatism()[0] is None
+    assert val.conservatism()[1] == pytest.approx(0.5, rel=1e-12)  # 800 / 1600 exactly

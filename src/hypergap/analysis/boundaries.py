@@ -291,10 +291,11 @@ class BoundaryValidation(Record):
         return self.linear_stability.axis
 
     def conservatism(self) -> list[float | None]:
-        """[decrease, increase] ratios (a)/(b) in [0, 1] (None where (b) was not found)."""
+        """[decrease, increase] ratios (a)/(b) in [0, 1] (None where (b) was not found, or
+        lies at the design point itself, where no ratio exists)."""
         a = (self.gap_margin.decrease, self.gap_margin.increase)
         b = (self.linear_stability.decrease, self.linear_stability.increase)
-        return [float(x / y) if np.isfinite(y) and np.isfinite(x) else None
+        return [float(x / y) if np.isfinite(y) and np.isfinite(x) and y > 0.0 else None
                 for x, y in zip(a, b)]
 
     def gap_inside_stability(self) -> bool:
