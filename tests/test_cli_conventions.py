@@ -144,7 +144,7 @@ def test_quiet_and_verbose_exclude_each_other(capsys):
 # --- subcommands run the pipeline's stages ------------------------------------------------
 
 def test_geometry_runs_the_pipelines_geometry_stage(monkeypatch, tmp_path, capsys):
-    import hypergap.pipeline.run as run
+    import hypergap.pipeline.chain as run
 
     def failing(config):
         raise StageFailure("no closed surface")

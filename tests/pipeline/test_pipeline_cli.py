@@ -126,9 +126,23 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path, capsys):
     figures = {p.name: p.read_bytes() for p in (out / "figures").iterdir()}
 
     capsys.readouterr()
-    # issue 14: --verbose on a fully cached run prints every step, each cached one as cached
+    # issue 14: a rerun with nothing changed finds the folder up to date and writes nothing;
+    # --verbose lists every step of the run that wrote it, each as cached
+    manifest_bytes = (out / "manifest.json").read_bytes()
     assert main(["run", str(cfg), "--out", str(out), "--verbose"]) == code
     err = capsys.readouterr().err
+    lines = err.splitlines()
+    assert "up to date" in err
+    for name in first:
+        assert f"  {name}: cached" in lines, (name, err)
+    assert " ..." not in err and "" not in lines  # nothing computed, no blank lines
+    assert (out / "manifest.json").read_bytes() == manifest_bytes
+
+    # an output deleted: the run rebuilds the outputs from the stage cache
+    (out / "tables" / "table2_trim.csv").unlink()
+    assert main(["run", str(cfg), "--out", str(out), "--verbose"]) == code
+    err = capsys.readouterr().err
+    assert "up to date" not in err and (out / "tables" / "table2_trim.csv").is_file()
     again = {s["name"]: s for s in json.loads((out / "manifest.json").read_text())["stages"]}
     lines = err.splitlines()
     for name, step in again.items():
@@ -222,6 +236,8 @@ def test_stage_failure_is_recorded_bad_input_and_bugs_propagate(tmp_path, monkey
         raise InputError("ascent.phases", "ascent.phases: a bad value")
 
     monkeypatch.setattr(stages, "make_plan", bad_input)
+    # the folder is up to date for the unchanged configuration and code: make the run compute
+    monkeypatch.setattr("hypergap.pipeline.run.stored_run", lambda out, key: None)
     assert main(["run", str(cfg), "--out", str(out), "--quiet"]) == 2
     assert "ascent.phases" in capsys.readouterr().err
     assert (out / "results.json").read_text() == first    # the earlier outputs are untouched

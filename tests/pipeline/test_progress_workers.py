@@ -138,7 +138,7 @@ def _assert_counts_rise_to_total(counts):
 
 def test_closed_loop_ascent_and_scheduled_control_print_plain_progress(tmp_path, toy_ascent):
     from hypergap.pipeline.ascent_robustness import schedule_stage
-    from hypergap.pipeline.run import _simulation_stage
+    from hypergap.pipeline.chain import _simulation_stage
 
     model, cfg, plan, design = toy_ascent
     runner, buf = _runner(tmp_path)

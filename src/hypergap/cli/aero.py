@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 
-from hypergap.aero.deck import compute_deck
 from hypergap.aero.importers import (
     Frame,
     LengthUnit,
@@ -37,7 +36,6 @@ from hypergap.cli.common import add_out
 from hypergap.fileio import atomic_write_bytes, atomic_write_text
 from hypergap.geometry.config import SECTIONS
 from hypergap.options import Kind, Option, add_flag, flag_value, parse_section, parse_value
-from hypergap.report.aero_deck import deck_page_html
 from hypergap.validation import InputError, as_enum, check_range
 
 __all__ = ["ALTITUDE_OPTION", "VISCOUS_OPTIONS", "register", "parse_list", "viscous_settings"]
@@ -167,6 +165,9 @@ def register(sub) -> None:
 
 
 def _handle(args: argparse.Namespace) -> int:
+    from hypergap.aero.deck import compute_deck  # the deck and its page (matplotlib): when run
+    from hypergap.report.aero_deck import deck_page_html
+
     frame = as_enum("--frame", args.frame, Frame)
     units = as_enum("--units", args.units, LengthUnit)
     method = as_enum("--method", args.method, PanelMethod)

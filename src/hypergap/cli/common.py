@@ -14,13 +14,15 @@ import contextlib
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hypergap.config import SECTIONS, RunConfig
 from hypergap.options import Kind, Option, add_flag
-from hypergap.pipeline.run import vehicle_and_full_model
 from hypergap.pipeline.runner import Runner, Verbosity
 from hypergap.pipeline.store import StageStore
-from hypergap.pipeline.surrogate_stage import SurrogateStage, run_surrogate_stage
+
+if TYPE_CHECKING:
+    from hypergap.pipeline.surrogate_stage import SurrogateStage
 
 __all__ = ["OUT_ROOT", "add_cache_flags", "add_out", "add_verbosity", "config_option",
            "out_option", "stage_runner", "surrogate_of", "verbosity"]
@@ -92,5 +94,8 @@ def surrogate_of(runner: Runner, cfg: RunConfig, cache: Path) -> SurrogateStage:
     The same stages and cache keys as ``hypergap run`` (:mod:`hypergap.pipeline.surrogate_stage`),
     so a run's cache folder given as ``cache`` is reused.
     """
+    from hypergap.pipeline.chain import vehicle_and_full_model  # the stages: loaded when used
+    from hypergap.pipeline.surrogate_stage import run_surrogate_stage
+
     _, full = vehicle_and_full_model(runner, cfg)
     return run_surrogate_stage(runner, cfg, full, cache)[1]

@@ -21,10 +21,8 @@ from pathlib import Path
 
 from hypergap.cli import common
 from hypergap.config import load_run_config
-from hypergap.export.jsbsim import export_jsbsim
 from hypergap.options import add_flag, flag_value
 from hypergap.pipeline.runner import Verbosity
-from hypergap.surrogate.modelfile import loads_model_file
 
 __all__ = ["register"]
 
@@ -71,6 +69,9 @@ def _overrides(args: argparse.Namespace) -> dict[str, object]:
 
 
 def _handle(args: argparse.Namespace) -> int:
+    from hypergap.export.jsbsim import export_jsbsim  # loaded only when the command runs
+    from hypergap.surrogate.modelfile import loads_model_file
+
     cfg = load_run_config(args.config, overrides=_overrides(args))
     out = Path(args.out)
     if cfg.model_path is not None:

@@ -1,7 +1,7 @@
 """``hypergap geometry [VEHICLE] --out DIR``: build a vehicle and write its mesh and pictures.
 
 The vehicle is built by the pipeline's geometry stage
-(:func:`hypergap.pipeline.run.geometry_stage`, the one ``hypergap run`` runs).  Writes
+(:func:`hypergap.pipeline.chain.geometry_stage`, the one ``hypergap run`` runs).  Writes
 ``vehicle.stl``, ``vehicle.vtu`` (face tags as cell data ``tag`` with the tag names as
 field data; opens in ParaView), ``three_view.png``, ``isometric.png``, ``summary.json`` and
 ``manifest.json``.  The files are written into ``DIR/.staging`` and moved into ``DIR`` one by
@@ -24,12 +24,9 @@ from hypergap import __version__
 from hypergap.cli.common import add_out, add_verbosity, verbosity
 from hypergap.fileio import atomic_write_text
 from hypergap.geometry import load_vehicle_config
-from hypergap.geometry.quadrature import vehicle_quadrature
 from hypergap.pipeline.manifest import finalize
-from hypergap.pipeline.run import geometry_stage
 from hypergap.pipeline.runner import Runner, Verbosity
 from hypergap.pipeline.store import StageStore, to_json
-from hypergap.report.vehicle_views import plot_isometric, plot_three_view
 from hypergap.validation import InputError, check_range
 
 __all__ = ["check_summary_finite", "handler", "register"]
@@ -76,6 +73,11 @@ def check_summary_finite(summary: Mapping, source: str = "vehicle", prefix: str 
 
 def handler(args: argparse.Namespace) -> int:
     """Run the subcommand; returns the exit status."""
+    # the stages' and the figures' code (matplotlib) load only when the command runs
+    from hypergap.geometry.quadrature import vehicle_quadrature
+    from hypergap.pipeline.chain import geometry_stage
+    from hypergap.report.vehicle_views import plot_isometric, plot_three_view
+
     delta = check_range("--delta-e", args.delta_e, -30.0, 30.0, unit="deg")
     config = load_vehicle_config(args.config)
     level = verbosity(args)

@@ -8,6 +8,7 @@ import sys
 from hypergap.cli import ExitStatus
 from hypergap.cli.common import add_out, add_verbosity, verbosity
 from hypergap.config import load_run_config
+from hypergap.pipeline.requirements import Requirement
 from hypergap.pipeline.run import run_pipeline
 from hypergap.pipeline.runner import Verbosity
 
@@ -49,16 +50,14 @@ def _handle(args: argparse.Namespace) -> int:
 
 def print_requirements(reqs, file=None) -> None:
     """CLI summary of the targets and requirements: counts, then each one not met."""
-    from hypergap.pipeline.report_page import requirement_text
-
-    reqs = list(reqs)
+    reqs = [Requirement.from_dict(r) for r in reqs]
     if not reqs:
         return
-    met = sum(1 for r in reqs if r["met"] is True)
+    met = sum(1 for r in reqs if r.met is True)
     print(f"requirements: {met} of {len(reqs)} met", file=file)
     for r in reqs:
-        if r["met"] is not True:
-            value = "n/a" if r["value"] is None else f"{r['value']:.6g}"
-            unit = f" {r['unit']}" if r["unit"] else ""
-            print(f"  {requirement_text(r)}: {r['name']} = {value}{unit} "
-                  f"(required {r['op']} {r['required']:g}{unit})", file=file)
+        if r.met is not True:
+            value = "n/a" if r.value is None else f"{r.value:.6g}"
+            unit = f" {r.unit}" if r.unit else ""
+            print(f"  {r.status}: {r.name} = {value}{unit} (required {r.op} {r.required:g}{unit})",
+                  file=file)

@@ -6,7 +6,6 @@ import argparse
 import sys
 
 from hypergap.cli.common import add_out
-from hypergap.study import load_study_config, run_study
 
 
 def register(sub) -> None:
@@ -33,6 +32,7 @@ def _handle(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from hypergap.pipeline.runner import Verbosity, progress_display
+    from hypergap.study import load_study_config, run_study  # dask: only when it runs
 
     study = load_study_config(args.study)
     console = Console(stderr=True, quiet=args.quiet)

@@ -24,6 +24,7 @@ import shutil
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hypergap import __version__
 from hypergap.cli import common
@@ -32,8 +33,9 @@ from hypergap.fileio import atomic_write_text
 from hypergap.options import add_flag, flag_value
 from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.runner import Verbosity
-from hypergap.pipeline.surrogate_stage import SurrogateStage, write_fit_figures, write_table1
-from hypergap.surrogate.modelfile import dumps_model_file
+
+if TYPE_CHECKING:
+    from hypergap.pipeline.surrogate_stage import SurrogateStage
 
 __all__ = ["DESCRIPTION", "handler", "register", "summary_table"]
 
@@ -108,6 +110,9 @@ def handler(args) -> int:
 
 
 def _write(result: SurrogateStage, cfg, out: Path, *, plots: bool) -> None:
+    from hypergap.pipeline.surrogate_stage import write_fit_figures, write_table1
+    from hypergap.surrogate.modelfile import dumps_model_file
+
     staging = out / ".staging"
     if staging.exists():  # left by an interrupted command (the folder lock excludes a live one)
         shutil.rmtree(staging)

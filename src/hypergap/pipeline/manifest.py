@@ -26,7 +26,7 @@ from hypergap.fileio import atomic_write_text
 from hypergap.pipeline.store import to_json
 
 __all__ = ["MANIFEST_FORMAT", "MANIFEST_NAME", "OutputWarning", "finalize", "read_manifest",
-           "sha256_file"]
+           "safe_output_file", "sha256_file"]
 
 MANIFEST_NAME = "manifest.json"
 #: Version of the manifest layout; a manifest of another format is not used for cleanup.
@@ -77,7 +77,7 @@ def read_manifest(out: Path) -> dict[str, str]:
     return dict(files)
 
 
-def _safe_target(out: Path, rel: str) -> Path | None:
+def safe_output_file(out: Path, rel: str) -> Path | None:
     """``out / rel`` if it is a regular file inside ``out`` reached through no symlink."""
     pure = PurePosixPath(rel)
     if (not rel or pure.is_absolute() or "\\" in rel
@@ -99,7 +99,7 @@ def _remove_stale(out: Path, old: dict[str, str], keep: set[str]) -> None:
     for rel, digest in sorted(old.items()):
         if rel in keep or rel == MANIFEST_NAME:
             continue
-        target = _safe_target(out, rel)
+        target = safe_output_file(out, rel)
         if target is None:
             continue
         if sha256_file(target) != digest:

@@ -25,12 +25,12 @@ from hypergap.pipeline.report_sections import (
     trim_section,
     vehicle_section,
 )
-from hypergap.pipeline.report_summary import requirement_text, summary_section
+from hypergap.pipeline.report_summary import summary_section
 from hypergap.pipeline.report_whole_ascent import whole_ascent_section
 from hypergap.report.html import HtmlReport, Table
 from hypergap.report.numbers import eng
 
-__all__ = ["RunTimings", "Surface", "make_figures", "render", "requirement_text"]
+__all__ = ["RunTimings", "Surface", "make_figures", "render"]
 
 INTRO = ("From the parametric vehicle to the gap-margin robustness map of its ascent control, "
          "following Liu et al., Appl. Sci. 2023, 13, 5189. Every table shows the paper's value "

@@ -13,8 +13,8 @@ from hypergap import paper
 from hypergap.analysis.boundaries import BoundaryValidation
 from hypergap.analysis.robustness import PointStatus
 from hypergap.pipeline.ascent_results import AXIS_UNITS, found_pair
+from hypergap.pipeline.requirements import Requirement
 from hypergap.pipeline.results import (
-    Requirement,
     dynamic_pressure_change,
     path_summary,
     run_requirements,
@@ -25,17 +25,10 @@ from hypergap.report.html import Table
 from hypergap.report.numbers import MINUS, eng, percent
 from hypergap.units import DEG
 
-__all__ = ["findings", "requirement_text", "requirements_block", "summary_section"]
+__all__ = ["findings", "requirements_block", "summary_section"]
 
 RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 NBSP = "\u00a0"
-
-
-def requirement_text(r) -> str:
-    """``"met"``, ``"MISSED"`` or ``"not evaluated"`` of a :class:`Requirement` or of its
-    results.json entry (a dict with key ``met``)."""
-    met = r["met"] if isinstance(r, dict) else r.met
-    return "not evaluated" if met is None else ("met" if met else "MISSED")
 
 
 def _required(r: Requirement) -> str:
@@ -54,7 +47,7 @@ def requirements_block(sec, reqs: tuple[Requirement, ...]) -> None:
             f"{r.name} = {eng(r.value)}{(' ' + r.unit) if r.unit else ''} (required "
             f"{_required(r)})" for r in missed) + "."
     sec.paragraph(text, css="warn" if missed else "")
-    rows = tuple((r.name, eng(r.value), _required(r), requirement_text(r)) for r in reqs)
+    rows = tuple((r.name, eng(r.value), _required(r), r.status) for r in reqs)
     sec.table(Table("Targets and requirements (configured values)",
                     ("quantity", "value", "required", "status"), rows,
                     note="From the run configuration: [surrogate] target_vaf and the "

@@ -17,6 +17,7 @@ from hypergap.analysis.boundaries import BoundaryValidation
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.flightcontrol import tracking_met
 from hypergap.pipeline.ascent_results import FidelityResult, ScheduleResult, found_pair
+from hypergap.pipeline.requirements import Requirement
 from hypergap.pipeline.stages import (
     PathMargins,
     RobustnessStudy,
@@ -231,37 +232,6 @@ def _heating_results(heating) -> dict | None:
             "peak_heat_flux_w_m2": heating.peak_heat_flux,
             "time_of_peak_s": heating.time_of_peak, "heat_load_j_m2": heating.heat_load,
             "limit_w_m2": heating.limit, "met": heating.met}
-
-
-@dataclass(frozen=True)
-class Requirement:
-    """One target or requirement of the run: ``value op required`` (``op`` ``"<="`` or
-    ``">="``); ``value`` None when its stage did not complete (then not evaluated)."""
-
-    name: str
-    value: float | None
-    op: str
-    required: float
-    unit: str = ""
-
-    @property
-    def met(self) -> bool | None:
-        """True or False; None (not evaluated) without a finite value."""
-        if self.value is None or not np.isfinite(self.value):
-            return None
-        return bool(self.value <= self.required if self.op == "<=" else
-                    self.value >= self.required)
-
-    @property
-    def status(self) -> str:
-        """``"met"``, ``"MISSED"`` or ``"not evaluated"``."""
-        return "not evaluated" if self.met is None else ("met" if self.met else "MISSED")
-
-    def to_dict(self) -> dict:
-        """The results.json entry (keys name, value, op, required, unit, met)."""
-        return {"name": self.name, "value": None if self.value is None else _num(self.value),
-                "op": self.op, "required": float(self.required), "unit": self.unit,
-                "met": self.met}
 
 
 def requirement_checks(cfg, *, vaf: dict, altitude_error: float | None,

@@ -1,59 +1,28 @@
 """``hypergap run``: every stage on one vehicle, cached, with the report and machine outputs.
 
-geometry -> full model -> database -> surrogate -> trim envelope -> LPV grid -> ascent plan ->
-controller -> closed-loop ascent -> robustness maps -> report.  Expensive stages are cached in
-``OUT/.cache`` by a content hash of their inputs (see :mod:`hypergap.pipeline.store`); outputs
-are first written to ``OUT/.staging`` and moved into place only when the run has finished, so
-the output folder never holds a half-written set of files.  The folder is locked for the whole
-run (:func:`hypergap.fileio.output_folder`), so a second run into it is refused.
-
-Error handling: a stage that cannot complete on valid input raises a
-:class:`~hypergap.validation.StageFailure`.  For the stages after the LPV grid (ascent plan,
-controllers, closed-loop ascent, robustness maps) it is recorded in ``failures`` (results.json,
-manifest.json and the report) and the stages that do not depend on it still run.  A
-StageFailure in an earlier stage, which every later one needs, propagates with its ``stage``
-attribute set (no outputs are written).  Bad input (:class:`~hypergap.validation.InputError`)
-and any other exception always propagate: they are never recorded as a stage failure.
+:func:`run_pipeline` locks the output folder (:func:`hypergap.fileio.output_folder`: a second
+run into it is refused), then checks whether the folder already holds this run's outputs
+unchanged (:mod:`hypergap.pipeline.uptodate`: same configuration, input files and code); if so
+it returns them without loading any stage.  Otherwise :func:`hypergap.pipeline.chain.execute`
+runs the stages, each loaded from the stage cache when its inputs are unchanged.
 """
 
 from __future__ import annotations
 
 import os
-import platform
-import shutil
-import sys
 import time
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from hypergap import __version__
 from hypergap.config import RunConfig
-from hypergap.dynamics import FlightModel
 from hypergap.fileio import output_folder
-from hypergap.flightcontrol import AscentSimulation
-from hypergap.geometry import Vehicle, VehicleConfig, build_vehicle, parse_vehicle_config
-from hypergap.guidance import stagnation_heating
-from hypergap.hashing import content_hash
-from hypergap.lpv import Envelope, build_lpv_grid
-from hypergap.model import FullModel
-from hypergap.pipeline import ascent_robustness, stages
-from hypergap.pipeline.figure_cache import FigureCache
-from hypergap.pipeline.manifest import finalize
-from hypergap.pipeline.model_chain import surrogate_chain
-from hypergap.pipeline.outputs import Outputs, write_outputs
-from hypergap.pipeline.runner import Runner, Verbosity, peak_memory_mib
-from hypergap.pipeline.stages import RobustnessStudy, TrimRows
+from hypergap.pipeline.runner import Runner, Verbosity
 from hypergap.pipeline.store import StageStore
-from hypergap.pipeline.surrogate_stage import vehicle_hash
-from hypergap.pipeline.workers import map_forked
-from hypergap.surrogate.modelfile import loads_model_file
-from hypergap.validation import InputError, StageFailure
+from hypergap.pipeline.uptodate import StoredRun, run_key, stored_run
+from hypergap.validation import StageFailure
 
-__all__ = ["RunSummary", "failure_record", "geometry_stage", "run_pipeline",
-           "vehicle_and_full_model"]
+__all__ = ["RunSummary", "failure_record", "run_pipeline"]
+
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -90,91 +59,6 @@ def failure_record(stage: str, exc: StageFailure) -> dict:
             "reason": str(exc)}
 
 
-def _attempt(failures: list, stage: str, compute):
-    """``compute()``, or None with the StageFailure recorded (nothing else is caught)."""
-    try:
-        return compute()
-    except StageFailure as exc:
-        failures.append(failure_record(stage, exc))
-        return None
-
-
-def _required(stage: str, compute):
-    """``compute()``; a StageFailure propagates tagged with the stage it came from."""
-    try:
-        return compute()
-    except StageFailure as exc:
-        exc.stage = stage
-        raise
-
-
-def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel) -> TrimRows:
-    """Table 2 trimmed on the full (panel + scramjet) model itself: the surrogate's check."""
-    settings = {"envelope": cfg.section_settings("envelope"), "earth": cfg.run.earth}
-
-    def compute() -> TrimRows:
-        return TrimRows(stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth),
-                                      cfg, modes=False))
-
-    return runner.stage("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows)[1]
-
-
-def _simulation_stage(runner: Runner, cfg: RunConfig, model, plan, design,
-                      upstream: str) -> AscentSimulation:
-    settings = {"ascent": cfg.section_settings("ascent"),
-                "control": cfg.section_settings("control"),
-                "envelope": cfg.section_settings("envelope")}
-    return runner.progress_stage(
-        "closed-loop ascent", settings, (upstream,),
-        lambda progress: stages.simulate(model, plan, design, cfg, progress=lambda i, n: progress(
-            "closed-loop ascent: flight time [s]", i, n)), AscentSimulation)[1]
-
-
-def _robustness_settings(cfg: RunConfig, design) -> dict:
-    return {"robustness": cfg.section_settings("robustness"),
-            "control": cfg.section_settings("control"),
-            "envelope": cfg.section_settings("envelope"),
-            "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
-
-
-def _robustness_stages(runner: Runner, cfg: RunConfig, model, designs, plan, upstream: str,
-                       failures: list) -> list[RobustnessStudy]:
-    """The robustness study of each design point, cached per design; the ones not in the cache
-    are computed side by side in worker processes (independent: one design each)."""
-
-    def compute(design):
-        try:
-            return stages.robustness_study(model, cfg, design, plan)
-        except StageFailure as exc:  # carried back as a value, raised in its own stage below
-            return exc
-
-    missing = [d for d in designs if not runner.cached(
-        f"robustness ({d.name})", _robustness_settings(cfg, d), (upstream,), RobustnessStudy)]
-    done = {}
-    if len(missing) > 1:
-        runner.log(f"[bold]robustness maps[/bold] ({len(missing)} design points, in parallel) "
-                   "...")
-        with runner.multi_progress() as progress:
-            done = dict(zip((d.name for d in missing), runner.timed(
-                "robustness maps (workers)", lambda: map_forked(
-                    compute, missing, progress=lambda i, n: progress(
-                        "robustness maps: design points", i, n)))))
-    out = []
-    for design in designs:
-        def stage_compute(d=design):
-            value = done[d.name] if d.name in done else compute(d)
-            if isinstance(value, StageFailure):
-                raise value
-            return value
-
-        study = _attempt(failures, f"robustness ({design.name})", lambda d=design, c=stage_compute:
-                         runner.stage(f"robustness ({d.name})", _robustness_settings(cfg, d),
-                                      (upstream,), c, RobustnessStudy)[1])
-        if study is not None:
-            out.append(study)
-    return out
-
-
 def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
                  verbosity: int = Verbosity.NORMAL) -> RunSummary:
     """Run every stage of the method on the configured vehicle and write the outputs.
@@ -200,131 +84,39 @@ def run_pipeline(cfg: RunConfig, out: str | os.PathLike, *,
         computation.
     StageFailure
         A stage up to the LPV grid could not complete (``exc.stage`` names it).
+
+    Notes
+    -----
+    When ``out`` already holds the unchanged outputs of a run with the same
+    :func:`~hypergap.pipeline.uptodate.run_key` they are returned as they are (no stage is
+    loaded, no file written); delete any output file, or change an input, to run again.
     """
-    with output_folder(out):
-        return _run(cfg, Path(out), verbosity)
-
-
-def _run(cfg: RunConfig, out: Path, verbosity: int) -> RunSummary:
     t_start = time.perf_counter()
-    cache = out / ".cache"
-    runner = Runner(StageStore(cache / "stages"), verbosity=verbosity)
-    failures: list[dict] = []
+    with output_folder(out):
+        out = Path(out)
+        key = run_key(cfg)
+        stored = stored_run(out, key)
+        if stored is not None:
+            return _up_to_date(stored, out, verbosity, t_start)
+        from hypergap.pipeline.chain import execute  # every stage's code: only when needed
 
-    vehicle = full = sur = full_trim = fidelity = None
-    if cfg.model_path is not None:
-        # a model-file run: no geometry, full model or surrogate; the model is the given file
-        model_file = loads_model_file(cfg.model_text, source=str(cfg.model_path))
-        key_s = content_hash("model", cfg.model_text, __version__)
-        model = FlightModel.from_model_file(model_file, earth=cfg.run.earth)
-    else:
-        vehicle, full = vehicle_and_full_model(runner, cfg)
-        # the surrogate, judged by the nu-gap along the ascent (issue #16); a refined surrogate
-        # replaces the fitted one for every later stage (pipeline.model_chain)
-        chain = _required("surrogate", lambda: surrogate_chain(runner, cfg, full, cache))
-        if chain.fidelity_error is not None:
-            failures.append(failure_record("surrogate fidelity", chain.fidelity_error))
-        sur, fidelity, model_file, model, key_s = (chain.surrogate, chain.fidelity,
-                                                   chain.model_file, chain.model, chain.key)
-
-    trim_rows = _required("trim table", lambda: runner.timed(
-        "trim table", lambda: stages.table2(model, cfg)))
-    if full is not None:
-        full_trim = _required("full-model trim", lambda: _full_trim_stage(runner, cfg, full))
-    envelope = _required("trim envelope", lambda: runner.timed(
-        "trim envelope", lambda: stages.envelope_table(model, cfg)))
-    lpv_env = Envelope.from_mach(cfg.envelope.mach, cfg.envelope.altitude)
-    lpv = _required("lpv grid", lambda: runner.timed("lpv grid", lambda: build_lpv_grid(
-        model, lpv_env, cfg.lpv.eps_max, metric=cfg.lpv.metric,
-        bounds=stages.trim_bounds(cfg))))
-
-    design_start = design_end = sim = schedule = boundaries = None
-    plan = _attempt(failures, "ascent plan",
-                    lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
-    heating = None
-    if plan is not None and vehicle is not None:  # the nose radius is the vehicle's
-        heating = stagnation_heating(plan, vehicle.config.fuselage.nose_radius,
-                                     limit=cfg.ascent.max_heat_flux or None)
-    if plan is not None:
-        def design_at(name: str, i: int):
-            return stages.design_controller(
-                model, cfg, name, float(plan.velocity[i]), float(plan.altitude[i]),
-                guess=(plan.alpha[i], plan.delta_e[i], plan.phi[i]))
-
-        design_start = _attempt(failures, "controller (ascent start)", lambda: runner.timed(
-            "controller", lambda: design_at("ascent start", 0)))
-        design_end = _attempt(failures, "controller (terminal point)",
-                              lambda: design_at("terminal point", -1))
-    upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
-    if design_start is not None:
-        sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
-            runner, cfg, model, plan, design_start, upstream))
-        st = _attempt(failures, "scheduled control", lambda: ascent_robustness.schedule_stage(
-            runner, cfg, model, plan, upstream))
-        schedule = None if st is None else st[1]
-        st = _attempt(failures, "boundary validation", lambda: ascent_robustness.boundary_stage(
-            runner, cfg, model, design_start, upstream))
-        boundaries = None if st is None else st[1]
-    robust = _robustness_stages(runner, cfg, model,
-                                [d for d in (design_start, design_end) if d is not None], plan,
-                                upstream, failures)
-
-    outputs = Outputs(
-        cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,
-        trim_rows=trim_rows, full_trim=full_trim, envelope=envelope, lpv=lpv, plan=plan,
-        designs=tuple(d for d in (design_start, design_end) if d is not None),
-        simulation=sim, robustness=tuple(robust), failures=tuple(failures),
-        fidelity=fidelity, schedule=schedule, boundaries=boundaries, heating=heating,
-    )
-    return _finish(outputs, out, runner, t_start)
+        return execute(cfg, out, verbosity, key)
 
 
-def _finish(outputs: Outputs, out: Path, runner: Runner, t_start: float) -> RunSummary:
-    """Write the outputs into the staging folder, then the manifest, and move them in place."""
-    cfg, failures = outputs.cfg, list(outputs.failures)
-    staging = out / ".staging"
-    if staging.exists():  # left by an interrupted run (the folder lock excludes a live one)
-        shutil.rmtree(staging)
-    figure_cache = FigureCache(out / ".cache" / "figures")
-    results = runner.timed("report", lambda: write_outputs(outputs, staging, runner,
-                                                           figure_cache))
+def _up_to_date(stored: StoredRun, out: Path, verbosity: int, t_start: float) -> RunSummary:
+    """The summary of an earlier run whose outputs are this run's (nothing recomputed); its
+    steps are listed as cached when verbose, as every step taken from a cache is."""
+    runner = Runner(StageStore(out / ".cache" / "stages"), verbosity=verbosity)
+    for stage in stored.manifest.get("stages", ()):
+        if isinstance(stage, dict) and isinstance(stage.get("name"), str):
+            runner.record(stage["name"], str(stage.get("key", "")), 0.0, True)
     seconds = time.perf_counter() - t_start
-    results["timings"] = {r.name: round(r.seconds, 4) for r in runner.records}
-    results["timings"]["peak_memory_mib"] = round(peak_memory_mib(), 1)
-    results["timings"]["total"] = round(seconds, 3)
-    manifest = {
-        "hypergap_version": __version__, "python": sys.version.split()[0],
-        "platform": platform.platform(), "numpy": np.__version__,
-        "config_source": cfg.source or "built-in default", "config_hash": cfg.hash,
-        "config_text": cfg.text, "seed": cfg.run.seed,
-        "stages": [r.__dict__ for r in runner.records], "peak_memory_mib": peak_memory_mib(),
-        "total_seconds": seconds, "failures": failures,
-    }
-    finalize(staging, out, results, manifest)
-    runner.log(f"[green]wrote[/green] {out / 'report.html'} ({seconds:.1f} s)")
+    failures = tuple(f for f in stored.results.get("failures", ()) if isinstance(f, dict))
+    runner.log(f"[green]up to date[/green] {out / 'report.html'}: configuration, input files "
+               f"and code unchanged since the run that wrote it ({seconds:.2f} s)")
     for f in failures:
-        runner.log(f"[yellow]could not complete[/yellow] {f['stage']}: {f['reason']}")
-    return RunSummary(out=out, results=results, ok=not failures, seconds=seconds,
-                      failures=tuple(failures))
+        runner.log(f"[yellow]could not complete[/yellow] {f.get('stage')}: {f.get('reason')}")
+    return RunSummary(out=out, results=stored.results, ok=not failures, seconds=seconds,
+                      failures=failures)
 
 
-def vehicle_and_full_model(runner: Runner, cfg: RunConfig):
-    """The vehicle, parsed from the text the configuration hashed (read once at load), and
-    its full aero-propulsive model."""
-    source = str(cfg.vehicle_path) if cfg.vehicle_path else "default_vehicle.toml"
-    try:
-        vehicle_data = tomllib.loads(cfg.vehicle_text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("run.vehicle", f"{source}: invalid TOML: {exc}") from exc
-    vehicle = geometry_stage(runner, parse_vehicle_config(vehicle_data, path=source,
-                                                          text=cfg.vehicle_text))
-    full = _required("full model", lambda: runner.timed("full model", lambda: FullModel(vehicle)))
-    return vehicle, full
-
-
-def geometry_stage(runner: Runner, vehicle_cfg: VehicleConfig) -> Vehicle:
-    """The geometry stage: the vehicle of a validated vehicle configuration (timed; a
-    StageFailure is tagged ``geometry``); ``hypergap run`` and ``hypergap geometry`` both
-    run it."""
-    return _required("geometry", lambda: runner.timed(
-        "geometry", lambda: build_vehicle(vehicle_cfg)))

@@ -1,7 +1,7 @@
 """The computations of ``hypergap run``, one function per stage, on validated inputs.
 
 Each function takes the run configuration and the objects of the stages it reads and returns a
-frozen result.  :mod:`hypergap.pipeline.run` wires them together, caches the expensive ones and
+frozen result.  :mod:`hypergap.pipeline.chain` wires them together, caches the expensive ones and
 writes the outputs.
 """
 
