@@ -80,3 +80,31 @@ def test_boundary_reports_trim_limits():
     assert b.increase == np.inf and b.decrease == np.inf
     # 1 (design) + 6 steps up + 5 steps down to 500 m/s (the last one finds no plant)
     assert b.evaluations == 11
+
+
+def test_points_without_a_plant_carry_the_reason_of_their_trim():
+    # issue 14: every dropped map point says why; the trim outcome of each point decides it
+    from hypergap.analysis.robustness import PointStatus
+    from hypergap.dynamics.trim_types import TrimStatus
+
+    K = control.ss([], [], [], [[1.0]])
+    vel = np.array([900.0, 1000.0, 1100.0])
+    alt = np.array([24000.0, 25000.0])
+    plants = [[family(v, h) for v in vel] for h in alt]
+    trims = np.full((2, 3), TrimStatus.OK, dtype=object)
+    for (a, v), why in {(0, 0): TrimStatus.OUT_OF_DOMAIN, (0, 2): TrimStatus.NOT_CONVERGED,
+                        (1, 0): TrimStatus.BOUND_ACTIVE, (1, 2): TrimStatus.OK}.items():
+        trims[a, v] = why
+        plants[a][v] = None  # (1, 2): a trim read OK whose plant was refused later
+    rmap = robustness_map(family, K, 1000.0, 25000.0, vel, alt, plants=plants,
+                          trim_status=trims, name="toy")
+    assert [[PointStatus(int(c)) for c in row] for row in rmap.status] == [
+        [PointStatus.OUT_OF_DOMAIN, PointStatus.OK, PointStatus.NOT_CONVERGED],
+        [PointStatus.BOUND_ACTIVE, PointStatus.OK, PointStatus.NO_TRIM]]
+    assert rmap.theorem.points == 2 and np.isnan(rmap.ncsm[0, 0])
+    assert all(PointStatus.of_trim(t) is not PointStatus.OK or t is TrimStatus.OK
+               for t in TrimStatus)
+    assert all(s.reason for s in PointStatus if s is not PointStatus.OK)
+    with pytest.raises(Exception, match="trim_status"):
+        robustness_map(family, K, 1000.0, 25000.0, vel, alt, plants=plants,
+                       trim_status=trims[:1], name="toy")

@@ -22,11 +22,11 @@ from hypergap.report.html import HtmlReport
 REPR = re.compile(r"\([-+]?[0-9.e+-]+[-+][0-9.e+-]*j\)")
 
 
-def _map(no_trim=()):
+def _map(no_trim=(), code=PointStatus.NO_TRIM):
     v, h = np.linspace(1800.0, 2400.0, 41), np.linspace(22e3, 28e3, 41)
     status = np.zeros((41, 41), int)
     for a, k in no_trim:
-        status[a, k] = PointStatus.NO_TRIM.value
+        status[a, k] = code.value
     nan = np.where(status == 0, 0.05, np.nan)
     return RobustnessMap("ascent start", 1933.0, 23495.0, v, h, nan, nan, 0.083,
                          status == 0, status, TheoremCheck(1681 - len(no_trim), 1679, 0, 300,
@@ -39,6 +39,19 @@ def test_untrimmed_map_points_are_counted_and_located():
     assert "V = 2400 m/s, h = 22000 m" in text and "V = 1800 m/s, h = 28000 m" in text
     assert "marked x on the maps" in text and "trim bounds" in text
     assert _map_points_text(_map()).endswith("41 x 41 = 1681 points, all trimmed.")
+
+
+def test_untrimmed_map_points_say_why_each_did_not_trim():
+    rmap = _map(no_trim=((0, 40), (40, 0)), code=PointStatus.OUT_OF_DOMAIN)
+    status = rmap.status.copy()
+    status[5, 5] = PointStatus.NOT_CONVERGED.value
+    rmap = RobustnessMap(rmap.name, rmap.design_velocity, rmap.design_altitude,
+                         rmap.velocities, rmap.altitudes, rmap.ncsm, rmap.nu_gap,
+                         rmap.ncsm_design, status == 0, status, rmap.theorem)
+    text = _map_points_text(rmap)
+    assert "3 without a plant" in text
+    assert "2 with Mach or altitude outside the model's domain: V = " in text
+    assert "1 with the trim iterations did not converge: V = 1875 m/s, h = 22750 m" in text
 
 
 def _study(name, t, margin):

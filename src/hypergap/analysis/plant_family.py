@@ -93,18 +93,26 @@ def scaled_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
     """Scaled loop plants at many conditions: one vectorized trim (warm-started from
     ``guess``, (n, 3) alpha, delta_e, phi), one vectorized linearization; None where no trim
     exists strictly inside ``bounds``."""
+    return _trimmed_plants(model, bounds, scaling, velocity, altitude, gamma, guess)[0]
+
+
+def _trimmed_plants(model, bounds, scaling, velocity, altitude, gamma, guess):
+    """:func:`scaled_plants` and the trim status of each condition."""
     sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
     ok = sol.ok
     a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
                                   outputs=("V", "h"))
-    return [scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs) if ok[k]
-            else None for k in range(ok.size)]
+    return ([scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs) if ok[k]
+             else None for k in range(ok.size)], sol.status)
 
 
 def grid_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling, velocities,
-                altitudes, *, guess=None) -> list[list]:
-    """:func:`scaled_plants` of level flight on a (velocity, altitude) grid, ``[alt][vel]``."""
+                altitudes, *, guess=None) -> tuple[list[list], np.ndarray]:
+    """:func:`scaled_plants` of level flight on a (velocity, altitude) grid, ``[alt][vel]``,
+    and the (n_alt, n_vel) object array of each point's :class:`~hypergap.dynamics.TrimStatus`
+    (why a point has no plant: :func:`hypergap.analysis.robustness_map`'s ``trim_status``)."""
     vv, hh = np.meshgrid(velocities, altitudes)
-    flat = scaled_plants(model, bounds, scaling, vv.ravel(), hh.ravel(), guess=guess)
+    flat, status = _trimmed_plants(model, bounds, scaling, vv.ravel(), hh.ravel(), 0.0, guess)
     n_v = len(velocities)
-    return [flat[i * n_v:(i + 1) * n_v] for i in range(len(altitudes))]
+    return ([flat[i * n_v:(i + 1) * n_v] for i in range(len(altitudes))],
+            np.asarray(status, dtype=object).reshape(vv.shape))

@@ -26,6 +26,7 @@ import numpy as np
 from hypergap._blas import single_blas_threaded
 from hypergap.analysis._bracket import bracket_roots
 from hypergap.analysis.closed_loop import is_internally_stable
+from hypergap.dynamics.trim_types import TrimStatus
 from hypergap.records import Record
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
 from hypergap.units import to_db
@@ -48,10 +49,37 @@ PlantFamily = Callable[[float, float], object]
 
 
 class PointStatus(Enum):
-    """Outcome at one map point."""
+    """Outcome at one map point: a plant, or why the level-flight trim there gave none.
+
+    The codes are stored in :attr:`RobustnessMap.status`; every code but ``OK`` means the
+    point has no plant (no gap, no margin).  :meth:`of_trim` maps a
+    :class:`~hypergap.dynamics.TrimStatus` onto them.
+    """
 
     OK = 0
-    NO_TRIM = 1
+    NO_TRIM = 1        #: no trim inside the bounds (the residual is left at a bound)
+    BOUND_ACTIVE = 2   #: trimmed, but alpha, delta_e or phi sits on its trim bound
+    OUT_OF_DOMAIN = 3  #: Mach or altitude outside the model's domain
+    NOT_CONVERGED = 4  #: the trim's Newton iterations did not converge
+
+    @classmethod
+    def of_trim(cls, status: TrimStatus) -> PointStatus:
+        """The map status of a trim outcome."""
+        return {TrimStatus.OK: cls.OK, TrimStatus.INFEASIBLE: cls.NO_TRIM,
+                TrimStatus.BOUND_ACTIVE: cls.BOUND_ACTIVE,
+                TrimStatus.OUT_OF_DOMAIN: cls.OUT_OF_DOMAIN,
+                TrimStatus.NOT_CONVERGED: cls.NOT_CONVERGED}[TrimStatus(status)]
+
+    @property
+    def reason(self) -> str:
+        """Why a point has no plant, in words (empty for ``OK``)."""
+        return {PointStatus.OK: "",
+                PointStatus.NO_TRIM: "no level-flight trim with alpha, delta_e and phi inside "
+                                     "the trim bounds",
+                PointStatus.BOUND_ACTIVE: "trimmed only with alpha, delta_e or phi on a trim "
+                                          "bound (no control margin)",
+                PointStatus.OUT_OF_DOMAIN: "Mach or altitude outside the model's domain",
+                PointStatus.NOT_CONVERGED: "the trim iterations did not converge"}[self]
 
 
 class Axis(Enum):
@@ -240,6 +268,7 @@ def robustness_map(
     altitudes,
     *,
     plants=None,
+    trim_status=None,
     name: str = "design point",
     sign: int = -1,
     tol: float = 1e-6,
@@ -258,6 +287,10 @@ def robustness_map(
         Grid vectors [m/s], [m].
     plants : nested list, optional
         Precomputed plants ``plants[a][v]`` (then ``plant_at`` only gives the design plant).
+    trim_status : array_like of TrimStatus, optional
+        The trim outcome behind each of ``plants`` (``[a][v]``,
+        :func:`hypergap.analysis.plant_family.grid_plants`): the status of a point without a
+        plant says why (:meth:`PointStatus.of_trim`); without it such a point is ``NO_TRIM``.
     name : str
         Label for reports.
     sign : {-1, +1}
@@ -289,7 +322,13 @@ def robustness_map(
     pm = plant_margins(design, controller, flat, sign=sign, tol=tol)
     have, gaps, gaps_upper, ncsm, stable = (pm.available, pm.nu_gap, pm.nu_gap_upper, pm.ncsm,
                                             pm.stable)
-    status = np.where(have, PointStatus.OK.value, PointStatus.NO_TRIM.value)
+    why = (np.full(have.shape, PointStatus.NO_TRIM.value) if trim_status is None else
+           np.array([PointStatus.of_trim(t).value for t in np.asarray(trim_status).ravel()]))
+    if why.size != have.size:
+        raise InputError("trim_status", f"trim_status must be a {shape[0]} x {shape[1]} array")
+    # a point without a plant whose trim reads OK had it refused later (e.g. linearization)
+    status = np.where(have, PointStatus.OK.value,
+                      np.where(why == PointStatus.OK.value, PointStatus.NO_TRIM.value, why))
     # certified only when b exceeds the proven upper bound of nu (the values are lower bounds)
     guaranteed = have & (b_design > np.where(have, gaps_upper, np.inf))
     theorem = TheoremCheck(

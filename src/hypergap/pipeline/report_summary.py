@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from hypergap import paper
 from hypergap.analysis.boundaries import BoundaryValidation
 from hypergap.analysis.robustness import PointStatus
@@ -227,16 +229,21 @@ def _trim_coverage(o) -> str:
 
 def _map_points_text(rmap) -> str:
     n_h, n_v = rmap.status.shape
-    bad = rmap.status == PointStatus.NO_TRIM.value
     head = (f"Robustness map of the controller at the {rmap.name}: {n_v} x {n_h} = "
             f"{n_v * n_h} points")
+    status = np.asarray(rmap.status)
+    bad = status != PointStatus.OK.value
     if not bad.any():
         return head + ", all trimmed."
-    where = [(rmap.velocities[v], rmap.altitudes[a]) for a, v in zip(*bad.nonzero())]
-    listed = "; ".join(f"V = {vel:.0f} m/s, h = {h:.0f} m" for vel, h in where[:10])
-    return (head + f", {int(bad.sum())} without a plant (no level-flight trim with alpha, "
-            f"delta_e and phi inside the trim bounds; marked x on the maps): {listed}"
-            + ("; ..." if len(where) > 10 else "") + ".")
+    groups = []
+    for code in np.unique(status[bad]):
+        where = [(rmap.velocities[v], rmap.altitudes[a]) for a, v in zip(*(status == code)
+                                                                           .nonzero())]
+        listed = "; ".join(f"V = {vel:.0f} m/s, h = {h:.0f} m" for vel, h in where[:10])
+        groups.append(f"{len(where)} with {PointStatus(int(code)).reason}: {listed}"
+                      + ("; ..." if len(where) > 10 else ""))
+    return (head + f", {int(bad.sum())} without a plant (marked x on the maps): "
+            + "; ".join(groups) + ".")
 
 
 def _heating(o) -> str:

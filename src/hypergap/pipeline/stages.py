@@ -268,9 +268,10 @@ def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
                                      altitude_span=rb.altitude_span_m, grid=rb.grid)
     # no warm start: the grid reaches far from the design point, and the multi-start trim
     # (docs/dynamics.md) finds every trim there is inside the bounds
-    plants = grid_plants(model, trim_bounds(cfg), plant_scaling(cfg), velocities, altitudes)
+    plants, status = grid_plants(model, trim_bounds(cfg), plant_scaling(cfg), velocities,
+                                 altitudes)
     rmap = robustness_map(plant_at, k, v0, h0, velocities, altitudes, plants=plants,
-                          name=design.name)
+                          trim_status=status, name=design.name)
     alt_b, vel_b = margin_boundaries(model, cfg, design, plant_at=plant_at)
     path = None if plan is None else path_margins(
         model, trim_bounds(cfg), plant_scaling(cfg), design.trim, design.controller, plan)

@@ -1,8 +1,8 @@
 """Robustness maps: NCSM and nu-gap (paper Figures 7-8) and the gap margin (Figure 9).
 
-Map points where the vehicle did not trim (:attr:`PointStatus.NO_TRIM`) carry no plant; they are
-marked with a grey cross and counted in the legend ("no trim (N points)") instead of being left
-as white notches in the filled contours.
+Map points where the vehicle did not trim (any :class:`PointStatus` but ``OK``) carry no
+plant; they are marked with a grey cross and counted in the legend ("no trim (N points)")
+instead of being left as white notches in the filled contours.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ NO_TRIM_LABEL = "no trim ({n} points)"
 
 def _mark_no_trim(ax, rmap: RobustnessMap, vv, hh) -> int:
     """Cross every untrimmed point; return how many there are."""
-    bad = np.asarray(rmap.status) == PointStatus.NO_TRIM.value
+    bad = np.asarray(rmap.status) != PointStatus.OK.value
     n = int(bad.sum())
     if n:
         ax.plot(vv[bad], hh[bad], "X", mfc="k", mec="w", mew=0.8, ms=8, ls="none",
