@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hypergap.validation import InputError, check_array, check_choice, check_range
 
@@ -32,3 +34,22 @@ def test_shape_and_choice():
         check_array("vertices", np.zeros((4, 2)), shape=(-1, 3))
     with pytest.raises(InputError, match="side = 'up'"):
         check_choice("side", "up", ["left", "right"])
+
+
+@settings(max_examples=400, deadline=None, database=None)
+@given(x=st.floats(allow_nan=True, allow_infinity=True),
+       lo=st.one_of(st.none(), st.floats(-1e3, 1e3), st.just(-np.inf)),
+       hi=st.one_of(st.none(), st.floats(-1e3, 1e3), st.just(np.inf)),
+       lo_open=st.booleans(), hi_open=st.booleans())
+def test_check_range_float_path_agrees_with_the_array_path(x, lo, hi, lo_open, hi_open):
+    # a Python float takes a fast path (trim and simulation loops); it must accept and refuse
+    # exactly what the array path does
+    def outcome(value):
+        try:
+            out = check_range("x", value, lo, hi, lo_open=lo_open, hi_open=hi_open)
+        except InputError as exc:
+            assert exc.field == "x"
+            return ("refused", None)
+        return ("ok", float(np.asarray(out).ravel()[0]))
+
+    assert outcome(x) == outcome(np.array([x]))

@@ -18,6 +18,8 @@ All functions are vectorized: a scalar in gives floats out, an array in gives ar
 
 from __future__ import annotations
 
+import bisect
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -193,6 +195,28 @@ def _out(x: np.ndarray, scalar: bool):
     return float(x) if scalar else x
 
 
+_H_BASE_LIST = [float(x) for x in _H_BASE]
+
+
+def _standard_atmosphere_point(z: float) -> AtmosphereState:
+    """:func:`standard_atmosphere` at one altitude in range, in Python floats (the same
+    equations and constants; a few microseconds instead of the array path's overhead)."""
+    hp = EARTH_RADIUS * z / (EARTH_RADIUS + z)
+    i = min(max(bisect.bisect_right(_H_BASE_LIST, hp) - 1, 0), 6)
+    lapse, t_b, p_b = float(_LAPSE[i]), float(_T_BASE[i]), float(_P_BASE[i])
+    dh = hp - _H_BASE_LIST[i]
+    t_m = t_b + lapse * dh
+    pressure = (p_b * math.exp(-_GMR * dh / t_b) if lapse == 0.0 else
+                p_b * (t_b / t_m) ** (_GMR / lapse))
+    mw = 1.0 if z < _MW_Z[0] else float(np.interp(z, _MW_Z, _MW_RATIO))
+    temperature = t_m * mw
+    return AtmosphereState(
+        altitude=z, geopotential_altitude=hp, temperature=temperature, pressure=pressure,
+        density=pressure * M0 / (R_STAR * t_m),
+        speed_of_sound=math.sqrt(GAMMA_AIR * R_STAR * t_m / M0),
+        dynamic_viscosity=SUTHERLAND_BETA * temperature**1.5 / (temperature + SUTHERLAND_S))
+
+
 def standard_atmosphere(h) -> AtmosphereState:
     """U.S. Standard Atmosphere 1976 at geometric altitude(s) 0 to 86,000 m.
 
@@ -218,6 +242,8 @@ def standard_atmosphere(h) -> AtmosphereState:
     """
     z = check_range("altitude", h, 0.0, MAX_ALTITUDE, unit="m")
     scalar = np.ndim(z) == 0
+    if scalar:  # one point (trim and simulation loops): the same equations on floats
+        return _standard_atmosphere_point(float(z))
     z = np.asarray(z, dtype=float)
     hp = EARTH_RADIUS * z / (EARTH_RADIUS + z)
     # Layer index: the last layer whose base lies at or below H (H <= 84.852 km by range).

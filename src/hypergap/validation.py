@@ -174,6 +174,13 @@ def check_range(
         If any entry is NaN, infinite or outside the range, or the value is not a number
         (booleans and strings are refused, not converted, also inside lists).
     """
+    if type(value) is float or type(value) is np.float64:  # noqa: E721  (not bool, not int)
+        # the one-point calls of the trim and simulation loops: the same test on a float
+        x = float(value)
+        if (x == x and not (hi is None and x == np.inf) and not (lo is None and x == -np.inf)
+                and (lo is None or (x > lo if lo_open else x >= lo))
+                and (hi is None or (x < hi if hi_open else x <= hi))):
+            return x
     arr = _as_float_array(name, value)
     bad = np.isnan(arr)
     # an unbounded side (None) means "any finite value"; infinity is admitted only by an
