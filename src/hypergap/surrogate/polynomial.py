@@ -193,13 +193,7 @@ class Polynomial(Record):
 
     # -- evaluation ---------------------------------------------------------------------------
     def _stack(self, alpha, delta_e, mach, phi, altitude) -> list[np.ndarray]:
-        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
-                                     for v in (alpha, delta_e, mach, phi, altitude)))
-        if self.has_negative_mach_powers and np.any(args[MACH_INDEX] <= 0.0):
-            bad = float(args[MACH_INDEX][args[MACH_INDEX] <= 0.0].ravel()[0])
-            raise InputError("mach", f"mach = {bad:.6g} is outside the allowed range (0, inf) "
-                                     f"of a polynomial with negative Mach powers")
-        return args
+        return stack_variables((alpha, delta_e, mach, phi, altitude), self.has_negative_mach_powers)
 
     def evaluate(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """Value of the polynomial, broadcast over the inputs.
@@ -265,6 +259,17 @@ class Polynomial(Record):
         return Polynomial(self.coefficients * scale, self.powers)
 
 
+def stack_variables(values, negative_mach: bool) -> list[np.ndarray]:
+    """The five variables as broadcast float arrays; a Mach <= 0 is refused when a term has a
+    negative Mach power (``negative_mach``)."""
+    args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
+    if negative_mach and np.any(args[MACH_INDEX] <= 0.0):
+        bad = float(args[MACH_INDEX][args[MACH_INDEX] <= 0.0].ravel()[0])
+        raise InputError("mach", f"mach = {bad:.6g} is outside the allowed range (0, inf) "
+                                 f"of a polynomial with negative Mach powers")
+    return args
+
+
 class _PowerCache:
     """Integer powers of the variables, each computed once per call."""
 
@@ -299,6 +304,9 @@ def _evaluate(coefficients: np.ndarray, powers: np.ndarray, args: list[np.ndarra
               tables=None) -> np.ndarray:
     """sum_t c_t prod_j x_j^p_tj, vectorized over the points and the terms.
 
+    ``coefficients`` of shape (n_terms,) give the broadcast shape of the inputs; of shape
+    (n_terms, k) (k polynomials on the same monomials) that shape followed by k.
+
     Each variable's distinct powers are computed once ((n, k_j) tables; a negative power as
     the reciprocal of the positive one; a zero power is 1, also for a NaN input, which that
     term then does not depend on); the monomials are gathered from them, (n, n_terms), and
@@ -315,8 +323,9 @@ def _evaluate(coefficients: np.ndarray, powers: np.ndarray, args: list[np.ndarra
         col = xp[:, index]
         mono = col if mono is None else mono * col
     if mono is None:  # constant (or empty) polynomial
-        return np.full(shape, float(np.sum(coefficients)))
-    return (mono @ coefficients).reshape(shape)
+        return np.broadcast_to(np.sum(coefficients, axis=0), shape + coefficients.shape[1:]
+                               ).copy()
+    return (mono @ coefficients).reshape(shape + coefficients.shape[1:])
 
 
 def monomial_matrix(powers: np.ndarray, X: np.ndarray) -> np.ndarray:

@@ -1,0 +1,73 @@
+"""Several polynomials of the same five flight variables, evaluated together.
+
+A flight model evaluates its four coefficients (and their pitch-rate parts) at every call of a
+trim or simulation loop; at one flight condition a :class:`~hypergap.surrogate.Polynomial`
+call costs its per-call overhead (broadcasting, a few array operations per variable), eight
+times over.  :class:`PolynomialSet` computes the union of the polynomials' monomials once and
+multiplies it by the (n_monomials, k) coefficient matrix: the same sums, one call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from hypergap.surrogate.polynomial import (
+    MACH_INDEX,
+    Polynomial,
+    _evaluate,
+    _power_tables,
+    stack_variables,
+)
+
+__all__ = ["PolynomialSet"]
+
+
+@dataclass(frozen=True, eq=False)
+class PolynomialSet:
+    """k polynomials on the union of their monomials.
+
+    Attributes
+    ----------
+    powers : numpy.ndarray
+        (n_monomials, 5) distinct integer powers over :data:`hypergap.vocabulary.VARIABLES`.
+    coefficients : numpy.ndarray
+        (n_monomials, k): column i holds polynomial i's coefficients (0 where it lacks the
+        monomial).
+    """
+
+    powers: np.ndarray
+    coefficients: np.ndarray
+
+    @classmethod
+    def of(cls, polynomials: Sequence[Polynomial]) -> PolynomialSet:
+        """The set of ``polynomials``, in that order."""
+        rows = [p.powers for p in polynomials if p.n_terms]
+        powers = (np.unique(np.concatenate(rows), axis=0) if rows else
+                  np.zeros((0, 5), dtype=np.int64))
+        index = {tuple(r): i for i, r in enumerate(powers.tolist())}
+        coef = np.zeros((powers.shape[0], len(polynomials)))
+        for k, p in enumerate(polynomials):
+            for c, r in zip(p.coefficients, p.powers.tolist()):
+                coef[index[tuple(r)], k] = c
+        out = cls(powers, coef)
+        object.__setattr__(out, "_tables", _power_tables(powers))
+        object.__setattr__(out, "_negative_mach", bool(np.any(powers[:, MACH_INDEX] < 0)))
+        return out
+
+    @property
+    def size(self) -> int:
+        """Number of polynomials k."""
+        return self.coefficients.shape[1]
+
+    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """Values of the k polynomials, shape (broadcast shape of the inputs) + (k,).
+
+        Parameters as :meth:`hypergap.surrogate.Polynomial.evaluate` (alpha, delta_e [rad],
+        mach, phi [-], altitude [m]); a Mach <= 0 is refused when a monomial has a negative
+        Mach power.
+        """
+        args = stack_variables((alpha, delta_e, mach, phi, altitude), self._negative_mach)
+        return _evaluate(self.coefficients, self.powers, args, self._tables)
