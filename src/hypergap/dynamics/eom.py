@@ -125,7 +125,11 @@ def forces(model, x, u) -> Forces:
     u : array_like
         Inputs [delta_e, phi] in [rad, -].
     """
-    x, u = _split(x, u)
+    return _forces(model, *_split(x, u))
+
+
+def _forces(model, x: np.ndarray, u: np.ndarray) -> Forces:
+    """:func:`forces` of states and inputs already checked and broadcast by ``_split``."""
     h, v, alpha = x[..., State.H], x[..., State.V], x[..., State.ALPHA]
     rho, a = model.atmosphere(h)
     mach = mach_number(v, a)
@@ -159,7 +163,7 @@ def derivatives(model, x, u) -> np.ndarray:
         [h', V', alpha', theta', q'] in [m/s, m/s^2, rad/s, rad/s, rad/s^2].
     """
     x, u = _split(x, u)
-    f = forces(model, x, u)
+    f = _forces(model, x, u)
     return _rates(model, x, f.lift, f.drag, f.thrust, f.pitching_moment)
 
 
