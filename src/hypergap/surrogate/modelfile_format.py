@@ -23,6 +23,7 @@ import numpy as np
 from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.records import Record
 from hypergap.surrogate.polynomial import Polynomial
+from hypergap.surrogate.polynomial_set import PolynomialSet
 from hypergap.validation import InputError
 from hypergap.vocabulary import (
     COEFFICIENT_NAMES,
@@ -145,6 +146,10 @@ class ModelFile(Record):
         object.__setattr__(self, "domain",
                            MappingProxyType({k: dom[k] for k in VARIABLES if k in dom}))
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
+        # the eight polynomials (C, then dC/dq_hat) evaluated in one call (not a field)
+        object.__setattr__(self, "_polynomials", PolynomialSet.of(
+            [self.coefficients[k] for k in COEFFICIENT_NAMES]
+            + [self.rate_coefficients[k] for k in COEFFICIENT_NAMES]))
 
     @property
     def has_rate_terms(self) -> bool:
@@ -165,15 +170,9 @@ class ModelFile(Record):
         q_hat : array_like
             Non-dimensional pitch rate q c_bar / (2 V) [-], positive nose up; default 0.
         """
-        args = (alpha, delta_e, mach, phi, altitude)
-        vals = []
-        for k in COEFFICIENT_NAMES:
-            v = self.coefficients[k].evaluate(*args)
-            rate = self.rate_coefficients[k]
-            if rate.n_terms:
-                v = v + np.asarray(q_hat) * rate.evaluate(*args)
-            vals.append(v)
-        return AeroCoefficients(*vals)
+        both = self._polynomials.evaluate(alpha, delta_e, mach, phi, altitude)  # (..., 8)
+        values = both[..., :4] + np.asarray(q_hat, dtype=float)[..., None] * both[..., 4:]
+        return AeroCoefficients(*(values[..., i] for i in range(4)))
 
     def gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> np.ndarray:
         """Exact partial derivatives w.r.t. the five flight variables at fixed q_hat, shape
