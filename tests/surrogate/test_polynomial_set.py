@@ -36,6 +36,12 @@ def test_each_column_is_its_polynomial(seed, k, n):
         # the same sum of the same products, in another order: equal to rounding
         scale = np.sum(np.abs(p.coefficients)) * 4.0e4 ** 2 * 12.0 ** 2 + 1.0
         np.testing.assert_allclose(got[..., i], want, rtol=1e-12, atol=1e-13 * scale)
+    grad = pset.gradient(*x)
+    assert grad.shape == shape + (k, 5)
+    for i, p in enumerate(polys):
+        want = p.gradient(*x)  # Polynomial's own analytic gradient, term by term
+        scale = np.sum(np.abs(p.coefficients)) * 4.0e4 ** 2 * 12.0 ** 3 + 1.0
+        np.testing.assert_allclose(grad[..., i, :], want, rtol=1e-12, atol=1e-13 * scale)
 
 
 def test_the_union_of_monomials_is_stored_once():

@@ -177,21 +177,14 @@ class ModelFile(Record):
     def gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> np.ndarray:
         """Exact partial derivatives w.r.t. the five flight variables at fixed q_hat, shape
         ``(4, ..., 5)`` (coefficient, points, variable)."""
-        args = (alpha, delta_e, mach, phi, altitude)
-        out = []
-        for k in COEFFICIENT_NAMES:
-            g = self.coefficients[k].gradient(*args)
-            rate = self.rate_coefficients[k]
-            if rate.n_terms:
-                g = g + np.asarray(q_hat)[..., None] * rate.gradient(*args)
-            out.append(g)
-        return np.stack(np.broadcast_arrays(*out))
+        both = self._polynomials.gradient(alpha, delta_e, mach, phi, altitude)  # (..., 8, 5)
+        q = np.asarray(q_hat, dtype=float)[..., None, None]
+        return np.moveaxis(both[..., :4, :] + q * both[..., 4:, :], -2, 0)
 
     def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """dC/dq_hat of (CL, CD, Cm, CT), shape ``(4, ...)`` [-] (exact: C is linear in q_hat)."""
-        args = (alpha, delta_e, mach, phi, altitude)
-        return np.stack(np.broadcast_arrays(
-            *(self.rate_coefficients[k].evaluate(*args) for k in COEFFICIENT_NAMES)))
+        both = self._polynomials.evaluate(alpha, delta_e, mach, phi, altitude)  # (..., 8)
+        return np.moveaxis(both[..., 4:], -1, 0)
 
     def in_domain(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """Boolean mask of the points inside every range of :attr:`domain` (broadcast)."""

@@ -44,17 +44,33 @@ class PolynomialSet:
     @classmethod
     def of(cls, polynomials: Sequence[Polynomial]) -> PolynomialSet:
         """The set of ``polynomials``, in that order."""
-        rows = [p.powers for p in polynomials if p.n_terms]
+        return cls._from_terms([(p.coefficients, p.powers) for p in polynomials])
+
+    @classmethod
+    def _from_terms(cls, columns, gradient: bool = True) -> PolynomialSet:
+        """The set of k columns, each (coefficients (n,), powers (n, 5)); with ``gradient``
+        also the set of their 5 k partial derivatives (``d/dx_j x_j^p = p x_j^(p-1)``)."""
+        rows = [pw for c, pw in columns if len(c)]
         powers = (np.unique(np.concatenate(rows), axis=0) if rows else
                   np.zeros((0, 5), dtype=np.int64))
         index = {tuple(r): i for i, r in enumerate(powers.tolist())}
-        coef = np.zeros((powers.shape[0], len(polynomials)))
-        for k, p in enumerate(polynomials):
-            for c, r in zip(p.coefficients, p.powers.tolist()):
-                coef[index[tuple(r)], k] = c
+        coef = np.zeros((powers.shape[0], len(columns)))
+        for k, (c, pw) in enumerate(columns):
+            for value, r in zip(c, np.asarray(pw).tolist()):
+                coef[index[tuple(r)], k] += value
         out = cls(powers, coef)
         object.__setattr__(out, "_tables", _power_tables(powers))
         object.__setattr__(out, "_negative_mach", bool(np.any(powers[:, MACH_INDEX] < 0)))
+        if gradient:
+            derived = []
+            for c, pw in columns:  # column order: polynomial, then variable
+                pw = np.asarray(pw, dtype=np.int64).reshape(-1, 5)
+                for j in range(5):
+                    keep = pw[:, j] != 0
+                    lowered = pw[keep].copy()
+                    lowered[:, j] -= 1
+                    derived.append((np.asarray(c)[keep] * pw[keep, j], lowered))
+            object.__setattr__(out, "_gradient", cls._from_terms(derived, gradient=False))
         return out
 
     @property
@@ -71,3 +87,9 @@ class PolynomialSet:
         """
         args = stack_variables((alpha, delta_e, mach, phi, altitude), self._negative_mach)
         return _evaluate(self.coefficients, self.powers, args, self._tables)
+
+    def gradient(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """Exact partial derivatives of the k polynomials with respect to the five variables,
+        shape (broadcast shape) + (k, 5) (per rad, per unit Mach, per unit phi, per m)."""
+        g = self._gradient.evaluate(alpha, delta_e, mach, phi, altitude)
+        return g.reshape(g.shape[:-1] + (self.size, 5))
