@@ -22,23 +22,34 @@ from hypergap.aero.integration import (
     load_weights,
     local_inclination,
 )
-from hypergap.aero.kernel import FrictionInputs, panel_chunk_loads
+from hypergap.aero.kernel import (
+    ChunkSums,
+    FrictionInputs,
+    FrictionState,
+    PanelGroup,
+    chunked_loads,
+    panel_chunk_loads,
+)
 from hypergap.aero.loads import PanelLoads, panel_loads
 from hypergap.aero.pressure import PanelFlag, PanelMethod, panel_pressure_coefficients
+from hypergap.aero.running_length import RunningLengths, running_lengths
 from hypergap.aero.viscous import (
     Freestream,
     ViscousSettings,
     WallTemperatureMode,
     friction_coefficients,
     friction_stress,
-    running_lengths,
 )
 
 __all__ = [
     "PanelCoefficients",
     "BoundaryLayerRegime",
     "Freestream",
+    "ChunkSums",
     "FrictionInputs",
+    "FrictionState",
+    "PanelGroup",
+    "RunningLengths",
     "ViscousSettings",
     "WallTemperatureMode",
     "flat_plate_skin_friction",
@@ -54,6 +65,7 @@ __all__ = [
     "integrate_loads",
     "load_weights",
     "local_inclination",
+    "chunked_loads",
     "panel_chunk_loads",
     "panel_loads",
     "panel_pressure_coefficients",

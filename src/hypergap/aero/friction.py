@@ -68,25 +68,57 @@ def sutherland_viscosity(temperature):
     return SUTHERLAND_BETA * t * np.sqrt(t) / (t + SUTHERLAND_S)
 
 
-def _eckert_laminar(mach, re_x, t_e, t_w, mu_e=None):
-    t_star = t_e * (0.5 + 0.039 * mach * mach + 0.5 * t_w / t_e)
+def _eckert_laminar(me2, re_x, t_e, t_w, mu_e=None):
+    """Eckert's reference-temperature laminar cf from the edge Mach number squared ``me2``."""
+    t_star = t_e * (0.5 + 0.039 * me2 + 0.5 * t_w / t_e)
     mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
     c_star = (t_e / t_star) * (sutherland_viscosity(t_star) / mu_e)
     return 0.664 * np.sqrt(c_star / re_x)
 
 
 def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
-    """van Driest II (White 2006, section 7-8.3), with asin A + asin B evaluated as one atan2.
+    """van Driest II (White 2006, section 7-8.3): cf from the transformed plate."""
+    f_c, re_t = van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e)
+    ln = np.log(0.06 * re_t)
+    return 0.455 / (ln * ln * f_c)
+
+
+def _van_driest_ii_fc(rm, sqrt_rm, ratio):
+    """F_c of van Driest II from r m, sqrt(r m) and T_e/T_w, with asin A + asin B as one atan.
 
     With s = sqrt(T_e/T_w) one has 1 + b - a^2 = s^2, sqrt(1 - B^2) = 2a/D and
     sqrt(1 - A^2) = 2 a s / D (D = sqrt(b^2 + 4 a^2)), so
     sin(asin A + asin B) = 2a (2a^2 - b + b s) / D^2 and
-    cos(asin A + asin B) = (4 a^2 s - (2a^2 - b) b) / D^2: the sum is atan2 of the two
-    numerators (no clipping, one inverse trigonometric call).
+    cos(asin A + asin B) = (4 a^2 s - (2a^2 - b) b) / D^2: the sum is the polar angle of the
+    two numerators (no clipping, one inverse trigonometric call: atan of their quotient, moved
+    by +-pi where the cosine is negative, as atan2 would).  a = sqrt(r m) s.
     """
-    f_c, re_t = van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e)
-    ln = np.log(0.06 * re_t)
-    return 0.455 / (ln * ln * f_c)
+    shape = np.broadcast_shapes(np.shape(rm), np.shape(sqrt_rm), np.shape(ratio))
+    ratio = np.atleast_1d(ratio)  # 0-d inputs: the in-place steps need arrays
+    sr = np.sqrt(ratio)
+    a2 = rm * ratio
+    b = ratio + a2
+    b -= 1.0  # T_aw/T_w - 1
+    c = 2.0 * a2
+    c -= b
+    sin_n = b * sr
+    sin_n += c
+    sin_n *= sqrt_rm
+    sin_n *= sr
+    sin_n *= 2.0
+    cos_n = a2 * sr
+    cos_n *= 4.0
+    c *= b
+    cos_n -= c
+    back = np.flatnonzero(cos_n < 0.0)
+    turn = np.copysign(np.pi, sin_n.flat[back]) if back.size else None
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.divide(sin_n, cos_n, out=sin_n)
+    np.arctan(s, out=s)
+    if back.size:  # the second and third quadrants, as atan2
+        s.flat[back] += turn
+    s *= s
+    return np.divide(rm, s, out=s).reshape(shape)
 
 
 def van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e=None):
@@ -97,12 +129,7 @@ def van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e=None):
     plate, the argument of the incompressible law.
     """
     rm = TURBULENT_RECOVERY_FACTOR * 0.5 * (gamma - 1.0) * mach * mach
-    ratio = t_e / t_w
-    a2 = rm * ratio
-    b = ratio + a2 - 1.0  # T_aw/T_w - 1
-    c = 2.0 * a2 - b
-    s = np.arctan2(2.0 * np.sqrt(a2) * (c + b * np.sqrt(ratio)), 4.0 * a2 * np.sqrt(ratio) - c * b)
-    f_c = rm / (s * s)
+    f_c = _van_driest_ii_fc(rm, np.sqrt(rm), t_e / t_w)
     mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
     return f_c, re_x * (mu_e / sutherland_viscosity(t_w)) / f_c
 
@@ -161,7 +188,7 @@ def flat_plate_skin_friction(
                      hi_open=True, unit="K")
     g = check_range("gamma", gamma, 1.0, np.inf, lo_open=True, hi_open=True)
     if regime is BoundaryLayerRegime.LAMINAR:
-        out = _eckert_laminar(np.asarray(m), np.asarray(re), np.asarray(te), np.asarray(tw))
+        out = _eckert_laminar(np.asarray(m) ** 2, np.asarray(re), np.asarray(te), np.asarray(tw))
     else:
         out = _van_driest_ii(np.asarray(m), np.asarray(re), np.asarray(te), np.asarray(tw),
                              np.asarray(g))

@@ -7,17 +7,20 @@ and :func:`~hypergap.aero.loads.panel_loads`, Notes); the inputs are not checked
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from hypergap.aero.integration import load_weights, local_inclination
-from hypergap.aero.pressure import PanelFlag, PanelMethod, _pressure_kernel
+from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
+from hypergap.aero.running_length import RunningLengths
 from hypergap.aero.viscous import ViscousSettings, friction_coefficients, friction_stress
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError
 
-__all__ = ["FrictionInputs", "panel_chunk_loads"]
+__all__ = ["ChunkSums", "FrictionInputs", "FrictionState", "PanelGroup", "chunked_loads",
+           "panel_chunk_loads"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +43,97 @@ class FrictionInputs:
     temperature: np.ndarray
     gas_constant: float
     settings: ViscousSettings
+
+
+@dataclass(frozen=True)
+class FrictionState:
+    """What the friction kernel needs over all the conditions of :func:`chunked_loads`.
+
+    Attributes
+    ----------
+    lengths : RunningLengths
+        Leading points of the mesh components (set once per mesh).
+    pressure, temperature : numpy.ndarray, shape (m,)
+        Freestream static pressure [Pa] and temperature [K] of each condition.
+    gas_constant : float
+        [J/(kg K)].
+    settings : ViscousSettings
+    """
+
+    lengths: RunningLengths
+    pressure: np.ndarray
+    temperature: np.ndarray
+    gas_constant: float
+    settings: ViscousSettings
+
+
+@dataclass(frozen=True)
+class PanelGroup:
+    """Panels evaluated together over the conditions: fixed geometry, or rebuilt per chunk.
+
+    Attributes
+    ----------
+    faces : numpy.ndarray of int or None
+        Mesh indices of the panels (for the running length); ``None``: all faces, in order.
+    geometry : tuple of numpy.ndarray or None
+        Fixed (normals (n, 3), areas (n,), centroids (n, 3)) [-, m^2, m]; ``None`` with
+        ``moving``.
+    weights : numpy.ndarray, shape (n, 6), or None
+        :func:`load_weights` of the fixed geometry.
+    moving : callable or None
+        ``moving(i0, i1)`` -> (normals, areas, centroids) of shapes (k, n, 3), (k, n),
+        (k, n, 3) for the conditions i0:i1 (e.g. deflected elevons).
+    include : numpy.ndarray of bool, shape (n,), or None
+        Panels integrated (others get cp and flags but add nothing); ``None``: all.
+    cost : int
+        Condition x panel elements one condition counts for in the chunk size (default n).
+    """
+
+    faces: np.ndarray | None
+    geometry: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    weights: np.ndarray | None = None
+    moving: Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
+    include: np.ndarray | None = None
+    cost: int = 1
+
+    @classmethod
+    def fixed(cls, normals, areas, centroids, reference: Reference, *, faces=None,
+              include=None) -> PanelGroup:
+        """A group of fixed panels, with their load weights."""
+        return cls(faces, (normals, areas, centroids),
+                   load_weights(normals, areas, centroids, reference), include=include,
+                   cost=max(int(normals.shape[0]), 1))
+
+
+@dataclass(frozen=True)
+class ChunkSums:
+    """Per-condition results of :func:`chunked_loads`.
+
+    Attributes
+    ----------
+    pressure : numpy.ndarray, shape (m, 6)
+        Pressure force and moment coefficients (body frame; FAILED panels left out).
+    friction : numpy.ndarray, shape (m, 6), or None
+        Friction coefficients (with ``friction``).
+    rate : numpy.ndarray, shape (m, 6), or None
+        Pressure coefficients at q_hat = ``rate_step`` minus those at 0 (with ``rate_step``).
+    failed : numpy.ndarray of bool, shape (m,)
+        A (integrated) panel of the condition is FAILED (in either evaluation).
+    counts : numpy.ndarray of int, shape (m, N_FLAGS), or None
+        Integrated panels per :class:`PanelFlag` (with ``count_flags``).
+    cp : numpy.ndarray, shape (m, n), or None
+        Pressure coefficients of every panel (with ``return_cp``).
+    flags : numpy.ndarray of int8, shape (m, n), or None
+        :class:`PanelFlag` of every panel (with ``return_cp``).
+    """
+
+    pressure: np.ndarray
+    friction: np.ndarray | None
+    rate: np.ndarray | None
+    failed: np.ndarray
+    counts: np.ndarray | None
+    cp: np.ndarray | None
+    flags: np.ndarray | None
 
 
 def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: PanelMethod,
@@ -116,3 +210,99 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
             tau = tau * include
         fric = friction_coefficients(tau, normals, areas, centroids, flow, reference)
     return pressure, fric, cp, flags
+
+
+def _count_flags(flags: np.ndarray) -> np.ndarray:
+    """Number of panels per :class:`PanelFlag` in each row of ``flags`` (m, n) -> (m, N_FLAGS)."""
+    m = flags.shape[0]
+    rows = np.arange(m, dtype=np.int64)[:, None] * N_FLAGS
+    return np.bincount((flags + rows).ravel(), minlength=m * N_FLAGS).reshape(m, N_FLAGS)
+
+
+def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
+                  reference: Reference, *, chunk_elements: int,
+                  friction: FrictionState | None = None, q_hat=None, rate_step=None,
+                  count_flags: bool = False, return_cp: bool = False) -> ChunkSums:
+    """:func:`panel_chunk_loads` over chunks of about ``chunk_elements`` condition x panel
+    elements: the one chunked evaluation of :func:`~hypergap.aero.loads.panel_loads` and
+    :class:`hypergap.model.FullModel` (unchecked inputs).
+
+    Parameters
+    ----------
+    group : PanelGroup
+        The panels.
+    dirs : numpy.ndarray, shape (m, 3)
+        Freestream directions.
+    mach : numpy.ndarray, shape (m,)
+        Freestream Mach numbers.
+    gamma : float or numpy.ndarray, shape (m,)
+        Ratio of specific heats (one value for all conditions is passed on as a scalar).
+    method : PanelMethod
+    reference : Reference
+    chunk_elements : int
+        Condition x panel elements per chunk (bounds the temporaries).
+    friction : FrictionState, optional
+        Given: the friction coefficients too.
+    q_hat : numpy.ndarray, shape (m,), optional
+        Pitch rate of the conditions (rotating panels).
+    rate_step : float, optional
+        Also the pressure loads at q_hat = ``rate_step`` minus the unrotated ones (one more
+        inviscid evaluation), for the rate derivatives.
+    count_flags : bool
+        Count the integrated panels per flag.
+    return_cp : bool
+        Keep every panel's cp and flag.
+
+    Returns
+    -------
+    ChunkSums
+    """
+    ncond = mach.size
+    if np.ndim(gamma) and np.all(gamma == gamma[0]):
+        gamma = float(gamma[0])
+    npan = group.cost if group.geometry is None else group.geometry[0].shape[0]
+    out = ChunkSums(np.empty((ncond, 6)), None if friction is None else np.empty((ncond, 6)),
+                    None if rate_step is None else np.empty((ncond, 6)),
+                    np.zeros(ncond, dtype=bool),
+                    np.zeros((ncond, N_FLAGS), dtype=np.int64) if count_flags else None,
+                    np.empty((ncond, npan)) if return_cp else None,
+                    np.empty((ncond, npan), dtype=np.int8) if return_cp else None)
+    step = max(1, chunk_elements // max(group.cost, 1))
+    inc = group.include
+    for i0 in range(0, ncond, step):
+        i1 = min(ncond, i0 + step)
+        if group.moving is None:
+            geom, w = group.geometry, group.weights
+        else:
+            geom = group.moving(i0, i1)
+            w = load_weights(*geom, reference)
+        d, m = dirs[i0:i1], mach[i0:i1, None]
+        g = gamma if np.ndim(gamma) == 0 else gamma[i0:i1, None]
+        fr = None
+        if friction is not None:
+            fr = FrictionInputs(friction.lengths(geom[2], d, group.faces),
+                                friction.pressure[i0:i1, None],
+                                friction.temperature[i0:i1, None], friction.gas_constant,
+                                friction.settings)
+        pres, fric, cp, flags = panel_chunk_loads(
+            *geom, d, m, g, method, reference, weights=w,
+            q_hat=None if q_hat is None else q_hat[i0:i1], friction=fr, include=inc)
+        out.pressure[i0:i1] = pres
+        if fric is not None:
+            out.friction[i0:i1] = fric
+        integrated = flags if inc is None else flags[:, inc]
+        if count_flags:
+            out.counts[i0:i1] = _count_flags(integrated)
+            out.failed[i0:i1] = out.counts[i0:i1, PanelFlag.FAILED] > 0
+        else:
+            out.failed[i0:i1] = (integrated == PanelFlag.FAILED).any(axis=1)
+        if return_cp:
+            out.cp[i0:i1] = cp
+            out.flags[i0:i1] = flags
+        if rate_step is not None:
+            pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, reference, weights=w,
+                                             q_hat=np.full(i1 - i0, rate_step), include=inc)
+            out.rate[i0:i1] = pq - pres
+            fq = fq if inc is None else fq[:, inc]
+            out.failed[i0:i1] |= (fq == PanelFlag.FAILED).any(axis=1)
+    return out

@@ -28,11 +28,11 @@ from hypergap.aero.integration import (
     PanelCoefficients,
     coefficients_from_body_vectors,
     freestream_direction,
-    load_weights,
 )
-from hypergap.aero.kernel import FrictionInputs, panel_chunk_loads
-from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, check_conditions
-from hypergap.aero.viscous import Freestream, ViscousSettings, running_lengths
+from hypergap.aero.kernel import ChunkSums, FrictionState, PanelGroup, chunked_loads
+from hypergap.aero.pressure import N_FLAGS, PanelMethod, check_conditions
+from hypergap.aero.running_length import RunningLengths
+from hypergap.aero.viscous import Freestream, ViscousSettings
 from hypergap.mesh.panel_mesh import PanelMesh
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError, check_range, readonly
@@ -134,34 +134,6 @@ class _Conditions:
     temperature: np.ndarray
 
 
-@dataclass(frozen=True)
-class _Panels:
-    """The panels :func:`panel_loads` evaluates and how they enter the integration.
-
-    ``sub``: mesh indices of the panels (``None``: all faces, in order); ``include``: which of
-    them are integrated (``None``: all; a mask when every face is evaluated for ``return_cp``).
-    """
-
-    normals: np.ndarray
-    areas: np.ndarray
-    centroids: np.ndarray
-    weights: np.ndarray
-    sub: np.ndarray | None
-    include: np.ndarray | None
-
-
-@dataclass(frozen=True)
-class _Sums:
-    """Per-condition sums of the chunk loop: pressure (and friction) body coefficients
-    (m, 6), panel counts per flag (m, N_FLAGS) and the per-face cp and flags (``return_cp``)."""
-
-    pressure: np.ndarray
-    friction: np.ndarray | None
-    counts: np.ndarray
-    cp: np.ndarray | None
-    flags: np.ndarray | None
-
-
 def _check_viscous(freestream, viscous) -> tuple[ViscousSettings, bool]:
     """The friction settings (default :class:`ViscousSettings`) and whether friction is on."""
     if freestream is not None and not isinstance(freestream, Freestream):
@@ -200,63 +172,14 @@ def _flat_conditions(mach, alpha, beta, gamma, q_hat, freestream: Freestream | N
 
 
 def _integrated_panels(mesh: PanelMesh, sel: np.ndarray | None, return_cp: bool,
-                       reference: Reference) -> _Panels:
+                       reference: Reference) -> PanelGroup:
     """The panels to evaluate: all faces when ``return_cp`` (excluded ones integrate nothing),
     else only the selected ones; with their :func:`load_weights`."""
     if return_cp or sel is None:
-        normals, areas, centroids = mesh.normals, mesh.areas, mesh.centroids
-        sub = None
-        include = None if sel is None else sel
-    else:
-        normals, areas, centroids = mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel]
-        sub, include = np.flatnonzero(sel), None
-    return _Panels(normals, areas, centroids, load_weights(normals, areas, centroids, reference),
-                   sub, include)
-
-
-def _count_flags(flags: np.ndarray) -> np.ndarray:
-    """Number of panels per :class:`PanelFlag` in each row of ``flags`` (m, n) -> (m, N_FLAGS)."""
-    m = flags.shape[0]
-    rows = np.arange(m, dtype=np.int64)[:, None] * N_FLAGS
-    return np.bincount((flags + rows).ravel(), minlength=m * N_FLAGS).reshape(m, N_FLAGS)
-
-
-def _chunk_sums(mesh: PanelMesh, panels: _Panels, cond: _Conditions, method: PanelMethod,
-                reference: Reference, *, rotating: bool, friction: tuple | None,
-                return_cp: bool, chunk_elements: int) -> _Sums:
-    """Run :func:`panel_chunk_loads` over chunks of about ``chunk_elements`` condition x panel
-    elements; ``friction``: ``(components, gas constant, ViscousSettings)`` or ``None``."""
-    ncond, npan = cond.mach.size, panels.normals.shape[0]
-    scalar_gamma = bool(np.all(cond.gamma == cond.gamma[0]))
-    sums = _Sums(np.empty((ncond, 6)), None if friction is None else np.zeros((ncond, 6)),
-                 np.zeros((ncond, N_FLAGS), dtype=np.int64),
-                 np.empty((ncond, npan)) if return_cp else None,
-                 np.empty((ncond, npan), dtype=np.int8) if return_cp else None)
-    step = max(1, chunk_elements // max(npan, 1))
-    dirs = freestream_direction(cond.alpha, cond.beta)
-    for i0 in range(0, ncond, step):
-        i1 = min(ncond, i0 + step)
-        g = float(cond.gamma[0]) if scalar_gamma else cond.gamma[i0:i1, None]
-        fr = None
-        if friction is not None:
-            comp, gas_constant, viscous = friction
-            x = running_lengths(mesh.vertices, mesh.faces, comp, panels.centroids,
-                                dirs[i0:i1], panels.sub)
-            fr = FrictionInputs(x, cond.pressure[i0:i1, None], cond.temperature[i0:i1, None],
-                                gas_constant, viscous)
-        pres, fric, cp, flags = panel_chunk_loads(
-            panels.normals, panels.areas, panels.centroids, dirs[i0:i1], cond.mach[i0:i1, None],
-            g, method, reference, weights=panels.weights,
-            q_hat=cond.q_hat[i0:i1] if rotating else None, friction=fr, include=panels.include)
-        sums.pressure[i0:i1] = pres
-        if friction is not None:
-            sums.friction[i0:i1] = fric
-        sums.counts[i0:i1] = _count_flags(flags if panels.include is None
-                                          else flags[:, panels.include])
-        if return_cp:
-            sums.cp[i0:i1] = cp
-            sums.flags[i0:i1] = flags
-    return sums
+        return PanelGroup.fixed(mesh.normals, mesh.areas, mesh.centroids, reference,
+                                include=sel)
+    return PanelGroup.fixed(mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel],
+                            reference, faces=np.flatnonzero(sel))
 
 
 def _shaped(x, shape: tuple[int, ...]) -> np.ndarray:
@@ -266,11 +189,11 @@ def _shaped(x, shape: tuple[int, ...]) -> np.ndarray:
     return y
 
 
-def _loads_result(sums: _Sums, cond: _Conditions, method: PanelMethod) -> PanelLoads:
+def _loads_result(sums: ChunkSums, cond: _Conditions, method: PanelMethod) -> PanelLoads:
     """Add friction to pressure, blank the conditions with a FAILED panel, rotate to wind
     axes and freeze into a :class:`PanelLoads`."""
     coeffs, coeffs_f = sums.pressure, sums.friction
-    failed = sums.counts[:, PanelFlag.FAILED] > 0
+    failed = sums.failed
     if coeffs_f is not None:
         coeffs += coeffs_f
     if np.any(failed):
@@ -385,8 +308,13 @@ def panel_loads(
     viscous, viscid = _check_viscous(freestream, viscous)
     comp = _check_components(mesh, components)
     cond = _flat_conditions(mach, alpha, beta, gamma, qh, freestream if viscid else None)
-    panels = _integrated_panels(mesh, sel, return_cp, reference)
-    sums = _chunk_sums(mesh, panels, cond, method, reference, rotating=q_hat is not None,
-                       friction=(comp, freestream.gas_constant, viscous) if viscid else None,
-                       return_cp=return_cp, chunk_elements=chunk_elements)
+    friction = None
+    if viscid:
+        friction = FrictionState(RunningLengths(mesh.vertices, mesh.faces, comp), cond.pressure,
+                                 cond.temperature, freestream.gas_constant, viscous)
+    sums = chunked_loads(_integrated_panels(mesh, sel, return_cp, reference),
+                         freestream_direction(cond.alpha, cond.beta), cond.mach, cond.gamma,
+                         method, reference, chunk_elements=chunk_elements, friction=friction,
+                         q_hat=cond.q_hat if q_hat is not None else None, count_flags=True,
+                         return_cp=return_cp)
     return _loads_result(sums, cond, method)

@@ -39,10 +39,11 @@ import numpy as np
 from hypergap.aero.friction import (
     TURBULENT_RECOVERY_FACTOR,
     _eckert_laminar,
+    _van_driest_ii_fc,
     sutherland_viscosity,
-    van_driest_ii_transform,
 )
 from hypergap.aero.pressure import PanelFlag
+from hypergap.aero.running_length import running_lengths
 from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
 from hypergap.validation import InputError, as_enum, check_range
 
@@ -173,47 +174,6 @@ class ViscousSettings:
             "prandtl", self.prandtl, 0.0, np.inf, lo_open=True, hi_open=True))
 
 
-def running_lengths(vertices, faces, components, centroids, directions, subset=None
-                    ) -> np.ndarray:
-    """Distance along the flow from each face's component leading point to its centroid [m].
-
-    Parameters
-    ----------
-    vertices : numpy.ndarray, shape (n_v, 3)
-        Mesh vertices [m].
-    faces : numpy.ndarray of int, shape (n_f, 3)
-        Vertex indices of all faces (every face of a component sets its leading point).
-    components : numpy.ndarray of int, shape (n_f,)
-        Component label of each face (non-negative integers).
-    centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
-        Centroids of the faces wanted [m] (per condition for moving faces).
-    directions : numpy.ndarray, shape (m, 3)
-        Unit flow direction of each condition.
-    subset : numpy.ndarray of int, shape (n,), optional
-        Indices (into ``faces``) of the faces of ``centroids`` (default: all).
-
-    Returns
-    -------
-    numpy.ndarray, shape (m, n)
-        x = d . c - min over the component's vertices of d . r.
-    """
-    labels, comp = np.unique(np.asarray(components, dtype=np.int64), return_inverse=True)
-    k = labels.size
-    # (component, vertex) pairs: a vertex on the seam of a joined surface belongs to the faces
-    # of both parts, and each part's leading point must see it (a vertex -> label map would
-    # give it to one part only, and the other part's faces at the seam could then lie upstream
-    # of their own "leading point", with x < 0)
-    pairs = np.unique(np.repeat(comp, 3) * vertices.shape[0] + np.asarray(faces).ravel())
-    pcomp, pvert = np.divmod(pairs, vertices.shape[0])
-    starts = np.searchsorted(pcomp, np.arange(k))
-    proj = directions @ vertices[pvert].T  # (m, n_pairs), grouped by component
-    lead = np.minimum.reduceat(proj, starts, axis=1)  # (m, k)
-    c = np.asarray(centroids)
-    pc = directions @ c.T if c.ndim == 2 else np.einsum("mnk,mk->mn", c, directions)
-    sub = comp if subset is None else comp[np.asarray(subset)]
-    return pc - lead[:, sub]
-
-
 def radiative_wall_ratio(k):
     """Root u in (0, 1) of u^4 + k u - k = 0: the radiative-equilibrium T_w / T_aw.
 
@@ -222,11 +182,25 @@ def radiative_wall_ratio(k):
     bound of the root (the residual there is k (u0 - k/(1+k)) >= 0; the residual is convex and
     increasing in u, so the iterates fall monotonically to the root).
     """
-    u = np.maximum(np.sqrt(np.sqrt(k / (1.0 + k))), 1e-3)
-    for _ in range(_NEWTON_STEPS):
-        u3 = u * u * u
-        u = u - (u3 * u + k * (u - 1.0)) / (4.0 * u3 + k)
-    return u
+    k = np.asarray(k, dtype=float)
+    u = np.atleast_1d(k + 1.0)
+    np.divide(k, u, out=u)
+    np.sqrt(u, out=u)
+    np.sqrt(u, out=u)
+    np.maximum(u, 1e-3, out=u)
+    u3, num, den = np.empty_like(u), np.empty_like(u), np.empty_like(u)
+    for _ in range(_NEWTON_STEPS):  # u <- u - (u^4 + k (u - 1)) / (4 u^3 + k), in place
+        np.multiply(u, u, out=u3)
+        u3 *= u
+        np.subtract(u, 1.0, out=num)
+        num *= k
+        np.multiply(u3, u, out=den)
+        num += den
+        np.multiply(u3, 4.0, out=den)
+        den += k
+        num /= den
+        u -= num
+    return u.reshape(k.shape)
 
 
 def _edge_state(mach, gamma, cp, flags):
@@ -241,44 +215,85 @@ def _edge_state(mach, gamma, cp, flags):
     function); on expansion/parallel/shadowed panels isentropic from the freestream,
     (p_e/p_inf)^((gamma-1)/gamma); on Newtonian panels isentropic from the normal-shock total
     pressure, T_0 (p_e/p_0')^((gamma-1)/gamma).  M_e^2 = 2/(gamma-1) (T_0/T_e - 1).  Each law is
-    evaluated on its own panels only.
+    evaluated on its own panels only; what depends on the condition alone (T_0, p_0') once per
+    condition; the power laws as exp(e ln x).
     """
-    pe_full = 1.0 + (0.5 * gamma) * (mach * mach) * cp
+    mm = mach * mach
+    pe_full = cp * ((0.5 * gamma) * mm)
+    pe_full += 1.0
     shape = pe_full.shape
-    live = (pe_full > 0.0) & (flags != PanelFlag.VACUUM) & (flags != PanelFlag.FAILED)
+    live = pe_full > 0.0
+    live &= flags != PanelFlag.VACUUM
+    live &= flags != PanelFlag.FAILED
     idx = np.flatnonzero(live)
     pe = pe_full.ravel().take(idx)
     f = np.broadcast_to(flags, shape).ravel().take(idx)
     rows = idx // shape[1] if len(shape) == 2 else None
-    m2 = _gather(mach, idx, shape, rows) ** 2
+    m2 = _gather(mm, idx, shape, rows)
     g = _gather(gamma, idx, shape, rows)
-    gm1 = g - 1.0
-    t0 = 1.0 + 0.5 * gm1 * m2  # T0 / T_inf
+    t0 = _per_condition(_total_temperature_ratio, shape, idx, rows, mm, gamma)  # T0 / T_inf
     te = np.empty(idx.size)
-    shock = f == PanelFlag.WINDWARD_SHOCK
-    newt = (f == PanelFlag.DETACHED_NEWTONIAN) | (f == PanelFlag.WINDWARD_NEWTONIAN)
-    iso = ~(shock | newt)
+    is_shock = f == PanelFlag.WINDWARD_SHOCK
+    is_newt = (f == PanelFlag.DETACHED_NEWTONIAN) | (f == PanelFlag.WINDWARD_NEWTONIAN)
+    i_iso = np.flatnonzero(~(is_shock | is_newt))
+    i_shock = np.flatnonzero(is_shock)
+    i_newt = np.flatnonzero(is_newt)
 
-    def sel(v, mask):
-        return v if np.ndim(v) == 0 else v[mask]
+    def sel(v, i):
+        return v if np.ndim(v) == 0 else v.take(i)
 
-    if np.any(iso):
-        gi = sel(g, iso)
-        te[iso] = pe[iso] ** ((gi - 1.0) / gi)
-    if np.any(newt):
-        # total pressure behind the normal shock over p_inf (NACA Report 1135, Eq. 99)
-        gn, mn, t0n = sel(g, newt), m2[newt], t0[newt]
-        p0n = ((gn + 1.0) * mn / ((gn - 1.0) * mn + 2.0)) ** (gn / (gn - 1.0)) * (
-            (gn + 1.0) / (2.0 * gn * mn - (gn - 1.0))) ** (1.0 / (gn - 1.0)) * t0n ** (
-            gn / (gn - 1.0))
-        te[newt] = (pe[newt] / p0n) ** ((gn - 1.0) / gn) * t0n
-    if np.any(shock):
-        gs, ms = sel(g, shock), m2[shock]
-        mn2 = np.maximum(ms * ((0.25 * (gs + 1.0)) * cp.ravel().take(idx[shock])) + 1.0, 1.0)
-        te[shock] = (2.0 * gs * mn2 - (gs - 1.0)) * ((gs - 1.0) * mn2 + 2.0) / (
+    if i_iso.size:
+        te[i_iso] = _power(pe.take(i_iso), _isentropic_exponent(sel(g, i_iso)))
+    if i_newt.size:
+        rn = None if rows is None else rows.take(i_newt)
+        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx.take(i_newt), rn, mm, gamma)
+        t0n = t0.take(i_newt)
+        te[i_newt] = _power(pe.take(i_newt) / p0n, _isentropic_exponent(sel(g, i_newt))) * t0n
+    if i_shock.size:
+        gs, ms = sel(g, i_shock), m2.take(i_shock)
+        mn2 = np.maximum(ms * ((0.25 * (gs + 1.0)) * cp.ravel().take(idx.take(i_shock))) + 1.0,
+                         1.0)
+        te[i_shock] = (2.0 * gs * mn2 - (gs - 1.0)) * ((gs - 1.0) * mn2 + 2.0) / (
             (gs + 1.0) ** 2 * mn2)  # M^2 sin^2(beta) -> T2/T1
-    me2 = np.maximum((2.0 / gm1) * (t0 / te - 1.0), 1e-12)
+    me2 = np.divide(t0, te)
+    me2 -= 1.0
+    me2 *= 2.0 / (g - 1.0)
+    np.maximum(me2, 1e-12, out=me2)
     return idx, rows, shape, pe, me2, te, m2, g
+
+
+def _total_temperature_ratio(m2, gamma):
+    """T_0 / T = 1 + (gamma-1)/2 M^2."""
+    return 1.0 + 0.5 * (gamma - 1.0) * m2
+
+
+def _isentropic_exponent(gamma):
+    """(gamma - 1) / gamma: T ratio = p ratio ^ this."""
+    return (gamma - 1.0) / gamma
+
+
+def _pitot_total_pressure_ratio(m2, gamma):
+    """Total pressure behind a normal shock over the upstream static one, p_0' / p (NACA
+    Report 1135, Eq. 99, times the upstream p_0 / p)."""
+    gm1 = gamma - 1.0
+    t0 = _total_temperature_ratio(m2, gamma)
+    return ((gamma + 1.0) * m2 / (gm1 * m2 + 2.0)) ** (gamma / gm1) * (
+        (gamma + 1.0) / (2.0 * gamma * m2 - gm1)) ** (1.0 / gm1) * t0 ** (gamma / gm1)
+
+
+def _power(x, e):
+    """x ** e for x > 0 as exp(e ln x), in place on ``x`` (a temporary)."""
+    np.log(x, out=x)
+    x *= e
+    return np.exp(x, out=x)
+
+
+def _per_condition(fn, shape, idx, rows, *args):
+    """``fn(*args)`` on the panels ``idx``: evaluated once per condition and gathered when the
+    arguments are per condition (scalars or shape (m, 1)), else on the gathered panels."""
+    if any(np.shape(a) == shape for a in args if np.ndim(a)):
+        return fn(*(_gather(a, idx, shape, rows) for a in args))
+    return _gather(fn(*args), idx, shape, rows)
 
 
 def _gather(a, idx, shape, rows=None):
@@ -295,17 +310,23 @@ def _gather(a, idx, shape, rows=None):
     return np.broadcast_to(a, shape).ravel().take(idx)
 
 
-def _van_driest_ii_adiabatic(rm, re, mu_e, taw):
+def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None):
     """van Driest II at the adiabatic wall T_w = T_aw = T_e (1 + r m) (closed form).
 
     There b = T_aw/T_w - 1 = 0 and a^2 = r m / (1 + r m), so A = a, B = 0 and
     asin A + asin B = asin(sqrt(r m / (1 + r m))) = atan(sqrt(r m)) (White 2006, section 7-8.3;
     the same function as :func:`hypergap.aero.friction._van_driest_ii`, one atan, no atan2).
+    ``sqrt_rm``: sqrt(r m) if already known.
     """
-    s = np.arctan(np.sqrt(rm))
-    f_c = rm / (s * s)
-    ln = np.log((0.06 * re) * (mu_e / sutherland_viscosity(taw)) / f_c)
-    return 0.455 / (ln * ln * f_c)
+    s = np.arctan(np.sqrt(rm) if sqrt_rm is None else sqrt_rm)
+    s *= s
+    f_c = np.divide(rm, s, out=s)
+    ln = (0.06 * re) * (mu_e / sutherland_viscosity(taw))
+    ln /= f_c
+    np.log(ln, out=ln)
+    ln *= ln
+    ln *= f_c
+    return np.divide(0.455, ln, out=ln)
 
 
 def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
@@ -348,58 +369,80 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     dependence; ``tests/aero/test_aero_viscous.py`` bounds its effect on the friction drag).
     """
     # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
-    idx, rows, shape, pe_c, me2_c, te_r, m2, gam = _edge_state(mach, gamma, cp, flags)
-    te = te_r * _gather(freestream_t, idx, shape, rows)
+    idx, rows, shape, pe_c, me2_c, te, m2, gam = _edge_state(mach, gamma, cp, flags)
+    te *= _gather(freestream_t, idx, shape, rows)
     rho_u = (pe_c * _gather(freestream_p, idx, shape, rows) / (r_gas * te)) * np.sqrt(
         me2_c * gam * r_gas * te)  # rho_e u_e
     mu_e = sutherland_viscosity(te)
-    re = np.maximum(rho_u * _gather(x, idx, shape) / mu_e, 1e-300)
+    re = rho_u * _gather(x, idx, shape)
+    re /= mu_e
+    np.maximum(re, 1e-300, out=re)
     turbulent = re >= settings.transition_reynolds
-    cf = np.empty(idx.size)
-    for turb in (True, False):
-        sub = np.flatnonzero(turbulent if turb else ~turbulent)
-        if sub.size:
+    n_turb = int(np.count_nonzero(turbulent))
+    if n_turb in (0, idx.size):  # one regime: no gathering
+        cf = _regime_cf(n_turb > 0, me2_c, re, te, mu_e, gam, rho_u, r_gas, settings)
+    else:
+        cf = np.empty(idx.size)
+        for turb in (True, False):
+            sub = np.flatnonzero(turbulent if turb else ~turbulent)
             g_s = gam if np.ndim(gam) == 0 else gam.take(sub)
             cf[sub] = _regime_cf(turb, me2_c.take(sub), re.take(sub), te.take(sub),
                                  mu_e.take(sub), g_s, rho_u.take(sub), r_gas, settings)
-    tau_c = cf * pe_c * (me2_c / m2)
-    if not np.all(np.isfinite(tau_c)):
+    cf *= pe_c
+    me2_c /= m2
+    cf *= me2_c
+    if not np.all(np.isfinite(cf)):
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
     tau = np.zeros(int(np.prod(shape)))
-    tau[idx] = tau_c
+    tau[idx] = cf
     return tau.reshape(shape)
 
 
 def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings):
     """cf of panels of one regime (flat arrays): the wall temperature, then the law at it."""
-    me = np.sqrt(me2)
+    pr = settings.prandtl
+    rm = (TURBULENT_RECOVERY_FACTOR if turbulent else np.sqrt(pr)) * (0.5 * (gamma - 1.0)) * me2
     if turbulent:
+        sqrt_rm = np.sqrt(rm)
+
         def law(tw):
-            f_c, re_t = van_driest_ii_transform(me, re, te, tw, gamma, mu_e)
-            ln = np.log(0.06 * np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE))
-            cf = 0.455 / (ln * ln * f_c)
+            f_c = _van_driest_ii_fc(rm, sqrt_rm, te / tw)
+            re_t = re * (mu_e / sutherland_viscosity(tw))
+            re_t /= f_c  # F_Re Re_x (see van_driest_ii_transform)
             low = np.flatnonzero(re_t < MIN_TURBULENT_TRANSFORMED_RE)
+            ln = np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE, out=re_t)
+            ln *= 0.06
+            np.log(ln, out=ln)
+            ln *= ln
+            ln *= f_c
+            cf = np.divide(0.455, ln, out=ln)
             if low.size:  # relaminarized panels only (rare): the laminar law on them alone
-                cf[low] = _eckert_laminar(me[low], re[low], te[low],
+                cf[low] = _eckert_laminar(me2[low], re[low], te[low],
                                           np.broadcast_to(tw, te.shape)[low], mu_e[low])
             return cf
     else:
         def law(tw):
-            return _eckert_laminar(me, re, te, tw, mu_e)
+            return _eckert_laminar(me2, re, te, tw, mu_e)
     if settings.wall_mode is WallTemperatureMode.FIXED:
         return law(np.full_like(te, settings.wall_temperature))
-    pr = settings.prandtl
-    rm = (TURBULENT_RECOVERY_FACTOR if turbulent else np.sqrt(pr)) * (0.5 * (gamma - 1.0)) * me2
     taw = te * (1.0 + rm)
-    es_taw3 = (settings.emissivity * STEFAN_BOLTZMANN) * taw * taw * taw
+    es_taw3 = taw * (settings.emissivity * STEFAN_BOLTZMANN)
+    es_taw3 *= taw
+    es_taw3 *= taw
     hfac = rho_u * (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0)))
     # first cf at the adiabatic wall; turbulent: closed-form van Driest II (b = 0)
-    cf0 = (_van_driest_ii_adiabatic(rm, re, mu_e, taw) if turbulent
-           else _eckert_laminar(me, re, te, taw, mu_e))
-    tw = radiative_wall_ratio(cf0 * hfac / es_taw3) * taw
+    cf0 = (_van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm) if turbulent
+           else _eckert_laminar(me2, re, te, taw, mu_e))
+    k = cf0 * hfac
+    k /= es_taw3
+    tw = radiative_wall_ratio(k)
+    tw *= taw
     for _ in range(_CF_PASSES - 1):
-        tw = radiative_wall_ratio(law(tw) * hfac / es_taw3) * taw
+        k = law(tw) * hfac
+        k /= es_taw3
+        tw = radiative_wall_ratio(k)
+        tw *= taw
     return law(tw)
 
 

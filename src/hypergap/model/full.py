@@ -25,14 +25,13 @@ from types import MappingProxyType
 import numpy as np
 
 from hypergap.aero import (
-    FrictionInputs,
-    PanelFlag,
+    FrictionState,
+    PanelGroup,
     PanelMethod,
+    RunningLengths,
     ViscousSettings,
+    chunked_loads,
     freestream_direction,
-    load_weights,
-    panel_chunk_loads,
-    running_lengths,
 )
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.mesh import Reference
@@ -131,13 +130,11 @@ class FullModel:
             area=ref.area, length=ref.length, moment_point=tuple(self.cg),
             span=getattr(ref, "span", None),
         )
-        sel = self._fixed
-        self._i_fixed = np.flatnonzero(sel)
-        self._n_fixed = mesh.normals[sel]
-        self._a_fixed = mesh.areas[sel]
-        self._c_fixed = mesh.centroids[sel]
-        self._w_fixed = load_weights(mesh.normals[sel], mesh.areas[sel], mesh.centroids[sel],
-                                     self.reference)
+        self._fixed_group = PanelGroup.fixed(
+            mesh.normals[self._fixed], mesh.areas[self._fixed], mesh.centroids[self._fixed],
+            self.reference, faces=np.flatnonzero(self._fixed))
+        # leading points of the running-length components (undeflected mesh), set once
+        self._lengths = RunningLengths(mesh.vertices, mesh.faces, self._components)
         fp = vehicle.flowpath
         self.flowpath = fp
         self.vehicle_constants = VehicleConstants(
@@ -160,7 +157,7 @@ class FullModel:
     @property
     def n_fixed_panels(self) -> int:
         """Number of integrated fixed faces."""
-        return int(self._w_fixed.shape[0])
+        return int(self._fixed_group.cost)
 
     @property
     def n_moving_panels(self) -> int:
@@ -191,51 +188,35 @@ class FullModel:
         """
         n = alpha.size
         dirs = freestream_direction(alpha)
-        viscid = altitude is not None and self.viscous.enabled
-        if viscid:
+        friction = None
+        if altitude is not None and self.viscous.enabled:
             atm = standard_atmosphere(altitude)
-            p_inf = np.asarray(atm.pressure, dtype=float).reshape(-1)
-            t_inf = np.asarray(atm.temperature, dtype=float).reshape(-1)
+            friction = FrictionState(
+                self._lengths, np.asarray(atm.pressure, dtype=float).reshape(-1),
+                np.asarray(atm.temperature, dtype=float).reshape(-1),
+                self.combustion.gas_constant, self.viscous)
         tot = np.zeros((n, 6))
         fric = np.zeros((n, 6))
         # pressure loads at q_hat = Q_HAT_STEP minus those at 0 (the rate difference)
         rot = np.zeros((n, 6)) if rates else None
         failed = np.zeros(n, dtype=bool)
-        mesh, comp, ref, method, g = self.mesh, self._components, self.reference, self.method, \
-            self.gamma
         mv = self._moving
-        groups = [(self._i_fixed, max(1, _CHUNK // max(self.n_fixed_panels, 1)))]
+        groups = [self._fixed_group]
         if mv.count:
-            groups.append((mv.faces, max(1, _CHUNK // (4 * mv.count))))
-        for gi, (faces, step) in enumerate(groups):
-            for i0 in range(0, n, step):
-                i1 = min(n, i0 + step)
-                d = dirs[i0:i1]
-                if gi == 0:
-                    geom = (self._n_fixed, self._a_fixed, self._c_fixed)
-                    w = self._w_fixed
-                else:
-                    moved = np.asarray(self.vehicle.deflected_vertices(delta_e[i0:i1]),
-                                       dtype=float)
-                    geom = mv.geometry(moved)
-                    w = load_weights(*geom, ref)
-                fr = None
-                if viscid:
-                    x = running_lengths(mesh.vertices, mesh.faces, comp, geom[2], d, faces)
-                    fr = FrictionInputs(x, p_inf[i0:i1, None], t_inf[i0:i1, None],
-                                        self.combustion.gas_constant, self.viscous)
-                m = mach[i0:i1, None]
-                pres, f, _, flags = panel_chunk_loads(*geom, d, m, g, method, ref, weights=w,
-                                                      friction=fr)
-                failed[i0:i1] |= (flags == PanelFlag.FAILED).any(axis=1)
-                tot[i0:i1] += pres
-                if f is not None:
-                    fric[i0:i1] += f
-                if rot is not None:
-                    pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, ref, weights=w,
-                                                     q_hat=np.full(i1 - i0, Q_HAT_STEP))
-                    rot[i0:i1] += pq - pres
-                    failed[i0:i1] |= (fq == PanelFlag.FAILED).any(axis=1)
+            def moved(i0, i1):
+                return mv.geometry(np.asarray(self.vehicle.deflected_vertices(delta_e[i0:i1]),
+                                              dtype=float))
+            groups.append(PanelGroup(mv.faces, moving=moved, cost=4 * mv.count))
+        for group in groups:
+            sums = chunked_loads(group, dirs, mach, self.gamma, self.method, self.reference,
+                                 chunk_elements=_CHUNK, friction=friction,
+                                 rate_step=Q_HAT_STEP if rates else None)
+            tot += sums.pressure
+            failed |= sums.failed
+            if sums.friction is not None:
+                fric += sums.friction
+            if rot is not None:
+                rot += sums.rate
         ca, sa = np.cos(alpha), np.sin(alpha)
 
         def lift(c):
