@@ -30,6 +30,7 @@ import enum
 
 import numpy as np
 
+from hypergap.aero.scratch import FRESH
 from hypergap.atmosphere import SUTHERLAND_BETA, SUTHERLAND_S
 from hypergap.validation import as_enum, check_range
 
@@ -65,15 +66,44 @@ def sutherland_viscosity(temperature):
     kg/(s m K^0.5), S = 110.4 K.
     """
     t = np.asarray(temperature, dtype=float)
-    return SUTHERLAND_BETA * t * np.sqrt(t) / (t + SUTHERLAND_S)
+    return _sutherland(t, FRESH)
 
 
-def _eckert_laminar(me2, re_x, t_e, t_w, mu_e=None):
-    """Eckert's reference-temperature laminar cf from the edge Mach number squared ``me2``."""
-    t_star = t_e * (0.5 + 0.039 * me2 + 0.5 * t_w / t_e)
-    mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
-    c_star = (t_e / t_star) * (sutherland_viscosity(t_star) / mu_e)
-    return 0.664 * np.sqrt(c_star / re_x)
+def _sutherland(t, ws):
+    """Sutherland's law on the array ``t`` (result from ``ws``, see :mod:`.scratch`)."""
+    out = ws.empty(t.shape)
+    np.sqrt(t, out=out)
+    out *= t
+    out *= SUTHERLAND_BETA
+    mark = ws.mark()
+    den = np.add(t, SUTHERLAND_S, out=ws.empty(t.shape))
+    out /= den
+    ws.release(mark)
+    return out
+
+
+def _eckert_laminar(me2, re_x, t_e, t_w, mu_e=None, ws=FRESH):
+    """Eckert's reference-temperature laminar cf from the edge Mach number squared ``me2``:
+    T* = T_e (0.5 + 0.039 M_e^2) + 0.5 T_w, cf = 0.664 sqrt(C* / Re_x),
+    C* = (T_e / T*) (mu(T*) / mu_e)."""
+    shape = np.broadcast_shapes(*(np.shape(v) for v in (me2, re_x, t_e, t_w)))
+    out = ws.empty(shape)
+    mark = ws.mark()
+    t_star = np.multiply(me2, 0.039, out=ws.empty(shape))
+    t_star += 0.5
+    t_star *= t_e
+    half = np.multiply(t_w, 0.5, out=ws.empty(shape))
+    t_star += half
+    mu_e = _sutherland(np.broadcast_to(t_e, shape), ws) if mu_e is None else mu_e
+    c_star = _sutherland(t_star, ws)  # mu(T*)
+    c_star *= t_e
+    c_star /= t_star
+    c_star /= mu_e
+    np.divide(c_star, re_x, out=out)
+    np.sqrt(out, out=out)
+    out *= 0.664
+    ws.release(mark)
+    return out
 
 
 def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
@@ -83,7 +113,7 @@ def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
     return 0.455 / (ln * ln * f_c)
 
 
-def _van_driest_ii_fc(rm, sqrt_rm, ratio):
+def _van_driest_ii_fc(rm, sqrt_rm, ratio, ws=FRESH):
     """F_c of van Driest II from r m, sqrt(r m) and T_e/T_w, with asin A + asin B as one atan.
 
     With s = sqrt(T_e/T_w) one has 1 + b - a^2 = s^2, sqrt(1 - B^2) = 2a/D and
@@ -94,19 +124,20 @@ def _van_driest_ii_fc(rm, sqrt_rm, ratio):
     by +-pi where the cosine is negative, as atan2 would).  a = sqrt(r m) s.
     """
     shape = np.broadcast_shapes(np.shape(rm), np.shape(sqrt_rm), np.shape(ratio))
-    ratio = np.atleast_1d(ratio)  # 0-d inputs: the in-place steps need arrays
-    sr = np.sqrt(ratio)
-    a2 = rm * ratio
-    b = ratio + a2
+    out = ws.empty(shape)
+    mark = ws.mark()
+    sr = np.sqrt(ratio, out=ws.empty(shape))
+    a2 = np.multiply(rm, ratio, out=ws.empty(shape))
+    b = np.add(ratio, a2, out=ws.empty(shape))
     b -= 1.0  # T_aw/T_w - 1
-    c = 2.0 * a2
+    c = np.multiply(a2, 2.0, out=ws.empty(shape))
     c -= b
-    sin_n = b * sr
+    sin_n = np.multiply(b, sr, out=out)
     sin_n += c
     sin_n *= sqrt_rm
     sin_n *= sr
     sin_n *= 2.0
-    cos_n = a2 * sr
+    cos_n = np.multiply(a2, sr, out=a2)
     cos_n *= 4.0
     c *= b
     cos_n -= c
@@ -118,7 +149,8 @@ def _van_driest_ii_fc(rm, sqrt_rm, ratio):
     if back.size:  # the second and third quadrants, as atan2
         s.flat[back] += turn
     s *= s
-    return np.divide(rm, s, out=s).reshape(shape)
+    ws.release(mark)
+    return np.divide(rm, s, out=s)
 
 
 def van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e=None):
@@ -129,7 +161,7 @@ def van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e=None):
     plate, the argument of the incompressible law.
     """
     rm = TURBULENT_RECOVERY_FACTOR * 0.5 * (gamma - 1.0) * mach * mach
-    f_c = _van_driest_ii_fc(rm, np.sqrt(rm), t_e / t_w)
+    f_c = _van_driest_ii_fc(np.asarray(rm), np.sqrt(rm), np.asarray(t_e / t_w))
     mu_e = sutherland_viscosity(t_e) if mu_e is None else mu_e
     return f_c, re_x * (mu_e / sutherland_viscosity(t_w)) / f_c
 

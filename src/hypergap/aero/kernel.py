@@ -15,6 +15,7 @@ import numpy as np
 from hypergap.aero.integration import load_weights, local_inclination
 from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
 from hypergap.aero.running_length import RunningLengths
+from hypergap.aero.scratch import scratch_scope
 from hypergap.aero.viscous import ViscousSettings, friction_coefficients, friction_stress
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError
@@ -269,40 +270,41 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
                     np.empty((ncond, npan), dtype=np.int8) if return_cp else None)
     step = max(1, chunk_elements // max(group.cost, 1))
     inc = group.include
-    for i0 in range(0, ncond, step):
-        i1 = min(ncond, i0 + step)
-        if group.moving is None:
-            geom, w = group.geometry, group.weights
-        else:
-            geom = group.moving(i0, i1)
-            w = load_weights(*geom, reference)
-        d, m = dirs[i0:i1], mach[i0:i1, None]
-        g = gamma if np.ndim(gamma) == 0 else gamma[i0:i1, None]
-        fr = None
-        if friction is not None:
-            fr = FrictionInputs(friction.lengths(geom[2], d, group.faces),
-                                friction.pressure[i0:i1, None],
-                                friction.temperature[i0:i1, None], friction.gas_constant,
-                                friction.settings)
-        pres, fric, cp, flags = panel_chunk_loads(
-            *geom, d, m, g, method, reference, weights=w,
-            q_hat=None if q_hat is None else q_hat[i0:i1], friction=fr, include=inc)
-        out.pressure[i0:i1] = pres
-        if fric is not None:
-            out.friction[i0:i1] = fric
-        integrated = flags if inc is None else flags[:, inc]
-        if count_flags:
-            out.counts[i0:i1] = _count_flags(integrated)
-            out.failed[i0:i1] = out.counts[i0:i1, PanelFlag.FAILED] > 0
-        else:
-            out.failed[i0:i1] = (integrated == PanelFlag.FAILED).any(axis=1)
-        if return_cp:
-            out.cp[i0:i1] = cp
-            out.flags[i0:i1] = flags
-        if rate_step is not None:
-            pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, reference, weights=w,
-                                             q_hat=np.full(i1 - i0, rate_step), include=inc)
-            out.rate[i0:i1] = pq - pres
-            fq = fq if inc is None else fq[:, inc]
-            out.failed[i0:i1] |= (fq == PanelFlag.FAILED).any(axis=1)
+    with scratch_scope():  # the friction temporaries reuse one pool over the chunks
+        for i0 in range(0, ncond, step):
+            i1 = min(ncond, i0 + step)
+            if group.moving is None:
+                geom, w = group.geometry, group.weights
+            else:
+                geom = group.moving(i0, i1)
+                w = load_weights(*geom, reference)
+            d, m = dirs[i0:i1], mach[i0:i1, None]
+            g = gamma if np.ndim(gamma) == 0 else gamma[i0:i1, None]
+            fr = None
+            if friction is not None:
+                fr = FrictionInputs(friction.lengths(geom[2], d, group.faces),
+                                    friction.pressure[i0:i1, None],
+                                    friction.temperature[i0:i1, None], friction.gas_constant,
+                                    friction.settings)
+            pres, fric, cp, flags = panel_chunk_loads(
+                *geom, d, m, g, method, reference, weights=w,
+                q_hat=None if q_hat is None else q_hat[i0:i1], friction=fr, include=inc)
+            out.pressure[i0:i1] = pres
+            if fric is not None:
+                out.friction[i0:i1] = fric
+            integrated = flags if inc is None else flags[:, inc]
+            if count_flags:
+                out.counts[i0:i1] = _count_flags(integrated)
+                out.failed[i0:i1] = out.counts[i0:i1, PanelFlag.FAILED] > 0
+            else:
+                out.failed[i0:i1] = (integrated == PanelFlag.FAILED).any(axis=1)
+            if return_cp:
+                out.cp[i0:i1] = cp
+                out.flags[i0:i1] = flags
+            if rate_step is not None:
+                pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, reference, weights=w,
+                                                 q_hat=np.full(i1 - i0, rate_step), include=inc)
+                out.rate[i0:i1] = pq - pres
+                fq = fq if inc is None else fq[:, inc]
+                out.failed[i0:i1] |= (fq == PanelFlag.FAILED).any(axis=1)
     return out

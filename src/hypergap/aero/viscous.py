@@ -39,11 +39,13 @@ import numpy as np
 from hypergap.aero.friction import (
     TURBULENT_RECOVERY_FACTOR,
     _eckert_laminar,
+    _sutherland,
     _van_driest_ii_fc,
     sutherland_viscosity,
 )
 from hypergap.aero.pressure import PanelFlag
 from hypergap.aero.running_length import running_lengths
+from hypergap.aero.scratch import FRESH, current_pool, scratch_scope
 from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
 from hypergap.validation import InputError, as_enum, check_range
 
@@ -174,36 +176,45 @@ class ViscousSettings:
             "prandtl", self.prandtl, 0.0, np.inf, lo_open=True, hi_open=True))
 
 
-def radiative_wall_ratio(k):
+def radiative_wall_ratio(k, ws=FRESH):
     """Root u in (0, 1) of u^4 + k u - k = 0: the radiative-equilibrium T_w / T_aw.
 
     eps sigma T_w^4 = h (T_aw - T_w) with u = T_w / T_aw and k = h / (eps sigma T_aw^3) >= 0.
     Newton iterations (:data:`_NEWTON_STEPS`) from u0 = max((k/(1+k))^(1/4), 1e-3), an upper
     bound of the root (the residual there is k (u0 - k/(1+k)) >= 0; the residual is convex and
-    increasing in u, so the iterates fall monotonically to the root).
+    increasing in u, so the iterates fall monotonically to the root).  The Newton step
+    u - (u^4 + k u - k) / (4 u^3 + k) is evaluated as (3 u^4 + k) / (4 u^3 + k).
+    ``ws``: where the result and temporaries come from (:mod:`hypergap.aero.scratch`).
     """
     k = np.asarray(k, dtype=float)
-    u = np.atleast_1d(k + 1.0)
+    u = np.add(k, 1.0, out=ws.empty(k.shape))
     np.divide(k, u, out=u)
     np.sqrt(u, out=u)
     np.sqrt(u, out=u)
     np.maximum(u, 1e-3, out=u)
-    u3, num, den = np.empty_like(u), np.empty_like(u), np.empty_like(u)
-    for _ in range(_NEWTON_STEPS):  # u <- u - (u^4 + k (u - 1)) / (4 u^3 + k), in place
-        np.multiply(u, u, out=u3)
-        u3 *= u
-        np.subtract(u, 1.0, out=num)
-        num *= k
-        np.multiply(u3, u, out=den)
-        num += den
-        np.multiply(u3, 4.0, out=den)
-        den += k
-        num /= den
-        u -= num
-    return u.reshape(k.shape)
+    mark = ws.mark()
+    a, b = ws.empty(k.shape), ws.empty(k.shape)
+    for _ in range(_NEWTON_STEPS):
+        np.multiply(u, u, out=a)
+        a *= u  # u^3
+        np.multiply(a, u, out=b)
+        b *= 3.0
+        b += k  # 3 u^4 + k
+        a *= 4.0
+        a += k  # 4 u^3 + k
+        np.divide(b, a, out=u)
+    ws.release(mark)
+    return u
 
 
-def _edge_state(mach, gamma, cp, flags):
+#: Pressure process class of each PanelFlag for the edge temperature (see _edge_state):
+#: 0 isentropic from the freestream, 1 behind the attached oblique shock, 2 Newtonian.
+_FLAG_CLASS = np.zeros(len(PanelFlag), dtype=np.int8)
+_FLAG_CLASS[PanelFlag.WINDWARD_SHOCK] = 1
+_FLAG_CLASS[[PanelFlag.DETACHED_NEWTONIAN, PanelFlag.WINDWARD_NEWTONIAN]] = 2
+
+
+def _edge_state(mach, gamma, cp, flags, ws=FRESH):
     """Edge state of the live panels (see the module docstring, step 1).
 
     Returns the flat indices ``idx`` of the live panels (p_e > 0, not vacuum or failed) in
@@ -219,25 +230,24 @@ def _edge_state(mach, gamma, cp, flags):
     condition; the power laws as exp(e ln x).
     """
     mm = mach * mach
-    pe_full = cp * ((0.5 * gamma) * mm)
+    shape = np.broadcast_shapes(cp.shape, np.shape(mm), np.shape(gamma), np.shape(flags))
+    pe_full = np.multiply(cp, (0.5 * gamma) * mm, out=ws.empty(shape))
     pe_full += 1.0
-    shape = pe_full.shape
-    live = pe_full > 0.0
-    live &= flags != PanelFlag.VACUUM
-    live &= flags != PanelFlag.FAILED
+    fl = np.broadcast_to(flags, shape)
+    live = np.greater(pe_full, 0.0, out=ws.empty(shape, bool))
+    other = ws.empty(shape, bool)
+    live &= np.not_equal(fl, PanelFlag.VACUUM, out=other)
+    live &= np.not_equal(fl, PanelFlag.FAILED, out=other)
     idx = np.flatnonzero(live)
-    pe = pe_full.ravel().take(idx)
-    f = np.broadcast_to(flags, shape).ravel().take(idx)
-    rows = idx // shape[1] if len(shape) == 2 else None
-    m2 = _gather(mm, idx, shape, rows)
-    g = _gather(gamma, idx, shape, rows)
-    t0 = _per_condition(_total_temperature_ratio, shape, idx, rows, mm, gamma)  # T0 / T_inf
-    te = np.empty(idx.size)
-    is_shock = f == PanelFlag.WINDWARD_SHOCK
-    is_newt = (f == PanelFlag.DETACHED_NEWTONIAN) | (f == PanelFlag.WINDWARD_NEWTONIAN)
-    i_iso = np.flatnonzero(~(is_shock | is_newt))
-    i_shock = np.flatnonzero(is_shock)
-    i_newt = np.flatnonzero(is_newt)
+    n = idx.size
+    pe = _take(pe_full.ravel(), idx, ws)
+    kind = _FLAG_CLASS.take(fl.ravel().take(idx))
+    rows = np.floor_divide(idx, shape[1], out=ws.empty(n, np.int64)) if len(shape) == 2 else None
+    m2 = _gather(mm, idx, shape, rows, ws)
+    g = _gather(gamma, idx, shape, rows, ws)
+    t0 = _per_condition(_total_temperature_ratio, shape, idx, rows, ws, mm, gamma)  # T0/T_inf
+    te = ws.empty(n)
+    i_iso, i_shock, i_newt = (np.flatnonzero(kind == c) for c in (0, 1, 2))
 
     def sel(v, i):
         return v if np.ndim(v) == 0 else v.take(i)
@@ -246,16 +256,23 @@ def _edge_state(mach, gamma, cp, flags):
         te[i_iso] = _power(pe.take(i_iso), _isentropic_exponent(sel(g, i_iso)))
     if i_newt.size:
         rn = None if rows is None else rows.take(i_newt)
-        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx.take(i_newt), rn, mm, gamma)
-        t0n = t0.take(i_newt)
-        te[i_newt] = _power(pe.take(i_newt) / p0n, _isentropic_exponent(sel(g, i_newt))) * t0n
+        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx.take(i_newt), rn, FRESH,
+                             mm, gamma)
+        te[i_newt] = _power(pe.take(i_newt) / p0n, _isentropic_exponent(sel(g, i_newt))) * (
+            t0.take(i_newt))
     if i_shock.size:
-        gs, ms = sel(g, i_shock), m2.take(i_shock)
-        mn2 = np.maximum(ms * ((0.25 * (gs + 1.0)) * cp.ravel().take(idx.take(i_shock))) + 1.0,
-                         1.0)
-        te[i_shock] = (2.0 * gs * mn2 - (gs - 1.0)) * ((gs - 1.0) * mn2 + 2.0) / (
-            (gs + 1.0) ** 2 * mn2)  # M^2 sin^2(beta) -> T2/T1
-    me2 = np.divide(t0, te)
+        gs = sel(g, i_shock)
+        mn2 = m2.take(i_shock)
+        mn2 *= (0.25 * (gs + 1.0)) * cp.ravel().take(idx.take(i_shock))
+        mn2 += 1.0
+        np.maximum(mn2, 1.0, out=mn2)  # M^2 sin^2(beta)
+        t2 = mn2 * (2.0 * gs)
+        t2 -= gs - 1.0
+        t2 *= (gs - 1.0) * mn2 + 2.0
+        mn2 *= (gs + 1.0) ** 2
+        t2 /= mn2  # T2/T1
+        te[i_shock] = t2
+    me2 = np.divide(t0, te, out=t0)
     me2 -= 1.0
     me2 *= 2.0 / (g - 1.0)
     np.maximum(me2, 1e-12, out=me2)
@@ -288,15 +305,21 @@ def _power(x, e):
     return np.exp(x, out=x)
 
 
-def _per_condition(fn, shape, idx, rows, *args):
+def _per_condition(fn, shape, idx, rows, ws, *args):
     """``fn(*args)`` on the panels ``idx``: evaluated once per condition and gathered when the
     arguments are per condition (scalars or shape (m, 1)), else on the gathered panels."""
     if any(np.shape(a) == shape for a in args if np.ndim(a)):
         return fn(*(_gather(a, idx, shape, rows) for a in args))
-    return _gather(fn(*args), idx, shape, rows)
+    v = fn(*args)
+    return _gather(v, idx, shape, rows, ws) if np.ndim(v) else np.full(idx.size, float(v))
 
 
-def _gather(a, idx, shape, rows=None):
+def _take(a, idx, ws=FRESH):
+    """``a.take(idx)`` of a 1-D array into an array from ``ws``."""
+    return a.take(idx, out=ws.empty(idx.size, a.dtype), mode="clip")
+
+
+def _gather(a, idx, shape, rows=None, ws=FRESH):
     """Entries ``idx`` of ``a`` broadcast to ``shape`` (flat), without materializing
     per-condition arrays of shape (m, 1) (``rows``: ``idx // shape[1]`` if already known);
     scalars pass through."""
@@ -304,13 +327,13 @@ def _gather(a, idx, shape, rows=None):
     if a.ndim == 0:
         return a
     if a.shape == shape:
-        return a.ravel().take(idx)
+        return _take(a.ravel(), idx, ws)
     if len(shape) == 2 and a.shape == (shape[0], 1):
-        return a.ravel().take(idx // shape[1] if rows is None else rows)
-    return np.broadcast_to(a, shape).ravel().take(idx)
+        return _take(a.ravel(), idx // shape[1] if rows is None else rows, ws)
+    return _take(np.broadcast_to(a, shape).ravel(), idx, ws)
 
 
-def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None):
+def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None, ws=FRESH):
     """van Driest II at the adiabatic wall T_w = T_aw = T_e (1 + r m) (closed form).
 
     There b = T_aw/T_w - 1 = 0 and a^2 = r m / (1 + r m), so A = a, B = 0 and
@@ -318,14 +341,20 @@ def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None):
     the same function as :func:`hypergap.aero.friction._van_driest_ii`, one atan, no atan2).
     ``sqrt_rm``: sqrt(r m) if already known.
     """
-    s = np.arctan(np.sqrt(rm) if sqrt_rm is None else sqrt_rm)
-    s *= s
-    f_c = np.divide(rm, s, out=s)
-    ln = (0.06 * re) * (mu_e / sutherland_viscosity(taw))
+    rm = np.asarray(rm, dtype=float)
+    out = ws.empty(rm.shape)
+    mark = ws.mark()
+    f_c = np.arctan(np.sqrt(rm) if sqrt_rm is None else sqrt_rm, out=ws.empty(rm.shape))
+    f_c *= f_c
+    np.divide(rm, f_c, out=f_c)
+    ln = np.multiply(re, 0.06, out=out)
+    ratio = _sutherland(np.asarray(taw, dtype=float), ws)
+    ln *= np.divide(mu_e, ratio, out=ratio)  # mu_e / mu(T_aw)
     ln /= f_c
     np.log(ln, out=ln)
     ln *= ln
     ln *= f_c
+    ws.release(mark)
     return np.divide(0.455, ln, out=ln)
 
 
@@ -367,30 +396,47 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     k (u0 - k/(1+k)) >= 0), so the iterates on this convex, increasing residual fall
     monotonically to it; cf is then evaluated at T_w (one fixed-point pass on the weak cf(T_w)
     dependence; ``tests/aero/test_aero_viscous.py`` bounds its effect on the friction drag).
+
+    The temporaries come from this thread's :mod:`hypergap.aero.scratch` pool (kept over the
+    chunks of one evaluation, so no fresh pages per chunk).
     """
+    with scratch_scope() as ws:
+        ws.reset()
+        return _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
+                                settings, ws)
+
+
+def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas, settings,
+                     ws):
     # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
-    idx, rows, shape, pe_c, me2_c, te, m2, gam = _edge_state(mach, gamma, cp, flags)
-    te *= _gather(freestream_t, idx, shape, rows)
-    rho_u = (pe_c * _gather(freestream_p, idx, shape, rows) / (r_gas * te)) * np.sqrt(
-        me2_c * gam * r_gas * te)  # rho_e u_e
-    mu_e = sutherland_viscosity(te)
-    re = rho_u * _gather(x, idx, shape)
+    idx, rows, shape, pe, me2, te, m2, gam = _edge_state(mach, gamma, cp, flags, ws)
+    n = idx.size
+    te *= _gather(freestream_t, idx, shape, rows, ws)
+    # rho_e u_e = (p_e / (R T_e)) M_e sqrt(gamma R T_e) = p_e sqrt(gamma / R) sqrt(M_e^2 / T_e)
+    rho_u = np.divide(me2, te, out=ws.empty(n))
+    np.sqrt(rho_u, out=rho_u)
+    rho_u *= pe
+    rho_u *= _gather(np.asarray(freestream_p) * np.sqrt(gamma / r_gas), idx, shape, rows, ws)
+    mu_e = _sutherland(te, ws)
+    re = np.multiply(rho_u, _gather(x, idx, shape, rows=None, ws=ws), out=ws.empty(n))
     re /= mu_e
     np.maximum(re, 1e-300, out=re)
     turbulent = re >= settings.transition_reynolds
     n_turb = int(np.count_nonzero(turbulent))
-    if n_turb in (0, idx.size):  # one regime: no gathering
-        cf = _regime_cf(n_turb > 0, me2_c, re, te, mu_e, gam, rho_u, r_gas, settings)
+    if n_turb in (0, n):  # one regime: no gathering
+        cf = _regime_cf(n_turb > 0, me2, re, te, mu_e, gam, rho_u, r_gas, settings)
     else:
-        cf = np.empty(idx.size)
+        cf = ws.empty(n)
         for turb in (True, False):
             sub = np.flatnonzero(turbulent if turb else ~turbulent)
-            g_s = gam if np.ndim(gam) == 0 else gam.take(sub)
-            cf[sub] = _regime_cf(turb, me2_c.take(sub), re.take(sub), te.take(sub),
-                                 mu_e.take(sub), g_s, rho_u.take(sub), r_gas, settings)
-    cf *= pe_c
-    me2_c /= m2
-    cf *= me2_c
+            mark = ws.mark()
+            g_s = gam if np.ndim(gam) == 0 else _take(gam, sub, ws)
+            cf[sub] = _regime_cf(turb, *(_take(v, sub, ws) for v in (me2, re, te, mu_e)), g_s,
+                                 _take(rho_u, sub, ws), r_gas, settings)
+            ws.release(mark)
+    cf *= pe
+    me2 /= m2
+    cf *= me2
     if not np.all(np.isfinite(cf)):
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
@@ -400,50 +446,64 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
 
 
 def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings):
-    """cf of panels of one regime (flat arrays): the wall temperature, then the law at it."""
+    """cf of panels of one regime (flat arrays): the wall temperature, then the law at it.
+
+    Arrays from this thread's scratch pool when one is open (:func:`friction_stress`)."""
+    ws = current_pool()
+    n = me2.size
     pr = settings.prandtl
-    rm = (TURBULENT_RECOVERY_FACTOR if turbulent else np.sqrt(pr)) * (0.5 * (gamma - 1.0)) * me2
+    rm = np.multiply(me2, (TURBULENT_RECOVERY_FACTOR if turbulent else np.sqrt(pr)) * (
+        0.5 * (gamma - 1.0)), out=ws.empty(n))
     if turbulent:
-        sqrt_rm = np.sqrt(rm)
+        sqrt_rm = np.sqrt(rm, out=ws.empty(n))
 
         def law(tw):
-            f_c = _van_driest_ii_fc(rm, sqrt_rm, te / tw)
-            re_t = re * (mu_e / sutherland_viscosity(tw))
-            re_t /= f_c  # F_Re Re_x (see van_driest_ii_transform)
-            low = np.flatnonzero(re_t < MIN_TURBULENT_TRANSFORMED_RE)
-            ln = np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE, out=re_t)
-            ln *= 0.06
-            np.log(ln, out=ln)
-            ln *= ln
-            ln *= f_c
-            cf = np.divide(0.455, ln, out=ln)
-            if low.size:  # relaminarized panels only (rare): the laminar law on them alone
-                cf[low] = _eckert_laminar(me2[low], re[low], te[low],
-                                          np.broadcast_to(tw, te.shape)[low], mu_e[low])
-            return cf
+            return _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws)
     else:
         def law(tw):
-            return _eckert_laminar(me2, re, te, tw, mu_e)
+            return _eckert_laminar(me2, re, te, tw, mu_e, ws)
     if settings.wall_mode is WallTemperatureMode.FIXED:
-        return law(np.full_like(te, settings.wall_temperature))
-    taw = te * (1.0 + rm)
-    es_taw3 = taw * (settings.emissivity * STEFAN_BOLTZMANN)
+        tw = ws.empty(n)
+        tw.fill(settings.wall_temperature)
+        return law(tw)
+    taw = np.add(rm, 1.0, out=ws.empty(n))
+    taw *= te
+    # k = h / (eps sigma T_aw^3), h = St rho_e u_e c_p, St = cf / (2 Pr^(2/3))
+    hfac = (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0))) / (
+        settings.emissivity * STEFAN_BOLTZMANN)
+    es_taw3 = np.multiply(taw, taw, out=ws.empty(n))
     es_taw3 *= taw
-    es_taw3 *= taw
-    hfac = rho_u * (gamma * r_gas / (gamma - 1.0) / (2.0 * pr ** (2.0 / 3.0)))
     # first cf at the adiabatic wall; turbulent: closed-form van Driest II (b = 0)
-    cf0 = (_van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm) if turbulent
-           else _eckert_laminar(me2, re, te, taw, mu_e))
-    k = cf0 * hfac
-    k /= es_taw3
-    tw = radiative_wall_ratio(k)
-    tw *= taw
-    for _ in range(_CF_PASSES - 1):
-        k = law(tw) * hfac
-        k /= es_taw3
-        tw = radiative_wall_ratio(k)
+    cf = (_van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm, ws) if turbulent
+          else _eckert_laminar(me2, re, te, taw, mu_e, ws))
+    for _ in range(_CF_PASSES):
+        cf *= rho_u
+        cf *= hfac
+        cf /= es_taw3  # k
+        tw = radiative_wall_ratio(cf, ws)
         tw *= taw
-    return law(tw)
+        cf = law(tw)
+    return cf
+
+
+def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws):
+    """van Driest II cf at the wall temperature ``tw`` (flat arrays; see
+    :func:`hypergap.aero.friction.van_driest_ii_transform`), laminar where relaminarized."""
+    f_c = _van_driest_ii_fc(rm, sqrt_rm, np.divide(te, tw, out=ws.empty(te.shape)), ws)
+    re_t = _sutherland(tw, ws)
+    np.divide(mu_e, re_t, out=re_t)
+    re_t *= re
+    re_t /= f_c  # F_Re Re_x
+    low = np.flatnonzero(re_t < MIN_TURBULENT_TRANSFORMED_RE)
+    ln = np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE, out=re_t)
+    ln *= 0.06
+    np.log(ln, out=ln)
+    ln *= ln
+    ln *= f_c
+    cf = np.divide(0.455, ln, out=ln)
+    if low.size:  # relaminarized panels only (rare): the laminar law on them alone
+        cf[low] = _eckert_laminar(me2[low], re[low], te[low], tw[low], mu_e[low])
+    return cf
 
 
 def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np.ndarray:

@@ -1,0 +1,104 @@
+"""Reusable scratch buffers for the temporaries of the friction kernel.
+
+The kernel works on flat arrays of the live panels of one chunk of conditions (about 1e5
+elements, ~1 MB each).  Fresh arrays of that size come from ``mmap`` or from a heap top that
+glibc trims back after each chunk, so every chunk would pay page faults on each temporary
+(measured on the default vehicle, 200 conditions: 185,000 minor faults, about a third of the
+viscous evaluation's CPU time).  A :class:`ScratchPool` hands out the same buffers chunk after
+chunk; :func:`scratch_scope` keeps one per thread while an evaluation runs and drops it after.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+import numpy as np
+
+__all__ = ["FRESH", "FreshArrays", "ScratchPool", "current_pool", "scratch_scope"]
+
+
+class ScratchPool:
+    """Numbered byte buffers reused across calls: ``empty(n)`` takes the next one (grown if
+    needed), ``mark()``/``release(mark)`` give back those taken since (stack order), and
+    ``reset()`` gives back all of them.  A buffer is valid until it is given back."""
+
+    __slots__ = ("_bufs", "_next")
+
+    def __init__(self) -> None:
+        self._bufs: list[np.ndarray] = []
+        self._next = 0
+
+    def reset(self) -> None:
+        """Give back every buffer."""
+        self._next = 0
+
+    def mark(self) -> int:
+        """The current position (for :meth:`release`)."""
+        return self._next
+
+    def release(self, mark: int) -> None:
+        """Give back the buffers taken since ``mark``."""
+        self._next = mark
+
+    def empty(self, shape, dtype=float) -> np.ndarray:
+        """An uninitialized array of ``shape`` (int or tuple) and ``dtype`` from the next
+        buffer."""
+        dt = np.dtype(dtype)
+        shape = (int(shape),) if np.ndim(shape) == 0 else tuple(shape)
+        nbytes = int(np.prod(shape)) * dt.itemsize
+        i = self._next
+        self._next += 1
+        if i == len(self._bufs):
+            self._bufs.append(np.empty(max(nbytes, 64), np.uint8))
+        elif self._bufs[i].nbytes < nbytes:
+            self._bufs[i] = np.empty(nbytes + nbytes // 4, np.uint8)
+        return self._bufs[i][:nbytes].view(dt).reshape(shape)
+
+
+class FreshArrays:
+    """The :class:`ScratchPool` interface on plain new arrays (no pool open)."""
+
+    __slots__ = ()
+
+    def reset(self) -> None:
+        """Nothing to give back."""
+
+    def mark(self) -> int:
+        """No position."""
+        return 0
+
+    def release(self, mark: int) -> None:
+        """Nothing to give back."""
+
+    def empty(self, shape, dtype=float) -> np.ndarray:
+        """``numpy.empty(shape, dtype)``."""
+        return np.empty(shape, dtype)
+
+
+FRESH = FreshArrays()
+
+
+_LOCAL = threading.local()
+
+
+@contextmanager
+def scratch_scope() -> Iterator[ScratchPool]:
+    """This thread's pool, kept while any scope is open (nested scopes share it)."""
+    depth = getattr(_LOCAL, "depth", 0)
+    if depth == 0:
+        _LOCAL.pool = ScratchPool()
+    _LOCAL.depth = depth + 1
+    try:
+        yield _LOCAL.pool
+    finally:
+        _LOCAL.depth = depth
+        if depth == 0:
+            _LOCAL.pool = None
+
+
+def current_pool() -> ScratchPool | FreshArrays:
+    """The pool of the open scope of this thread, or :data:`FRESH` outside any."""
+    pool = getattr(_LOCAL, "pool", None)
+    return FRESH if pool is None else pool
