@@ -16,7 +16,12 @@ from hypergap.aero.integration import load_weights, local_inclination
 from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
 from hypergap.aero.running_length import RunningLengths
 from hypergap.aero.scratch import scratch_scope
-from hypergap.aero.viscous import ViscousSettings, friction_coefficients, friction_stress
+from hypergap.aero.viscous import (
+    FrictionGeometry,
+    ViscousSettings,
+    friction_coefficients,
+    friction_stress,
+)
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError
 
@@ -37,6 +42,8 @@ class FrictionInputs:
     gas_constant : float
         [J/(kg K)].
     settings : ViscousSettings
+    geometry : FrictionGeometry, optional
+        Precomputed geometry terms of fixed panels (:func:`friction_coefficients`).
     """
 
     running_length: np.ndarray
@@ -44,6 +51,7 @@ class FrictionInputs:
     temperature: np.ndarray
     gas_constant: float
     settings: ViscousSettings
+    geometry: FrictionGeometry | None = None
 
 
 @dataclass(frozen=True)
@@ -209,7 +217,8 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
             tau = tau * speed**2
         if include is not None:
             tau = tau * include
-        fric = friction_coefficients(tau, normals, areas, centroids, flow, reference)
+        fric = friction_coefficients(tau, normals, areas, centroids, flow, reference,
+                                     geometry=friction.geometry)
     return pressure, fric, cp, flags
 
 
@@ -270,6 +279,8 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
                     np.empty((ncond, npan), dtype=np.int8) if return_cp else None)
     step = max(1, chunk_elements // max(group.cost, 1))
     inc = group.include
+    fgeo = None if friction is None or group.geometry is None else FrictionGeometry.of(
+        *group.geometry, reference)
     with scratch_scope():  # the friction temporaries reuse one pool over the chunks
         for i0 in range(0, ncond, step):
             i1 = min(ncond, i0 + step)
@@ -285,7 +296,7 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
                 fr = FrictionInputs(friction.lengths(geom[2], d, group.faces),
                                     friction.pressure[i0:i1, None],
                                     friction.temperature[i0:i1, None], friction.gas_constant,
-                                    friction.settings)
+                                    friction.settings, fgeo)
             pres, fric, cp, flags = panel_chunk_loads(
                 *geom, d, m, g, method, reference, weights=w,
                 q_hat=None if q_hat is None else q_hat[i0:i1], friction=fr, include=inc)

@@ -51,6 +51,7 @@ from hypergap.validation import InputError, as_enum, check_range
 
 __all__ = [
     "Freestream",
+    "FrictionGeometry",
     "STEFAN_BOLTZMANN",
     "ViscousSettings",
     "WallTemperatureMode",
@@ -506,7 +507,26 @@ def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws):
     return cf
 
 
-def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np.ndarray:
+@dataclass(frozen=True)
+class FrictionGeometry:
+    """Geometry terms of :func:`friction_coefficients` for fixed panels (set once per panel
+    set): the moment arms r - r_ref (n, 3), [n, r x n] (n, 6) and A / S (n,)."""
+
+    arm: np.ndarray
+    normal_moment: np.ndarray
+    area_ratio: np.ndarray
+
+    @classmethod
+    def of(cls, normals, areas, centroids, reference) -> FrictionGeometry:
+        """The terms of panels (normals (n, 3), areas (n,), centroids (n, 3)) about the
+        reference point."""
+        r = np.asarray(centroids, dtype=float) - np.asarray(reference.moment_point)
+        nm = np.ascontiguousarray(np.concatenate([normals, np.cross(r, normals)], axis=1))
+        return cls(r, nm, np.asarray(areas) / reference.area)
+
+
+def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
+                          geometry: FrictionGeometry | None = None) -> np.ndarray:
     """Friction force and moment coefficients [C_F, C_M] per condition, shape (m, 6).
 
     The friction force of a panel is tau A along its tangent flow direction
@@ -525,27 +545,58 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference) -> np
     dirs : numpy.ndarray, shape (m, 3) or (m, n, 3)
         Unit flow direction each panel sees.
     reference : Reference
+    geometry : FrictionGeometry, optional
+        The precomputed terms of fixed panels (``FrictionGeometry.of`` these panels).
+
+    Notes
+    -----
+    With one direction d per condition, t_i |t_i| = d - (d.n_i) n_i and |t_i| =
+    sqrt(1 - (d.n_i)^2), so with s_i = tau_i A_i / (S |t_i|) the sums are
+    F = d sum s_i - sum s_i (d.n_i) n_i and M = (sum s_i r_i) x d - sum s_i (d.n_i) (r_i x n_i):
+    products over the panels, no (m, n, 3) temporaries for fixed panels.
     """
     lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
-    r = np.asarray(centroids) - np.asarray(reference.moment_point)
-    if dirs.ndim == 2 and normals.ndim == 2 and r.ndim == 2:
-        # fixed panels, one direction per condition: t_i |t_i| = d - (d.n_i) n_i, so the sums
-        # are matrix products (no (m, n, 3) temporaries)
+    if dirs.ndim == 2 and normals.ndim == 2 and np.ndim(centroids) == 2:
+        geo = FrictionGeometry.of(normals, areas, centroids, reference) if geometry is None \
+            else geometry
         dn = dirs @ normals.T  # (m, n)
-        norm = np.sqrt(np.maximum(1.0 - dn * dn, 0.0))
-        ok = norm > 1e-12
-        sc = np.where(ok, tau * (areas / reference.area) / np.where(ok, norm, 1.0), 0.0)
+        sc = _tangent_scale(tau, dn, geo.area_ratio)
         ssum = sc.sum(axis=1)
-        sdn = sc * dn
-        force = dirs * ssum[:, None] - sdn @ normals
-        mom = np.cross(sc @ r, dirs) - sdn @ np.cross(r, normals)
+        sums = np.multiply(sc, dn, out=dn) @ geo.normal_moment  # sum s (d.n) [n, r x n]
+        force = dirs * ssum[:, None] - sums[:, :3]
+        mom = np.cross(sc @ geo.arm, dirs) - sums[:, 3:]
         return np.concatenate([force, mom / lengths], axis=-1)
-    d = dirs[:, None, :] if dirs.ndim == 2 else dirs
-    dn = np.sum(d * normals, axis=-1)
-    tang = d - dn[..., None] * normals
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
+    a_s = np.asarray(areas) / reference.area
+    if dirs.ndim == 2:  # per-condition geometry (moving panels), one direction per condition
+        dn = np.einsum("mnk,mk->mn", normals, dirs)
+        sc = _tangent_scale(tau, dn, a_s)
+        sdn = np.multiply(sc, dn, out=dn)
+        force = dirs * sc.sum(axis=1)[:, None] - np.einsum("mn,mnk->mk", sdn, normals)
+        mom = np.cross(np.einsum("mn,mnk->mk", sc, r), dirs) - np.einsum(
+            "mn,mnk->mk", sdn, np.cross(r, normals))
+        return np.concatenate([force, mom / lengths], axis=-1)
+    dn = np.sum(dirs * normals, axis=-1)
+    tang = dirs - dn[..., None] * normals
     norm = np.linalg.norm(tang, axis=-1)
     ok = norm > 1e-12
-    scale = np.where(ok, tau * areas / (reference.area * np.where(ok, norm, 1.0)), 0.0)
+    scale = np.where(ok, tau * a_s / np.where(ok, norm, 1.0), 0.0)
     f = tang * scale[..., None]
     mom = np.cross(r, f).sum(axis=1) / lengths
     return np.concatenate([f.sum(axis=1), mom], axis=-1)
+
+
+def _tangent_scale(tau, dn, a_s):
+    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12."""
+    t = np.multiply(dn, dn)
+    np.subtract(1.0, t, out=t)
+    np.maximum(t, 0.0, out=t)
+    np.sqrt(t, out=t)
+    normal = np.flatnonzero(t <= 1e-12)
+    if normal.size:
+        t.flat[normal] = 1.0
+    sc = np.multiply(tau, a_s)
+    sc /= t
+    if normal.size:
+        sc.flat[normal] = 0.0
+    return sc
