@@ -142,12 +142,13 @@ def _van_driest_ii_fc(rm, sqrt_rm, ratio, ws=FRESH):
     c *= b
     cos_n -= c
     back = np.flatnonzero(cos_n < 0.0)
-    turn = np.copysign(np.pi, sin_n.flat[back]) if back.size else None
+    flat = sin_n.reshape(-1)  # a view (``out`` is contiguous)
+    turn = np.copysign(np.pi, flat[back]) if back.size else None
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.divide(sin_n, cos_n, out=sin_n)
     np.arctan(s, out=s)
     if back.size:  # the second and third quadrants, as atan2
-        s.flat[back] += turn
+        flat[back] += turn
     s *= s
     ws.release(mark)
     return np.divide(rm, s, out=s)

@@ -15,7 +15,7 @@ import numpy as np
 from hypergap.aero.integration import load_weights, local_inclination
 from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
 from hypergap.aero.running_length import RunningLengths
-from hypergap.aero.scratch import scratch_scope
+from hypergap.aero.scratch import current_pool, scratch_scope
 from hypergap.aero.viscous import (
     FrictionGeometry,
     ViscousSettings,
@@ -210,15 +210,18 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
     pressure = cpi @ w if w.ndim == 2 else np.einsum("mn,mnk->mk", cpi, w)
     fric = None
     if friction is not None:
+        ws = current_pool()  # tau from the scratch pool of the evaluation, if one is open
+        mark = ws.mark()
         tau = friction_stress(mloc, gamma, cp_loc, flags, friction.running_length,
                               friction.pressure, friction.temperature, friction.gas_constant,
-                              friction.settings)
+                              friction.settings, out=ws.empty(cp_loc.shape))
         if q_hat is not None:
-            tau = tau * speed**2
+            tau *= speed**2
         if include is not None:
-            tau = tau * include
+            tau *= include
         fric = friction_coefficients(tau, normals, areas, centroids, flow, reference,
                                      geometry=friction.geometry)
+        ws.release(mark)
     return pressure, fric, cp, flags
 
 

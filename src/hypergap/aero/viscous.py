@@ -317,7 +317,7 @@ def _per_condition(fn, shape, idx, rows, ws, *args):
 
 def _take(a, idx, ws=FRESH):
     """``a.take(idx)`` of a 1-D array into an array from ``ws``."""
-    return a.take(idx, out=ws.empty(idx.size, a.dtype), mode="clip")
+    return a.take(idx, out=ws.empty(idx.size, a.dtype), mode="wrap")  # idx valid: no checks
 
 
 def _gather(a, idx, shape, rows=None, ws=FRESH):
@@ -360,7 +360,7 @@ def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None, ws=FRESH):
 
 
 def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
-                    settings: ViscousSettings):
+                    settings: ViscousSettings, *, out=None):
     """Wall shear stress over the dynamic pressure of ``mach``, tau_w / (rho u^2 / 2).
 
     Unchecked kernel (arrays already validated and broadcastable).
@@ -382,6 +382,8 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     r_gas : float
         Gas constant [J/(kg K)].
     settings : ViscousSettings
+    out : numpy.ndarray, shape (m, n), optional
+        Where to write the result (default: a new array).
 
     Returns
     -------
@@ -402,13 +404,16 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
     chunks of one evaluation, so no fresh pages per chunk).
     """
     with scratch_scope() as ws:
-        ws.reset()
-        return _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
-                                settings, ws)
+        mark = ws.mark()
+        try:
+            return _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t,
+                                    r_gas, settings, ws, out)
+        finally:
+            ws.release(mark)
 
 
 def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas, settings,
-                     ws):
+                     ws, out):
     # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
     idx, rows, shape, pe, me2, te, m2, gam = _edge_state(mach, gamma, cp, flags, ws)
     n = idx.size
@@ -441,9 +446,10 @@ def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_ga
     if not np.all(np.isfinite(cf)):
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
-    tau = np.zeros(int(np.prod(shape)))
-    tau[idx] = cf
-    return tau.reshape(shape)
+    tau = np.empty(shape) if out is None else out
+    tau.fill(0.0)
+    tau.reshape(-1)[idx] = cf
+    return tau
 
 
 def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings):
@@ -594,9 +600,9 @@ def _tangent_scale(tau, dn, a_s):
     np.sqrt(t, out=t)
     normal = np.flatnonzero(t <= 1e-12)
     if normal.size:
-        t.flat[normal] = 1.0
+        t.reshape(-1)[normal] = 1.0
     sc = np.multiply(tau, a_s)
     sc /= t
     if normal.size:
-        sc.flat[normal] = 0.0
+        sc.reshape(-1)[normal] = 0.0
     return sc
