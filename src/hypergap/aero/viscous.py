@@ -251,10 +251,10 @@ def _edge_state(mach, gamma, cp, flags, ws=FRESH):
     i_iso, i_shock, i_newt = (np.flatnonzero(kind == c) for c in (0, 1, 2))
 
     def sel(v, i):
-        return v if np.ndim(v) == 0 else v.take(i)
+        return v if np.ndim(v) == 0 else _take(v, i, ws)
 
     if i_iso.size:
-        te[i_iso] = _power(pe.take(i_iso), _isentropic_exponent(sel(g, i_iso)))
+        te[i_iso] = _power(_take(pe, i_iso, ws), _isentropic_exponent(sel(g, i_iso)))
     if i_newt.size:
         rn = None if rows is None else rows.take(i_newt)
         p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx.take(i_newt), rn, FRESH,
@@ -262,17 +262,22 @@ def _edge_state(mach, gamma, cp, flags, ws=FRESH):
         te[i_newt] = _power(pe.take(i_newt) / p0n, _isentropic_exponent(sel(g, i_newt))) * (
             t0.take(i_newt))
     if i_shock.size:
+        mark = ws.mark()
         gs = sel(g, i_shock)
-        mn2 = m2.take(i_shock)
-        mn2 *= (0.25 * (gs + 1.0)) * cp.ravel().take(idx.take(i_shock))
+        mn2 = _take(m2, i_shock, ws) if np.ndim(m2) else np.full(i_shock.size, float(m2))
+        mn2 *= _take(cp.ravel(), _take(idx, i_shock, ws), ws)
+        mn2 *= 0.25 * (gs + 1.0)
         mn2 += 1.0
         np.maximum(mn2, 1.0, out=mn2)  # M^2 sin^2(beta)
-        t2 = mn2 * (2.0 * gs)
+        t2 = np.multiply(mn2, 2.0 * gs, out=ws.empty(i_shock.size))
         t2 -= gs - 1.0
-        t2 *= (gs - 1.0) * mn2 + 2.0
+        t3 = np.multiply(mn2, gs - 1.0, out=ws.empty(i_shock.size))
+        t3 += 2.0
+        t2 *= t3
         mn2 *= (gs + 1.0) ** 2
         t2 /= mn2  # T2/T1
         te[i_shock] = t2
+        ws.release(mark)
     me2 = np.divide(t0, te, out=t0)
     me2 -= 1.0
     me2 *= 2.0 / (g - 1.0)

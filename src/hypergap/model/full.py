@@ -33,6 +33,7 @@ from hypergap.aero import (
     chunked_loads,
     freestream_direction,
 )
+from hypergap.aero.scratch import scratch_scope
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.mesh import Reference
 from hypergap.model.elevon import split_moving_panels
@@ -207,16 +208,17 @@ class FullModel:
                 return mv.geometry(np.asarray(self.vehicle.deflected_vertices(delta_e[i0:i1]),
                                               dtype=float))
             groups.append(PanelGroup(mv.faces, moving=moved, cost=4 * mv.count))
-        for group in groups:
-            sums = chunked_loads(group, dirs, mach, self.gamma, self.method, self.reference,
-                                 chunk_elements=_CHUNK, friction=friction,
-                                 rate_step=Q_HAT_STEP if rates else None)
-            tot += sums.pressure
-            failed |= sums.failed
-            if sums.friction is not None:
-                fric += sums.friction
-            if rot is not None:
-                rot += sums.rate
+        with scratch_scope():  # one scratch pool for both panel groups
+            for group in groups:
+                sums = chunked_loads(group, dirs, mach, self.gamma, self.method, self.reference,
+                                     chunk_elements=_CHUNK, friction=friction,
+                                     rate_step=Q_HAT_STEP if rates else None)
+                tot += sums.pressure
+                failed |= sums.failed
+                if sums.friction is not None:
+                    fric += sums.friction
+                if rot is not None:
+                    rot += sums.rate
         ca, sa = np.cos(alpha), np.sin(alpha)
 
         def lift(c):
