@@ -157,3 +157,27 @@ def test_bad_input_is_named(kwargs, field):
 def test_turbulent_refuses_reynolds_below_the_law():
     with pytest.raises(InputError, match="reynolds_x"):
         flat_plate_skin_friction(6.0, 100.0, 220.0, 800.0, regime="turbulent")
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    mach=st.floats(0.5, 12.0),
+    ratio=st.floats(0.2, 8.0),
+)
+def test_van_driest_ii_compressibility_factor_is_the_textbook_asin_form(mach, ratio):
+    """F_c = r m / (asin A + asin B)^2 (White 2006, section 7-8.3, written with ``math``) over
+    cold and hot walls T_w/T_e in [0.2, 8], where the sum's cosine changes sign (the kernel
+    evaluates it as one atan moved by +-pi there).  Tolerance 1e-11 relative: the same
+    function along different rounding paths (asin near +-1 loses a few digits)."""
+    from hypergap.aero.friction import van_driest_ii_transform
+
+    te = 250.0
+    tw = ratio * te
+    r, m = 0.89, 0.2 * mach**2
+    a = math.sqrt(r * m * te / tw)
+    b = te * (1.0 + r * m) / tw - 1.0
+    root = math.sqrt(b**2 + 4.0 * a**2)
+    ref = r * m / (math.asin((2.0 * a**2 - b) / root) + math.asin(b / root)) ** 2
+    f_c, _ = van_driest_ii_transform(np.array(mach), np.array(1e6), np.array(te), np.array(tw),
+                                     1.4)
+    assert float(f_c) == pytest.approx(ref, rel=1e-11)

@@ -267,3 +267,53 @@ def test_transformed_reynolds_bound_leaves_ordinary_panels_turbulent():
     finally:
         viscous._regime_cf = law
     assert seen and min(float(np.min(s)) for s in seen) > viscous.MIN_TURBULENT_TRANSFORMED_RE
+
+
+def test_friction_does_not_depend_on_the_chunking():
+    # Each flight condition is independent, so the chunk size (1 condition, a few, all at
+    # once) cannot change the loads; the kernel's scratch pool (hypergap.aero.scratch) hands
+    # the same buffers to chunks of different live-panel counts, laminar and turbulent mixes.
+    from hypergap.aero.primitives import ellipsoid
+
+    mesh = ellipsoid((4.0, 1.0, 0.6), 2)
+    rng = np.random.default_rng(5)
+    mach = rng.uniform(2.0, 12.0, 9)
+    alpha = np.radians(rng.uniform(-10.0, 20.0, 9))
+    fs = Freestream.at_altitude(rng.uniform(15e3, 45e3, 9))
+    ref = Reference(area=8.0, length=8.0, moment_point=(1.0, 0.0, 0.1))
+    runs = [panel_loads(mesh, mach, alpha, reference=ref, freestream=fs, chunk_elements=c)
+            for c in (1, 3 * mesh.n_faces + 5, 1 << 20)]
+    for other in runs[1:]:
+        for k in ("CD", "CL", "Cm"):
+            np.testing.assert_allclose(getattr(other.friction, k), getattr(runs[0].friction, k),
+                                       rtol=1e-12, atol=1e-16)
+
+
+def test_friction_force_sums_agree_across_geometry_layouts():
+    # friction_coefficients has three layouts: fixed panels (products with precomputed
+    # geometry), per-condition panels (einsum) and per-panel flow directions (explicit
+    # tangent vectors t = d - (d.n) n): the same sums F = sum tau A t/|t|, M = sum r x F
+    # (Anderson, Fundamentals of Aerodynamics, 6th ed., section 1.5), equal to round-off.
+    from hypergap.aero.viscous import FrictionGeometry, friction_coefficients
+
+    rng = np.random.default_rng(7)
+    m, n = 4, 50
+    normals = rng.normal(size=(n, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    normals[0] = (0.0, 0.0, 1.0)  # normal to the flow of condition 0: no friction force
+    areas, centroids = rng.uniform(0.1, 1.0, n), rng.normal(size=(n, 3))
+    dirs = np.array([[0.0, 0.0, 1.0], *rng.normal(size=(m - 1, 3))])
+    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+    tau = rng.uniform(1e-4, 3e-3, (m, n))
+    ref = Reference(area=2.0, length=1.5, moment_point=(0.2, 0.0, -0.1), span=3.0)
+    fixed = friction_coefficients(tau, normals, areas, centroids, dirs, ref)
+    pre = friction_coefficients(tau, normals, areas, centroids, dirs, ref,
+                                geometry=FrictionGeometry.of(normals, areas, centroids, ref))
+    per_cond = friction_coefficients(tau, np.broadcast_to(normals, (m, n, 3)),
+                                     np.broadcast_to(areas, (m, n)),
+                                     np.broadcast_to(centroids, (m, n, 3)), dirs, ref)
+    per_panel = friction_coefficients(tau, normals, areas, centroids,
+                                      np.broadcast_to(dirs[:, None, :], (m, n, 3)), ref)
+    for other in (pre, per_cond, per_panel):
+        np.testing.assert_allclose(other, fixed, rtol=1e-12, atol=1e-15)
+    assert np.abs(fixed).max() > 1e-3  # not trivially zero
