@@ -209,74 +209,79 @@ def radiative_wall_ratio(k, ws=FRESH):
 
 
 #: Pressure process class of each PanelFlag for the edge temperature (see _edge_state):
-#: 0 isentropic from the freestream, 1 behind the attached oblique shock, 2 Newtonian.
+#: 0 isentropic from the freestream, 1 behind the attached oblique shock, 2 Newtonian,
+#: 3 no friction (vacuum, failed).
 _FLAG_CLASS = np.zeros(len(PanelFlag), dtype=np.int8)
 _FLAG_CLASS[PanelFlag.WINDWARD_SHOCK] = 1
 _FLAG_CLASS[[PanelFlag.DETACHED_NEWTONIAN, PanelFlag.WINDWARD_NEWTONIAN]] = 2
+_FLAG_CLASS[[PanelFlag.VACUUM, PanelFlag.FAILED]] = 3
 
 
 def _edge_state(mach, gamma, cp, flags, ws=FRESH):
     """Edge state of the live panels (see the module docstring, step 1).
 
     Returns the flat indices ``idx`` of the live panels (p_e > 0, not vacuum or failed) in
-    the broadcast shape ``shape`` of the inputs, their condition rows ``idx // n`` (2-D shapes;
-    else None), and on them p_e/p_inf, M_e^2, T_e/T_inf, the freestream M^2 and gamma.
+    the broadcast shape ``shape`` of the inputs, grouped by pressure process (isentropic,
+    shock, Newtonian), their condition rows ``idx // n`` (2-D shapes; else None), and on them
+    p_e/p_inf, M_e^2, T_e/T_inf, the freestream M^2 and gamma.
 
     T_e from the panel's own process, without iteration: behind an attached oblique shock the
     static-temperature jump of its normal Mach component (NACA Report 1135, Eq. 94, a rational
     function); on expansion/parallel/shadowed panels isentropic from the freestream,
     (p_e/p_inf)^((gamma-1)/gamma); on Newtonian panels isentropic from the normal-shock total
     pressure, T_0 (p_e/p_0')^((gamma-1)/gamma).  M_e^2 = 2/(gamma-1) (T_0/T_e - 1).  Each law is
-    evaluated on its own panels only; what depends on the condition alone (T_0, p_0') once per
-    condition; the power laws as exp(e ln x).
+    evaluated on its own panels only (contiguous runs of the grouped panels); what depends on
+    the condition alone (T_0, p_0') once per condition; the power laws as exp(e ln x).
     """
     mm = mach * mach
     shape = np.broadcast_shapes(cp.shape, np.shape(mm), np.shape(gamma), np.shape(flags))
-    pe_full = np.multiply(cp, (0.5 * gamma) * mm, out=ws.empty(shape))
-    pe_full += 1.0
-    fl = np.broadcast_to(flags, shape)
-    live = np.greater(pe_full, 0.0, out=ws.empty(shape, bool))
-    other = ws.empty(shape, bool)
-    live &= np.not_equal(fl, PanelFlag.VACUUM, out=other)
-    live &= np.not_equal(fl, PanelFlag.FAILED, out=other)
-    idx = np.flatnonzero(live)
+    kind = _FLAG_CLASS.take(np.broadcast_to(flags, shape).ravel())
+    parts = [np.flatnonzero(kind == c) for c in (0, 1, 2)]
+    idx = np.concatenate(parts)
+    rows = idx // shape[1] if len(shape) == 2 else None
+    cpl = _take(np.broadcast_to(cp, shape).ravel(), idx, ws)
+    pe = np.multiply(cpl, _gather((0.5 * gamma) * mm, idx, shape, rows, ws), out=ws.empty(idx.size))
+    pe += 1.0
+    if not np.all(pe > 0.0):  # p_e <= 0 without the vacuum flag (round-off): no friction there
+        keep = pe > 0.0
+        bounds = np.cumsum([0] + [p.size for p in parts])
+        parts = [p[keep[b0:b1]] for p, b0, b1 in zip(parts, bounds[:-1], bounds[1:])]
+        idx, cpl, pe = idx[keep], cpl[keep], pe[keep]
+        rows = None if rows is None else rows[keep]
     n = idx.size
-    pe = _take(pe_full.ravel(), idx, ws)
-    kind = _FLAG_CLASS.take(fl.ravel().take(idx))
-    rows = np.floor_divide(idx, shape[1], out=ws.empty(n, np.int64)) if len(shape) == 2 else None
+    n_iso, n_shock = parts[0].size, parts[1].size
+    iso, shock, newt = slice(0, n_iso), slice(n_iso, n_iso + n_shock), slice(n_iso + n_shock, n)
     m2 = _gather(mm, idx, shape, rows, ws)
     g = _gather(gamma, idx, shape, rows, ws)
     t0 = _per_condition(_total_temperature_ratio, shape, idx, rows, ws, mm, gamma)  # T0/T_inf
     te = ws.empty(n)
-    i_iso, i_shock, i_newt = (np.flatnonzero(kind == c) for c in (0, 1, 2))
 
-    def sel(v, i):
-        return v if np.ndim(v) == 0 else _take(v, i, ws)
+    def sel(v, part):
+        return v if np.ndim(v) == 0 else v[part]
 
-    if i_iso.size:
-        te[i_iso] = _power(_take(pe, i_iso, ws), _isentropic_exponent(sel(g, i_iso)))
-    if i_newt.size:
-        rn = None if rows is None else rows.take(i_newt)
-        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx.take(i_newt), rn, FRESH,
-                             mm, gamma)
-        te[i_newt] = _power(pe.take(i_newt) / p0n, _isentropic_exponent(sel(g, i_newt))) * (
-            t0.take(i_newt))
-    if i_shock.size:
+    if n_iso:
+        np.log(pe[iso], out=te[iso])
+        te[iso] *= _isentropic_exponent(sel(g, iso))
+        np.exp(te[iso], out=te[iso])
+    if n_iso + n_shock < n:
+        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx[newt],
+                             None if rows is None else rows[newt], FRESH, mm, gamma)
+        te[newt] = _power(pe[newt] / p0n, _isentropic_exponent(sel(g, newt))) * t0[newt]
+    if n_shock:
         mark = ws.mark()
-        gs = sel(g, i_shock)
-        mn2 = _take(m2, i_shock, ws) if np.ndim(m2) else np.full(i_shock.size, float(m2))
-        mn2 *= _take(cp.ravel(), _take(idx, i_shock, ws), ws)
+        gs = sel(g, shock)
+        mn2 = np.multiply(m2[shock] if np.ndim(m2) else m2, cpl[shock],
+                          out=ws.empty(n_shock))
         mn2 *= 0.25 * (gs + 1.0)
         mn2 += 1.0
         np.maximum(mn2, 1.0, out=mn2)  # M^2 sin^2(beta)
-        t2 = np.multiply(mn2, 2.0 * gs, out=ws.empty(i_shock.size))
+        t2 = np.multiply(mn2, 2.0 * gs, out=te[shock])
         t2 -= gs - 1.0
-        t3 = np.multiply(mn2, gs - 1.0, out=ws.empty(i_shock.size))
+        t3 = np.multiply(mn2, gs - 1.0, out=ws.empty(n_shock))
         t3 += 2.0
         t2 *= t3
         mn2 *= (gs + 1.0) ** 2
         t2 /= mn2  # T2/T1
-        te[i_shock] = t2
         ws.release(mark)
     me2 = np.divide(t0, te, out=t0)
     me2 -= 1.0
