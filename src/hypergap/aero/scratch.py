@@ -10,6 +10,7 @@ chunk; :func:`scratch_scope` keeps one per thread while an evaluation runs and d
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -27,7 +28,9 @@ class ScratchPool:
     __slots__ = ("_bufs", "_next")
 
     def __init__(self) -> None:
-        self._bufs: list[np.ndarray] = []
+        # per buffer: {dtype: the whole buffer viewed as that dtype} (the views are made once:
+        # a dtype view costs microseconds, a slice of one a fraction of that)
+        self._bufs: list[dict] = []
         self._next = 0
 
     def reset(self) -> None:
@@ -45,16 +48,33 @@ class ScratchPool:
     def empty(self, shape, dtype=float) -> np.ndarray:
         """An uninitialized array of ``shape`` (int or tuple) and ``dtype`` from the next
         buffer."""
-        dt = np.dtype(dtype)
-        shape = (int(shape),) if np.ndim(shape) == 0 else tuple(shape)
-        nbytes = int(np.prod(shape)) * dt.itemsize
+        dt = _DTYPES.get(dtype) or np.dtype(dtype)
+        n = math.prod(shape) if isinstance(shape, tuple) else int(shape)
         i = self._next
-        self._next += 1
+        self._next = i + 1
         if i == len(self._bufs):
-            self._bufs.append(np.empty(max(nbytes, 64), np.uint8))
-        elif self._bufs[i].nbytes < nbytes:
-            self._bufs[i] = np.empty(nbytes + nbytes // 4, np.uint8)
-        return self._bufs[i][:nbytes].view(dt).reshape(shape)
+            self._bufs.append({})
+        views = self._bufs[i]
+        typed = views.get(dt)
+        if typed is None or typed.size < n:
+            typed = _typed_view(views, dt, n)
+        return typed[:n].reshape(shape) if isinstance(shape, tuple) else typed[:n]
+
+
+def _typed_view(views: dict, dt: np.dtype, n: int) -> np.ndarray:
+    """The byte buffer of ``views`` as ``dt`` with room for ``n`` elements (grown if needed)."""
+    base = views.get(_BYTE)
+    need = n * dt.itemsize
+    if base is None or base.nbytes < need:
+        base = np.empty(max(need + need // 4, 64), np.uint8)
+        views.clear()
+        views[_BYTE] = base
+    typed = views[dt] = base[:base.size - base.size % dt.itemsize].view(dt)
+    return typed
+
+
+_BYTE = np.dtype(np.uint8)
+_DTYPES = {float: np.dtype(float), bool: np.dtype(bool), np.int64: np.dtype(np.int64)}
 
 
 class FreshArrays:

@@ -453,7 +453,7 @@ def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_ga
     cf *= pe
     me2 /= m2
     cf *= me2
-    if not np.all(np.isfinite(cf)):
+    if not np.isfinite(np.add.reduce(cf)):  # a NaN or inf anywhere (finite cf ~ 1e-3: no overflow)
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
     tau = np.empty(shape) if out is None else out
