@@ -22,6 +22,7 @@ __all__ = [
     "PanelCoefficients",
     "coefficients_from_body_vectors",
     "freestream_direction",
+    "inclination_from_cosines",
     "integrate_loads",
     "load_weights",
     "local_inclination",
@@ -70,7 +71,13 @@ def local_inclination(normals, freestream_dir) -> np.ndarray:
         s = v @ n.T
     else:
         s = np.einsum("...nk,...k->...n", n, v)
-    np.negative(s, out=s)
+    return inclination_from_cosines(s, out=s)
+
+
+def inclination_from_cosines(dn, out=None) -> np.ndarray:
+    """theta = arcsin(-d.n) [rad] from the products d.n of unit flow directions and outward
+    unit normals (clipped to [-1, 1] against round-off); ``out`` may be ``dn`` itself."""
+    s = np.negative(dn, out=out)
     np.clip(s, -1.0, 1.0, out=s)
     return np.arcsin(s, out=s)
 

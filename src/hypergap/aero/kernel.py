@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.aero.integration import load_weights, local_inclination
+from hypergap.aero.integration import inclination_from_cosines, load_weights, local_inclination
 from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
 from hypergap.aero.running_length import RunningLengths
 from hypergap.aero.scratch import current_pool, scratch_scope
@@ -183,6 +183,7 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
         Pressure coefficients on the freestream dynamic pressure.
     flags : numpy.ndarray of int8, shape (m, n)
     """
+    dn = None
     if q_hat is not None:
         r = np.asarray(centroids) - np.asarray(reference.moment_point)
         ycr = np.stack([r[..., 2], np.zeros(r.shape[:-1]), -r[..., 0]], axis=-1)  # y x r
@@ -197,9 +198,12 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
         cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
         cp = cp_loc * speed**2
     else:
-        flow = dirs
-        theta = local_inclination(normals, dirs)
-        mloc = mach
+        flow, mloc = dirs, mach
+        if friction is not None and normals.ndim == 2:
+            dn = dirs @ normals.T  # d.n once: inclinations and friction tangents share it
+            theta = inclination_from_cosines(dn)
+        else:
+            theta = local_inclination(normals, dirs)
         cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
         cp = cp_loc
     w = load_weights(normals, areas, centroids, reference) if weights is None else weights
@@ -220,7 +224,7 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
         if include is not None:
             tau *= include
         fric = friction_coefficients(tau, normals, areas, centroids, flow, reference,
-                                     geometry=friction.geometry)
+                                     geometry=friction.geometry, cosines=dn)
         ws.release(mark)
     return pressure, fric, cp, flags
 

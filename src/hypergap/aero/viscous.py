@@ -542,7 +542,7 @@ class FrictionGeometry:
 
 
 def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
-                          geometry: FrictionGeometry | None = None) -> np.ndarray:
+                          geometry: FrictionGeometry | None = None, cosines=None) -> np.ndarray:
     """Friction force and moment coefficients [C_F, C_M] per condition, shape (m, 6).
 
     The friction force of a panel is tau A along its tangent flow direction
@@ -563,6 +563,8 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
     reference : Reference
     geometry : FrictionGeometry, optional
         The precomputed terms of fixed panels (``FrictionGeometry.of`` these panels).
+    cosines : numpy.ndarray, shape (m, n), optional
+        ``dirs @ normals.T`` if already computed (fixed panels; overwritten here).
 
     Notes
     -----
@@ -575,7 +577,7 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
     if dirs.ndim == 2 and normals.ndim == 2 and np.ndim(centroids) == 2:
         geo = FrictionGeometry.of(normals, areas, centroids, reference) if geometry is None \
             else geometry
-        dn = dirs @ normals.T  # (m, n)
+        dn = dirs @ normals.T if cosines is None else cosines  # (m, n)
         sc = _tangent_scale(tau, dn, geo.area_ratio)
         ssum = sc.sum(axis=1)
         sums = np.multiply(sc, dn, out=dn) @ geo.normal_moment  # sum s (d.n) [n, r x n]
