@@ -1,5 +1,7 @@
-"""The per-chunk load kernel shared by :func:`hypergap.aero.panel_loads` and
-:class:`hypergap.model.FullModel`: pressure (and friction) coefficients of a block of conditions.
+"""The one chunked panel evaluation shared by :func:`hypergap.aero.panel_loads` and
+:class:`hypergap.model.FullModel` (:func:`chunked_loads` over a :class:`PanelGroup`), and its
+per-chunk kernel :func:`panel_chunk_loads`: pressure (and friction) coefficients of a block of
+conditions.
 
 Frames, signs and the rotation model are those of :mod:`hypergap.aero.loads` (module docstring
 and :func:`~hypergap.aero.loads.panel_loads`, Notes); the inputs are not checked here.

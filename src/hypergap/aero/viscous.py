@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.aero.edge_state import edge_state, gather, take
 from hypergap.aero.friction import (
     TURBULENT_RECOVERY_FACTOR,
     _eckert_laminar,
@@ -43,7 +44,7 @@ from hypergap.aero.friction import (
     _van_driest_ii_fc,
     sutherland_viscosity,
 )
-from hypergap.aero.pressure import PanelFlag
+from hypergap.aero.friction_sums import FrictionGeometry, friction_coefficients
 from hypergap.aero.running_length import running_lengths
 from hypergap.aero.scratch import FRESH, current_pool, scratch_scope
 from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
@@ -208,142 +209,6 @@ def radiative_wall_ratio(k, ws=FRESH):
     return u
 
 
-#: Pressure process class of each PanelFlag for the edge temperature (see _edge_state):
-#: 0 isentropic from the freestream, 1 behind the attached oblique shock, 2 Newtonian,
-#: 3 no friction (vacuum, failed).
-_FLAG_CLASS = np.zeros(len(PanelFlag), dtype=np.int8)
-_FLAG_CLASS[PanelFlag.WINDWARD_SHOCK] = 1
-_FLAG_CLASS[[PanelFlag.DETACHED_NEWTONIAN, PanelFlag.WINDWARD_NEWTONIAN]] = 2
-_FLAG_CLASS[[PanelFlag.VACUUM, PanelFlag.FAILED]] = 3
-
-
-def _edge_state(mach, gamma, cp, flags, ws=FRESH):
-    """Edge state of the live panels (see the module docstring, step 1).
-
-    Returns the flat indices ``idx`` of the live panels (p_e > 0, not vacuum or failed) in
-    the broadcast shape ``shape`` of the inputs, grouped by pressure process (isentropic,
-    shock, Newtonian), their condition rows ``idx // n`` (2-D shapes; else None), and on them
-    p_e/p_inf, M_e^2, T_e/T_inf, the freestream M^2 and gamma.
-
-    T_e from the panel's own process, without iteration: behind an attached oblique shock the
-    static-temperature jump of its normal Mach component (NACA Report 1135, Eq. 94, a rational
-    function); on expansion/parallel/shadowed panels isentropic from the freestream,
-    (p_e/p_inf)^((gamma-1)/gamma); on Newtonian panels isentropic from the normal-shock total
-    pressure, T_0 (p_e/p_0')^((gamma-1)/gamma).  M_e^2 = 2/(gamma-1) (T_0/T_e - 1).  Each law is
-    evaluated on its own panels only (contiguous runs of the grouped panels); what depends on
-    the condition alone (T_0, p_0') once per condition; the power laws as exp(e ln x).
-    """
-    mm = mach * mach
-    shape = np.broadcast_shapes(cp.shape, np.shape(mm), np.shape(gamma), np.shape(flags))
-    kind = _FLAG_CLASS.take(np.broadcast_to(flags, shape).ravel())
-    parts = [np.flatnonzero(kind == c) for c in (0, 1, 2)]
-    idx = np.concatenate(parts)
-    rows = idx // shape[1] if len(shape) == 2 else None
-    cpl = _take(np.broadcast_to(cp, shape).ravel(), idx, ws)
-    pe = np.multiply(cpl, _gather((0.5 * gamma) * mm, idx, shape, rows, ws), out=ws.empty(idx.size))
-    pe += 1.0
-    if not np.all(pe > 0.0):  # p_e <= 0 without the vacuum flag (round-off): no friction there
-        keep = pe > 0.0
-        bounds = np.cumsum([0] + [p.size for p in parts])
-        parts = [p[keep[b0:b1]] for p, b0, b1 in zip(parts, bounds[:-1], bounds[1:])]
-        idx, cpl, pe = idx[keep], cpl[keep], pe[keep]
-        rows = None if rows is None else rows[keep]
-    n = idx.size
-    n_iso, n_shock = parts[0].size, parts[1].size
-    iso, shock, newt = slice(0, n_iso), slice(n_iso, n_iso + n_shock), slice(n_iso + n_shock, n)
-    m2 = _gather(mm, idx, shape, rows, ws)
-    g = _gather(gamma, idx, shape, rows, ws)
-    t0 = _per_condition(_total_temperature_ratio, shape, idx, rows, ws, mm, gamma)  # T0/T_inf
-    te = ws.empty(n)
-
-    def sel(v, part):
-        return v if np.ndim(v) == 0 else v[part]
-
-    if n_iso:
-        np.log(pe[iso], out=te[iso])
-        te[iso] *= _isentropic_exponent(sel(g, iso))
-        np.exp(te[iso], out=te[iso])
-    if n_iso + n_shock < n:
-        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx[newt],
-                             None if rows is None else rows[newt], FRESH, mm, gamma)
-        te[newt] = _power(pe[newt] / p0n, _isentropic_exponent(sel(g, newt))) * t0[newt]
-    if n_shock:
-        mark = ws.mark()
-        gs = sel(g, shock)
-        mn2 = np.multiply(m2[shock] if np.ndim(m2) else m2, cpl[shock],
-                          out=ws.empty(n_shock))
-        mn2 *= 0.25 * (gs + 1.0)
-        mn2 += 1.0
-        np.maximum(mn2, 1.0, out=mn2)  # M^2 sin^2(beta)
-        t2 = np.multiply(mn2, 2.0 * gs, out=te[shock])
-        t2 -= gs - 1.0
-        t3 = np.multiply(mn2, gs - 1.0, out=ws.empty(n_shock))
-        t3 += 2.0
-        t2 *= t3
-        mn2 *= (gs + 1.0) ** 2
-        t2 /= mn2  # T2/T1
-        ws.release(mark)
-    me2 = np.divide(t0, te, out=t0)
-    me2 -= 1.0
-    me2 *= 2.0 / (g - 1.0)
-    np.maximum(me2, 1e-12, out=me2)
-    return idx, rows, shape, pe, me2, te, m2, g
-
-
-def _total_temperature_ratio(m2, gamma):
-    """T_0 / T = 1 + (gamma-1)/2 M^2."""
-    return 1.0 + 0.5 * (gamma - 1.0) * m2
-
-
-def _isentropic_exponent(gamma):
-    """(gamma - 1) / gamma: T ratio = p ratio ^ this."""
-    return (gamma - 1.0) / gamma
-
-
-def _pitot_total_pressure_ratio(m2, gamma):
-    """Total pressure behind a normal shock over the upstream static one, p_0' / p (NACA
-    Report 1135, Eq. 99, times the upstream p_0 / p)."""
-    gm1 = gamma - 1.0
-    t0 = _total_temperature_ratio(m2, gamma)
-    return ((gamma + 1.0) * m2 / (gm1 * m2 + 2.0)) ** (gamma / gm1) * (
-        (gamma + 1.0) / (2.0 * gamma * m2 - gm1)) ** (1.0 / gm1) * t0 ** (gamma / gm1)
-
-
-def _power(x, e):
-    """x ** e for x > 0 as exp(e ln x), in place on ``x`` (a temporary)."""
-    np.log(x, out=x)
-    x *= e
-    return np.exp(x, out=x)
-
-
-def _per_condition(fn, shape, idx, rows, ws, *args):
-    """``fn(*args)`` on the panels ``idx``: evaluated once per condition and gathered when the
-    arguments are per condition (scalars or shape (m, 1)), else on the gathered panels."""
-    if any(np.shape(a) == shape for a in args if np.ndim(a)):
-        return fn(*(_gather(a, idx, shape, rows) for a in args))
-    v = fn(*args)
-    return _gather(v, idx, shape, rows, ws) if np.ndim(v) else np.full(idx.size, float(v))
-
-
-def _take(a, idx, ws=FRESH):
-    """``a.take(idx)`` of a 1-D array into an array from ``ws``."""
-    return a.take(idx, out=ws.empty(idx.size, a.dtype), mode="wrap")  # idx valid: no checks
-
-
-def _gather(a, idx, shape, rows=None, ws=FRESH):
-    """Entries ``idx`` of ``a`` broadcast to ``shape`` (flat), without materializing
-    per-condition arrays of shape (m, 1) (``rows``: ``idx // shape[1]`` if already known);
-    scalars pass through."""
-    a = np.asarray(a)
-    if a.ndim == 0:
-        return a
-    if a.shape == shape:
-        return _take(a.ravel(), idx, ws)
-    if len(shape) == 2 and a.shape == (shape[0], 1):
-        return _take(a.ravel(), idx // shape[1] if rows is None else rows, ws)
-    return _take(np.broadcast_to(a, shape).ravel(), idx, ws)
-
-
 def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None, ws=FRESH):
     """van Driest II at the adiabatic wall T_w = T_aw = T_e (1 + r m) (closed form).
 
@@ -425,16 +290,16 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
 def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas, settings,
                      ws, out):
     # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
-    idx, rows, shape, pe, me2, te, m2, gam = _edge_state(mach, gamma, cp, flags, ws)
+    idx, rows, shape, pe, me2, te, m2, gam = edge_state(mach, gamma, cp, flags, ws)
     n = idx.size
-    te *= _gather(freestream_t, idx, shape, rows, ws)
+    te *= gather(freestream_t, idx, shape, rows, ws)
     # rho_e u_e = (p_e / (R T_e)) M_e sqrt(gamma R T_e) = p_e sqrt(gamma / R) sqrt(M_e^2 / T_e)
     rho_u = np.divide(me2, te, out=ws.empty(n))
     np.sqrt(rho_u, out=rho_u)
     rho_u *= pe
-    rho_u *= _gather(np.asarray(freestream_p) * np.sqrt(gamma / r_gas), idx, shape, rows, ws)
+    rho_u *= gather(np.asarray(freestream_p) * np.sqrt(gamma / r_gas), idx, shape, rows, ws)
     mu_e = _sutherland(te, ws)
-    re = np.multiply(rho_u, _gather(x, idx, shape, rows=None, ws=ws), out=ws.empty(n))
+    re = np.multiply(rho_u, gather(x, idx, shape, rows=None, ws=ws), out=ws.empty(n))
     re /= mu_e
     np.maximum(re, 1e-300, out=re)
     turbulent = re >= settings.transition_reynolds
@@ -446,9 +311,9 @@ def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_ga
         for turb in (True, False):
             sub = np.flatnonzero(turbulent if turb else ~turbulent)
             mark = ws.mark()
-            g_s = gam if np.ndim(gam) == 0 else _take(gam, sub, ws)
-            cf[sub] = _regime_cf(turb, *(_take(v, sub, ws) for v in (me2, re, te, mu_e)), g_s,
-                                 _take(rho_u, sub, ws), r_gas, settings)
+            g_s = gam if np.ndim(gam) == 0 else take(gam, sub, ws)
+            cf[sub] = _regime_cf(turb, *(take(v, sub, ws) for v in (me2, re, te, mu_e)), g_s,
+                                 take(rho_u, sub, ws), r_gas, settings)
             ws.release(mark)
     cf *= pe
     me2 /= m2
@@ -521,100 +386,3 @@ def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws):
     if low.size:  # relaminarized panels only (rare): the laminar law on them alone
         cf[low] = _eckert_laminar(me2[low], re[low], te[low], tw[low], mu_e[low])
     return cf
-
-
-@dataclass(frozen=True)
-class FrictionGeometry:
-    """Geometry terms of :func:`friction_coefficients` for fixed panels (set once per panel
-    set): the moment arms r - r_ref (n, 3), [n, r x n] (n, 6) and A / S (n,)."""
-
-    arm: np.ndarray
-    normal_moment: np.ndarray
-    area_ratio: np.ndarray
-
-    @classmethod
-    def of(cls, normals, areas, centroids, reference) -> FrictionGeometry:
-        """The terms of panels (normals (n, 3), areas (n,), centroids (n, 3)) about the
-        reference point."""
-        r = np.asarray(centroids, dtype=float) - np.asarray(reference.moment_point)
-        nm = np.ascontiguousarray(np.concatenate([normals, np.cross(r, normals)], axis=1))
-        return cls(r, nm, np.asarray(areas) / reference.area)
-
-
-def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
-                          geometry: FrictionGeometry | None = None, cosines=None) -> np.ndarray:
-    """Friction force and moment coefficients [C_F, C_M] per condition, shape (m, 6).
-
-    The friction force of a panel is tau A along its tangent flow direction
-    t = (d - (d.n) n) / |d - (d.n) n| (none on panels normal to the flow); force and moment
-    columns as in :func:`hypergap.aero.integration.load_weights` (moments about the reference point,
-    body frame, divided by (b, c, b)).
-
-    Parameters
-    ----------
-    tau : numpy.ndarray, shape (m, n)
-        tau_w / q_inf of each panel.
-    normals, centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
-        Outward unit normals and centroids [m].
-    areas : numpy.ndarray, shape (n,) or (m, n)
-        Panel areas [m^2].
-    dirs : numpy.ndarray, shape (m, 3) or (m, n, 3)
-        Unit flow direction each panel sees.
-    reference : Reference
-    geometry : FrictionGeometry, optional
-        The precomputed terms of fixed panels (``FrictionGeometry.of`` these panels).
-    cosines : numpy.ndarray, shape (m, n), optional
-        ``dirs @ normals.T`` if already computed (fixed panels; overwritten here).
-
-    Notes
-    -----
-    With one direction d per condition, t_i |t_i| = d - (d.n_i) n_i and |t_i| =
-    sqrt(1 - (d.n_i)^2), so with s_i = tau_i A_i / (S |t_i|) the sums are
-    F = d sum s_i - sum s_i (d.n_i) n_i and M = (sum s_i r_i) x d - sum s_i (d.n_i) (r_i x n_i):
-    products over the panels, no (m, n, 3) temporaries for fixed panels.
-    """
-    lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
-    if dirs.ndim == 2 and normals.ndim == 2 and np.ndim(centroids) == 2:
-        geo = FrictionGeometry.of(normals, areas, centroids, reference) if geometry is None \
-            else geometry
-        dn = dirs @ normals.T if cosines is None else cosines  # (m, n)
-        sc = _tangent_scale(tau, dn, geo.area_ratio)
-        ssum = sc.sum(axis=1)
-        sums = np.multiply(sc, dn, out=dn) @ geo.normal_moment  # sum s (d.n) [n, r x n]
-        force = dirs * ssum[:, None] - sums[:, :3]
-        mom = np.cross(sc @ geo.arm, dirs) - sums[:, 3:]
-        return np.concatenate([force, mom / lengths], axis=-1)
-    r = np.asarray(centroids) - np.asarray(reference.moment_point)
-    a_s = np.asarray(areas) / reference.area
-    if dirs.ndim == 2:  # per-condition geometry (moving panels), one direction per condition
-        dn = np.einsum("mnk,mk->mn", normals, dirs)
-        sc = _tangent_scale(tau, dn, a_s)
-        sdn = np.multiply(sc, dn, out=dn)
-        force = dirs * sc.sum(axis=1)[:, None] - np.einsum("mn,mnk->mk", sdn, normals)
-        mom = np.cross(np.einsum("mn,mnk->mk", sc, r), dirs) - np.einsum(
-            "mn,mnk->mk", sdn, np.cross(r, normals))
-        return np.concatenate([force, mom / lengths], axis=-1)
-    dn = np.sum(dirs * normals, axis=-1)
-    tang = dirs - dn[..., None] * normals
-    norm = np.linalg.norm(tang, axis=-1)
-    ok = norm > 1e-12
-    scale = np.where(ok, tau * a_s / np.where(ok, norm, 1.0), 0.0)
-    f = tang * scale[..., None]
-    mom = np.cross(r, f).sum(axis=1) / lengths
-    return np.concatenate([f.sum(axis=1), mom], axis=-1)
-
-
-def _tangent_scale(tau, dn, a_s):
-    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12."""
-    t = np.multiply(dn, dn)
-    np.subtract(1.0, t, out=t)
-    np.maximum(t, 0.0, out=t)
-    np.sqrt(t, out=t)
-    normal = np.flatnonzero(t <= 1e-12)
-    if normal.size:
-        t.reshape(-1)[normal] = 1.0
-    sc = np.multiply(tau, a_s)
-    sc /= t
-    if normal.size:
-        sc.reshape(-1)[normal] = 0.0
-    return sc

@@ -1,0 +1,112 @@
+"""Friction force and moment coefficients of panels from their wall shear stress.
+
+The friction force of a panel is tau A along its tangent flow direction (the projection of the
+local flow on the panel plane), integrated with the moments about the reference point as the
+pressure loads are (Anderson, *Fundamentals of Aerodynamics*, 6th ed., 2017, section 1.5:
+forces and moments from the surface pressure and shear distributions).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["FrictionGeometry", "friction_coefficients"]
+
+
+@dataclass(frozen=True)
+class FrictionGeometry:
+    """Geometry terms of :func:`friction_coefficients` for fixed panels (set once per panel
+    set): the moment arms r - r_ref (n, 3), [n, r x n] (n, 6) and A / S (n,)."""
+
+    arm: np.ndarray
+    normal_moment: np.ndarray
+    area_ratio: np.ndarray
+
+    @classmethod
+    def of(cls, normals, areas, centroids, reference) -> FrictionGeometry:
+        """The terms of panels (normals (n, 3), areas (n,), centroids (n, 3)) about the
+        reference point."""
+        r = np.asarray(centroids, dtype=float) - np.asarray(reference.moment_point)
+        nm = np.ascontiguousarray(np.concatenate([normals, np.cross(r, normals)], axis=1))
+        return cls(r, nm, np.asarray(areas) / reference.area)
+
+
+def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
+                          geometry: FrictionGeometry | None = None, cosines=None) -> np.ndarray:
+    """Friction force and moment coefficients [C_F, C_M] per condition, shape (m, 6).
+
+    The friction force of a panel is tau A along its tangent flow direction
+    t = (d - (d.n) n) / |d - (d.n) n| (none on panels normal to the flow); force and moment
+    columns as in :func:`hypergap.aero.integration.load_weights` (moments about the reference point,
+    body frame, divided by (b, c, b)).
+
+    Parameters
+    ----------
+    tau : numpy.ndarray, shape (m, n)
+        tau_w / q_inf of each panel.
+    normals, centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
+        Outward unit normals and centroids [m].
+    areas : numpy.ndarray, shape (n,) or (m, n)
+        Panel areas [m^2].
+    dirs : numpy.ndarray, shape (m, 3) or (m, n, 3)
+        Unit flow direction each panel sees.
+    reference : Reference
+    geometry : FrictionGeometry, optional
+        The precomputed terms of fixed panels (``FrictionGeometry.of`` these panels).
+    cosines : numpy.ndarray, shape (m, n), optional
+        ``dirs @ normals.T`` if already computed (fixed panels; overwritten here).
+
+    Notes
+    -----
+    With one direction d per condition, t_i |t_i| = d - (d.n_i) n_i and |t_i| =
+    sqrt(1 - (d.n_i)^2), so with s_i = tau_i A_i / (S |t_i|) the sums are
+    F = d sum s_i - sum s_i (d.n_i) n_i and M = (sum s_i r_i) x d - sum s_i (d.n_i) (r_i x n_i):
+    products over the panels, no (m, n, 3) temporaries for fixed panels.
+    """
+    lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
+    if dirs.ndim == 2 and normals.ndim == 2 and np.ndim(centroids) == 2:
+        geo = FrictionGeometry.of(normals, areas, centroids, reference) if geometry is None \
+            else geometry
+        dn = dirs @ normals.T if cosines is None else cosines  # (m, n)
+        sc = _tangent_scale(tau, dn, geo.area_ratio)
+        ssum = sc.sum(axis=1)
+        sums = np.multiply(sc, dn, out=dn) @ geo.normal_moment  # sum s (d.n) [n, r x n]
+        force = dirs * ssum[:, None] - sums[:, :3]
+        mom = np.cross(sc @ geo.arm, dirs) - sums[:, 3:]
+        return np.concatenate([force, mom / lengths], axis=-1)
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
+    a_s = np.asarray(areas) / reference.area
+    if dirs.ndim == 2:  # per-condition geometry (moving panels), one direction per condition
+        dn = np.einsum("mnk,mk->mn", normals, dirs)
+        sc = _tangent_scale(tau, dn, a_s)
+        sdn = np.multiply(sc, dn, out=dn)
+        force = dirs * sc.sum(axis=1)[:, None] - np.einsum("mn,mnk->mk", sdn, normals)
+        mom = np.cross(np.einsum("mn,mnk->mk", sc, r), dirs) - np.einsum(
+            "mn,mnk->mk", sdn, np.cross(r, normals))
+        return np.concatenate([force, mom / lengths], axis=-1)
+    dn = np.sum(dirs * normals, axis=-1)
+    tang = dirs - dn[..., None] * normals
+    norm = np.linalg.norm(tang, axis=-1)
+    ok = norm > 1e-12
+    scale = np.where(ok, tau * a_s / np.where(ok, norm, 1.0), 0.0)
+    f = tang * scale[..., None]
+    mom = np.cross(r, f).sum(axis=1) / lengths
+    return np.concatenate([f.sum(axis=1), mom], axis=-1)
+
+
+def _tangent_scale(tau, dn, a_s):
+    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12."""
+    t = np.multiply(dn, dn)
+    np.subtract(1.0, t, out=t)
+    np.maximum(t, 0.0, out=t)
+    np.sqrt(t, out=t)
+    normal = np.flatnonzero(t <= 1e-12)
+    if normal.size:
+        t.reshape(-1)[normal] = 1.0
+    sc = np.multiply(tau, a_s)
+    sc /= t
+    if normal.size:
+        sc.reshape(-1)[normal] = 0.0
+    return sc
