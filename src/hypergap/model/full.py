@@ -158,7 +158,7 @@ class FullModel:
     @property
     def n_fixed_panels(self) -> int:
         """Number of integrated fixed faces."""
-        return int(self._fixed_group.cost)
+        return int(self._fixed_group.geometry[0].shape[0])
 
     @property
     def n_moving_panels(self) -> int:
