@@ -18,7 +18,7 @@ from hypergap.dynamics.model import EarthModel
 from hypergap.geometry.config import parse_vehicle_config
 from hypergap.hashing import content_hash
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
-from hypergap.surrogate.fitting import FitMethod, Selection
+from hypergap.surrogate.fitting import TARGET_VAF, FitMethod, Selection
 from hypergap.units import DEG, KPA
 from hypergap.validation import InputError
 
@@ -54,7 +54,7 @@ SECTIONS: dict[str, tuple[Option, ...]] = {
                "geometric altitude range [km]", scale=KM),
     ),
     "surrogate": (
-        Option("target_vaf", Kind.FLOAT, 99.9, 50.0, 100.0, "held-out VAF target [%]"),
+        TARGET_VAF,
         Option("screening_iterations", Kind.INT, 64, 8, 4096, "IFFD iterations"),
         Option("max_terms", Kind.INT, 24, 2, 200, "largest number of terms per coefficient"),
         Option("method", Kind.STR, "lstsq", choices=tuple(m.value for m in FitMethod),

@@ -155,8 +155,8 @@ def test_unknown_keys_and_variables_refused_with_line_and_name(old, new, name):
 
 
 def test_unknown_format_and_coefficient_refused():
-    text = HAND.replace("hypergap-model/1", "hypergap-model/3")
-    with pytest.raises(InputError, match=r"^m.toml:1: format = 'hypergap-model/3'"):
+    text = HAND.replace("hypergap-model/1", "hypergap-model/4")
+    with pytest.raises(InputError, match=r"^m.toml:1: format = 'hypergap-model/4'"):
         loads_model_file(text, "m.toml")
     text = HAND.replace("[[coefficients.CT]]", "[[coefficients.CY]]")
     with pytest.raises(InputError, match="'CY'") as info:

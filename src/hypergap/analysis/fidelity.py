@@ -14,7 +14,11 @@ target and the budget allows, an optimized Latin hypercube of ``samples_per_roun
 drawn in the sub-box of the database domain centred on the full model's trim (alpha,
 delta_e, Mach, phi, h) at the worst condition (:func:`hypergap.surrogate.refinement.sub_box`),
 the original model is evaluated there, and the fits are redone with the run's screening and
-term selection (:func:`hypergap.surrogate.refinement.refit`).
+term selection (:func:`hypergap.surrogate.refinement.refit`).  With corridor data, each
+round's fits also get the local corridor correction
+(:func:`hypergap.surrogate.refinement.corridor_correction`): a windowed polynomial fitted to
+the fits' residuals in value and gradient at the corridor points, the full model's own trims
+at flight conditions between the judged ones (:func:`corridor_trims`; docs/surrogate-fidelity.md).
 """
 
 from __future__ import annotations
@@ -30,12 +34,18 @@ from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
 from hypergap.robust import nu_gap, scale_plant
 from hypergap.surrogate.fitting import GradientData
-from hypergap.surrogate.refinement import refit, sub_box, subbox_samples
+from hypergap.surrogate.refinement import (
+    CorrectionSettings,
+    corridor_correction,
+    refit,
+    sub_box,
+    subbox_samples,
+)
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import COEFFICIENT_NAMES
 
-__all__ = ["FidelityRefinement", "LoopPlants", "ModelGap", "corridor_gradients", "loop_plants",
-           "model_gap", "refine_surrogate"]
+__all__ = ["FidelityRefinement", "LoopPlants", "ModelGap", "corridor_gradients", "corridor_trims",
+           "loop_plants", "model_gap", "refine_surrogate"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -173,6 +183,37 @@ class FidelityRefinement:
     best_round: int = 0
 
 
+def corridor_trims(reference: FlightModel, velocity, altitude, gamma=0.0, *,
+                   bounds: TrimBounds, guess=None) -> np.ndarray:
+    """The reference model's own trims at flight conditions of the corridor.
+
+    The judged plants are linearized at each model's steady trim (no acceleration) at the
+    judged conditions, so the corridor data belong at the same kind of trim, not at the
+    ascent plan's schedule, which is trimmed for the plan's acceleration (on the default run
+    its phi is 0.87 where the steady trims need 0.42-0.57; docs/surrogate-fidelity.md).
+
+    Parameters
+    ----------
+    reference : FlightModel
+        The full model.
+    velocity, altitude, gamma : array_like
+        Corridor conditions [m/s, m, rad] (e.g. between the judged ascent samples).
+    bounds : TrimBounds
+    guess : array_like, optional
+        Warm start (N, 3) (alpha [rad], delta_e [rad], phi [-]).
+
+    Returns
+    -------
+    numpy.ndarray
+        (m, 5) the trims that converged, database coordinates (alpha, delta_e, Mach, phi, h)
+        [rad, rad, -, -, m].
+    """
+    sol = solve_trim(reference, velocity, altitude, gamma, bounds=bounds, guess=guess)
+    ok = np.array([st is TrimStatus.OK for st in sol.status], dtype=bool)
+    alpha, delta_e, phi = sol.z.T
+    return np.stack([alpha, delta_e, sol.mach, phi, sol.altitude], axis=-1)[ok]
+
+
 def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData]:
     """The reference model's coefficients and their partial derivatives at ``points``.
 
@@ -205,6 +246,7 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
                      grid=None, g: float = 9.80665, earth=None, cache_dir=None,
                      cache_key: object = "", corridor=None, gradient_weight: float = 0.0,
                      selection_vaf: float | None = None,
+                     correction: CorrectionSettings | None = None,
                      progress: Callable[[int, int], None] | None = None
                      ) -> FidelityRefinement:
     """Refine the surrogate until its nu-gap to the full model meets ``target`` (module doc).
@@ -247,6 +289,9 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
         round on (gradient-enhanced least squares, module doc).
     gradient_weight : float
         Weight of the corridor rows relative to the database's value rows, >= 0.
+    correction : CorrectionSettings, optional
+        With ``corridor``: each round's fits also get the local corridor correction fitted
+        there (:func:`hypergap.surrogate.refinement.corridor_correction`).
     selection_vaf : float, optional
         Held-out VAF at which the refits' term selection stops (default: the surrogate's
         ``target_vaf``).
@@ -263,7 +308,8 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
             raise InputError(name, f"{name} = {v!r} must be an integer >= {lo}")
     kw = dict(bounds=bounds, input_scale=input_scale, output_scale=output_scale)
     weight = check_range("gradient_weight", gradient_weight, 0.0, None)
-    grads = corridor_gradients(reference, corridor) if corridor is not None and weight else {}
+    use = corridor is not None and (weight > 0.0 or correction is not None)
+    grads = corridor_gradients(reference, corridor) if use else {}
 
     def flight(res):
         kw_e = {} if earth is None else {"earth": earth}
@@ -290,9 +336,13 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
     while gap.max_nu > target and rounds < max_rounds:
         box = sub_box(current.bounds, gap.points[gap.worst], box_fraction)
         pts = subbox_samples(box, samples_per_round, seed=seed + rounds)
+        enhanced = rounds == 0 and weight > 0.0
         current = refit(current, func, pts, cache_dir=cache_dir, cache_key=cache_key,
-                        gradient_data=grads if rounds == 0 else None,
-                        gradient_weight=weight if grads else None, selection_vaf=selection_vaf)
+                        gradient_data=grads if enhanced else None,
+                        gradient_weight=weight if enhanced else None,
+                        selection_vaf=selection_vaf)
+        if grads and correction is not None:
+            current = corridor_correction(current, grads, correction)
         added.append(pts)
         rounds += 1
         gap = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,

@@ -9,12 +9,14 @@ library functions of :mod:`hypergap.analysis` (see docs/robustness.md).
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from hypergap.analysis import Axis
 from hypergap.analysis.ascent_path import path_samples
 from hypergap.analysis.boundaries import validate_boundaries
-from hypergap.analysis.fidelity import refine_surrogate
+from hypergap.analysis.fidelity import corridor_trims, refine_surrogate
 from hypergap.analysis.plant_family import scaled_controller, scaled_plants
 from hypergap.analysis.scheduling import schedule_ascent
 from hypergap.dynamics import FlightModel
@@ -29,6 +31,7 @@ from hypergap.pipeline.ascent_results import (
 from hypergap.pipeline.surrogate_stage import database_function, fit_full_model, vehicle_hash
 from hypergap.pipeline.workers import map_forked
 from hypergap.robust import ncf_margin
+from hypergap.surrogate.refinement import CorrectionSettings
 from hypergap.vocabulary import OperatingPoint
 
 __all__ = ["boundary_stage", "fidelity_stage", "schedule_stage"]
@@ -36,10 +39,14 @@ __all__ = ["boundary_stage", "fidelity_stage", "schedule_stage"]
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
 FIDELITY_PATH_POINTS = 12
-#: Points of the planned ascent (midway between the judged samples) where the full model's
-#: coefficients and partial derivatives join the refits (gradient-enhanced least squares,
-#: docs/surrogate-fidelity.md).
+#: Flight conditions of the planned ascent (midway between 37 evenly spread samples, so
+#: between the judged ones) where the full model's own trims, coefficients and partial
+#: derivatives join the refits (gradient-enhanced least squares) and fit the local corridor
+#: correction (docs/surrogate-fidelity.md).
 FIDELITY_CORRIDOR_POINTS = 36
+#: Shape of the local corridor correction (plateau margin and ramps 2 % and 10 % of the
+#: database domain, cubic along the corridor and linear across it; docs/surrogate-fidelity.md).
+FIDELITY_CORRECTION = CorrectionSettings(margin=0.02, ramp=0.1, degree=3, transverse_degree=1)
 #: Held-out VAF at which the refits' term selection stops: above any reachable VAF, so terms
 #: enter while each lowers the held-out error by ``min_improvement`` (up to ``max_terms``);
 #: the VAF target itself is unchanged.
@@ -48,13 +55,17 @@ SELECTION_VAF = 100.0
 FIDELITY_GRID = (3, 3)
 
 
-def corridor_points(plan, n: int) -> np.ndarray:
-    """(m, 5) the plan's schedule (alpha, delta_e, Mach, phi, h) midway between ``n + 1``
-    evenly spread samples: database coordinates along the ascent [rad, rad, -, -, m]."""
+def corridor_conditions(plan, n: int):
+    """The plan's flight conditions midway between ``n + 1`` evenly spread samples:
+    ``(velocity [m/s], altitude [m], gamma [rad], guess (m, 3))``, the guess the plan's
+    schedule (alpha [rad], delta_e [rad], phi [-]) there."""
     edges = path_samples(plan, n + 1).index
     mid = np.unique((edges[:-1] + edges[1:]) // 2)
-    return np.stack([np.asarray(getattr(plan, k), dtype=float)[mid]
-                     for k in ("alpha", "delta_e", "mach", "phi", "altitude")], axis=-1)
+    v, h, g = (np.asarray(a, dtype=float)[mid]
+               for a in (plan.velocity, plan.altitude, plan.flight_path_angle))
+    guess = np.stack([np.asarray(getattr(plan, k), dtype=float)[mid]
+                      for k in ("alpha", "delta_e", "phi")], axis=-1)
+    return v, h, g, guess
 
 
 def _scaled_controller(design, cfg):
@@ -71,7 +82,9 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                 "robustness": cfg.section_settings("robustness"),
                 "envelope": cfg.section_settings("envelope"),
                 "points": FIDELITY_PATH_POINTS, "grid": FIDELITY_GRID,
-                "corridor": FIDELITY_CORRIDOR_POINTS, "fit": "gradient-enhanced/1"}
+                "corridor": FIDELITY_CORRIDOR_POINTS, "fit": "gradient-enhanced/1",
+                "correction": dataclasses.asdict(FIDELITY_CORRECTION),
+                "corridor_at": "full-model trims/1"}
 
     def compute(progress):
         # the run's surrogate again (its databases come from the cache), then the refinement
@@ -91,6 +104,9 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
 
         rb = cfg.robustness
         reference = FlightModel.from_full_model(full, earth=cfg.run.earth)
+        cv, ch, cg, cguess = corridor_conditions(plan, FIDELITY_CORRIDOR_POINTS)
+        corridor = corridor_trims(reference, cv, ch, cg, bounds=stages.trim_bounds(cfg),
+                                  guess=cguess)
         out = refine_surrogate(
             res, database_function(full), full.vehicle_constants, reference,
             *path.conditions,
@@ -100,8 +116,8 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
             box_fraction=sg.refinement_box_fraction, seed=cfg.run.seed + 16, guess=path.guess,
             grid=(v2.ravel(), h2.ravel(), np.zeros(h2.size)), earth=cfg.run.earth,
             cache_dir=cache / "database", cache_key=vehicle_hash(cfg),
-            corridor=corridor_points(plan, FIDELITY_CORRIDOR_POINTS),
-            gradient_weight=sg.refinement_gradient_weight, selection_vaf=SELECTION_VAF,
+            corridor=corridor, gradient_weight=sg.refinement_gradient_weight,
+            selection_vaf=SELECTION_VAF, correction=FIDELITY_CORRECTION,
             progress=lambda i, n: progress(
                 "surrogate fidelity: steps (reference plants, nu-gap, refits)", i, n))
         refined = None

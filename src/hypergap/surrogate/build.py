@@ -29,8 +29,10 @@ from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.records import Record
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, PAPER_EQ20, CandidateSet
+from hypergap.surrogate.correction import LocalCorrection
 from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_database
 from hypergap.surrogate.fitting import (
+    TARGET_VAF,
     FitMethod,
     GradientData,
     PolynomialFit,
@@ -88,7 +90,7 @@ class SurrogateSettings:
     n_samples: int = 1600
     n_validation: int = 400
     seed: int = 20230421
-    target_vaf: float = 99.9
+    target_vaf: float = TARGET_VAF.default
     screening_iterations: int = 64
     null_fraction: float = 0.25
     n_bootstrap: int = 400
@@ -183,6 +185,9 @@ class SurrogateResult:
         gradient_enhanced_fit`), per coefficient; empty for the plain fit.
     gradient_weight : float
         Their weight relative to the value rows (0: the plain fit).
+    correction : LocalCorrection or None
+        Local corridor correction added to the fits in the model file
+        (:func:`hypergap.surrogate.refinement.corridor_correction`); None for the plain fits.
     """
 
     bounds: Mapping[str, tuple[float, float]]
@@ -198,6 +203,7 @@ class SurrogateResult:
     rate_fits: Mapping[str, PolynomialFit] = field(default_factory=dict)
     gradient_data: Mapping[str, GradientData] = field(default_factory=dict)
     gradient_weight: float = 0.0
+    correction: LocalCorrection | None = None
 
     def model_file(self, vehicle: VehicleConstants, name: str = "hypergap surrogate",
                    config_hash: str = "") -> ModelFile:
@@ -221,7 +227,8 @@ class SurrogateResult:
         rates = {_RATE_BASE[k]: f.polynomial for k, f in self.rate_fits.items()}
         return ModelFile(name=name, vehicle=vehicle,
                          coefficients={k: self.fits[k].polynomial for k in COEFFICIENT_NAMES},
-                         domain=dict(self.bounds), provenance=prov, rate_coefficients=rates)
+                         domain=dict(self.bounds), provenance=prov, rate_coefficients=rates,
+                         correction=self.correction)
 
 
 #: Coefficient each rate derivative belongs to (CL_q = dCL/dq_hat, Cm_q = dCm/dq_hat).

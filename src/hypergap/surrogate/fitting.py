@@ -10,7 +10,8 @@ increased until the fitting performance is satisfied"):
 2. Terms enter group by group in that order; within a group the term that lowers the held-out
    sum of squared errors most enters next, as long as it lowers it by more than
    ``min_improvement`` (relative); selection stops as soon as the held-out VAF reaches
-   ``target_vaf`` (default 99 %) or ``max_terms`` is reached.  If the target is not met after
+   ``target_vaf`` (default :data:`TARGET_VAF`, 99.9 %) or ``max_terms`` is reached.  If the
+   target is not met after
    the last group, stepwise refinement (Efroymson 1960) continues: the best candidate of all
    enters, then terms whose removal costs less than a tenth of ``min_improvement`` leave,
    a bounded number of times.  ``Selection.GREEDY`` ignores the
@@ -39,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from hypergap.options import Kind, Option
 from hypergap.surrogate.candidates import CandidateSet, monomial_name
 from hypergap.surrogate.metrics import FitMetrics, fit_metrics
 from hypergap.surrogate.polynomial import (
@@ -49,10 +51,15 @@ from hypergap.surrogate.polynomial import (
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import VARIABLES
 
-__all__ = ["FitMethod", "FitStep", "GradientData", "PolynomialFit", "Selection",
+__all__ = ["TARGET_VAF", "FitMethod", "FitStep", "GradientData", "PolynomialFit", "Selection",
            "fit_polynomial", "order_by_ranking"]
 
 _N_VAR = len(VARIABLES)
+
+#: The one declaration of the held-out VAF target (config ``surrogate.target_vaf``, the CLI's
+#: ``--target-vaf``, :class:`~hypergap.surrogate.build.SurrogateSettings` and
+#: :func:`fit_polynomial` take their default from it) [%].
+TARGET_VAF = Option("target_vaf", Kind.FLOAT, 99.9, 50.0, 100.0, "held-out VAF target [%]")
 
 
 class FitMethod(enum.Enum):
@@ -362,7 +369,7 @@ def fit_polynomial(
     *,
     candidates: CandidateSet,
     ranking: Sequence[int] | None = None,
-    target_vaf: float = 99.0,
+    target_vaf: float = TARGET_VAF.default,
     validation: tuple | float = 0.2,
     method: FitMethod = FitMethod.LSTSQ,
     selection: Selection = Selection.RANKED,
@@ -384,7 +391,8 @@ def fit_polynomial(
     ranking : sequence of int, optional
         Variable importance order from :func:`~hypergap.surrogate.screening.iffd_screening`.
     target_vaf : float
-        Held-out VAF at which selection stops [%].
+        Held-out VAF at which selection stops [%] (default: the declared
+        ``surrogate.target_vaf``, :data:`TARGET_VAF`).
     validation : (X_val, y_val) or float
         Held-out points, or the fraction of ``X`` held out at random (seeded by ``seed``).
     method : FitMethod

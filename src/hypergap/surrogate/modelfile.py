@@ -2,7 +2,8 @@
 
 The surrogate stage writes it, the flight-model stage reads it, and a user can write one by hand
 for a published curve fit.  The format (``format = "hypergap-model/2"``; version 1 files,
-which have no rate variable, still load) is documented with a full example in
+which have no rate variable, still load; a model with a local corridor correction is written
+as ``"hypergap-model/3"``) is documented with a full example in
 ``docs/model-file.md``.  This module gathers the public names of its three parts:
 
 * :mod:`hypergap.surrogate.modelfile_format`: :class:`ModelFile` (the content, its evaluation
@@ -16,6 +17,7 @@ which have no rate variable, still load) is documented with a full example in
 from hypergap.surrogate.modelfile_format import (
     DOMAIN_LIMITS,
     FORMAT,
+    FORMAT_CORRECTION,
     FORMATS,
     RATE_VARIABLE,
     ModelFile,
@@ -23,5 +25,6 @@ from hypergap.surrogate.modelfile_format import (
 from hypergap.surrogate.modelfile_read import loads_model_file, read_model_file
 from hypergap.surrogate.modelfile_write import dumps_model_file, write_model_file
 
-__all__ = ["DOMAIN_LIMITS", "FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "read_model_file",
-           "write_model_file", "dumps_model_file", "loads_model_file"]
+__all__ = ["DOMAIN_LIMITS", "FORMAT", "FORMAT_CORRECTION", "FORMATS", "RATE_VARIABLE",
+           "ModelFile", "read_model_file", "write_model_file", "dumps_model_file",
+           "loads_model_file"]

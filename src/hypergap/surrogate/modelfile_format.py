@@ -5,6 +5,10 @@ A model file is a TOML description of a polynomial aero-propulsive model (format
 it, :mod:`hypergap.surrogate.modelfile_write` writes it and :mod:`hypergap.surrogate.modelfile`
 gathers the public names.
 
+Version 3 adds the optional ``[correction]`` table: a local corridor correction
+``w(x) Q(u)`` per coefficient (:mod:`hypergap.surrogate.correction`); files without one are
+still written as version 2.
+
 Version 2 adds the rate variable ``q_hat = q c_bar / (2 V)`` (docs/architecture.md, Frames and
 signs): a term may carry ``q_hat = 1`` in its powers (quasi-steady rate derivatives are linear in
 q_hat, so the allowed power range is [0, 1]).  Each coefficient is then C = P(x) + q_hat * P_q(x)
@@ -22,6 +26,7 @@ import numpy as np
 
 from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.records import Record
+from hypergap.surrogate.correction import LocalCorrection
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.surrogate.polynomial_set import PolynomialSet
 from hypergap.validation import InputError
@@ -32,18 +37,24 @@ from hypergap.vocabulary import (
     VehicleConstants,
 )
 
-__all__ = ["DOMAIN_LIMITS", "FORMAT", "FORMATS", "RATE_VARIABLE", "ModelFile", "domain_problem"]
+__all__ = ["CORRECTION_KEYS", "DOMAIN_LIMITS", "FORMAT", "FORMATS", "FORMAT_CORRECTION",
+           "RATE_VARIABLE", "ModelFile", "domain_problem"]
 
-#: The format tag :func:`~hypergap.surrogate.modelfile_write.dumps_model_file` writes.
+#: The format tag :func:`~hypergap.surrogate.modelfile_write.dumps_model_file` writes for a
+#: model without a local correction.
 FORMAT = "hypergap-model/2"
+#: The format tag of a model with a local corridor correction (the ``[correction]`` table).
+FORMAT_CORRECTION = "hypergap-model/3"
 #: The format tags :func:`~hypergap.surrogate.modelfile_read.loads_model_file` reads (version 1
-#: has no ``q_hat`` variable).
-FORMATS = ("hypergap-model/1", FORMAT)
+#: has no ``q_hat`` variable, only version 3 has ``[correction]``).
+FORMATS = ("hypergap-model/1", FORMAT, FORMAT_CORRECTION)
 #: Name of the rate variable of format 2: q_hat = q c_bar / (2 V) [-].
 RATE_VARIABLE = "q_hat"
 
 #: Keys and units of the format, shared by the reader and the writer.
-TOP_KEYS = ("format", "name", "vehicle", "domain", "coefficients", "provenance")
+TOP_KEYS = ("format", "name", "vehicle", "domain", "coefficients", "provenance", "correction")
+#: Keys of the ``[correction]`` table besides the coefficient names (format 3).
+CORRECTION_KEYS = ("center", "half_width", "ramp")
 VEHICLE_KEYS = ("mass", "pitch_inertia", "reference_area", "reference_length", "capture_area",
                 "thrust_offset")
 VEHICLE_UNITS = ("kg", "kg m^2", "m^2   (S)", "m     (c_bar)", "m^2   (S_cap)",
@@ -99,7 +110,12 @@ class ModelFile(Record):
         five flight variables; the coefficient is C = P + q_hat P_q with
         q_hat = q c_bar / (2 V) [-].  Missing keys are identically zero (always the case for a
         version-1 file).
+    correction : LocalCorrection or None
+        Local corridor correction ``w(x) Q(u)`` added to the coefficients
+        (:mod:`hypergap.surrogate.correction`; format 3), or None.
     """
+
+    FORMAT_VERSION = 2
 
     name: str
     vehicle: VehicleConstants
@@ -107,6 +123,7 @@ class ModelFile(Record):
     domain: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     provenance: Mapping[str, object] = field(default_factory=dict)
     rate_coefficients: Mapping[str, Polynomial] = field(default_factory=dict)
+    correction: LocalCorrection | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
@@ -150,6 +167,8 @@ class ModelFile(Record):
         object.__setattr__(self, "_polynomials", PolynomialSet.of(
             [self.coefficients[k] for k in COEFFICIENT_NAMES]
             + [self.rate_coefficients[k] for k in COEFFICIENT_NAMES]))
+        if self.correction is not None and not isinstance(self.correction, LocalCorrection):
+            raise InputError("correction", "correction must be a LocalCorrection or None")
 
     @property
     def has_rate_terms(self) -> bool:
@@ -172,6 +191,8 @@ class ModelFile(Record):
         """
         both = self._polynomials.evaluate(alpha, delta_e, mach, phi, altitude)  # (..., 8)
         values = both[..., :4] + np.asarray(q_hat, dtype=float)[..., None] * both[..., 4:]
+        if self.correction is not None:
+            values = values + self.correction.values(alpha, delta_e, mach, phi, altitude)
         return AeroCoefficients(*(values[..., i] for i in range(4)))
 
     def gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> np.ndarray:
@@ -179,7 +200,10 @@ class ModelFile(Record):
         ``(4, ..., 5)`` (coefficient, points, variable)."""
         both = self._polynomials.gradient(alpha, delta_e, mach, phi, altitude)  # (..., 8, 5)
         q = np.asarray(q_hat, dtype=float)[..., None, None]
-        return np.moveaxis(both[..., :4, :] + q * both[..., 4:, :], -2, 0)
+        grad = np.moveaxis(both[..., :4, :] + q * both[..., 4:, :], -2, 0)
+        if self.correction is not None:
+            grad = grad + self.correction.gradients(alpha, delta_e, mach, phi, altitude)
+        return grad
 
     def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """dC/dq_hat of (CL, CD, Cm, CT), shape ``(4, ...)`` [-] (exact: C is linear in q_hat)."""

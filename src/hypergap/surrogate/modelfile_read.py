@@ -16,8 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from hypergap.options import parse_toml, read_toml_text
+from hypergap.surrogate.correction import LocalCorrection
 from hypergap.surrogate.modelfile_format import (
+    CORRECTION_KEYS,
     FORMAT,
+    FORMAT_CORRECTION,
     FORMATS,
     RATE_VARIABLE,
     TERM_KEYS,
@@ -110,13 +113,13 @@ def _check_keys(loc: _Locator, table: Mapping, allowed, where: str, section: str
                             loc.line_of(key, section, occurrence))
 
 
-def _read_terms(loc: _Locator, name: str, entries, rates_allowed: bool
-                ) -> tuple[Polynomial, Polynomial]:
+def _read_terms(loc: _Locator, name: str, entries, rates_allowed: bool,
+                table: str = "coefficients") -> tuple[Polynomial, Polynomial]:
     """The terms of one coefficient: (polynomial without q_hat, rate polynomial dC/dq_hat)."""
-    section = f"coefficients.{name}"
+    section = f"{table}.{name}"
     if not isinstance(entries, list):
         raise loc.error(section, f"{section} must be an array of tables [[{section}]]",
-                        loc.line_of(name, "coefficients"))
+                        loc.line_of(name, table))
     parts: tuple[tuple[list, list], tuple[list, list]] = (([], []), ([], []))
     for n, entry in enumerate(entries):
         hdr = loc.header_line(section, n)
@@ -251,8 +254,39 @@ def loads_model_file(text: str, source: str = "<model file>") -> ModelFile:
     prov = data.get("provenance", {})
     if not isinstance(prov, dict):
         raise loc.error("provenance", "provenance must be a table", loc.line_of("provenance"))
+    correction = None
+    if "correction" in data:
+        correction = _read_correction(loc, data["correction"], fmt)
     return ModelFile(name=name, vehicle=vehicle, coefficients=polys, domain=domain,
-                     provenance=prov, rate_coefficients=rates)
+                     provenance=prov, rate_coefficients=rates, correction=correction)
+
+
+def _read_correction(loc: _Locator, raw, fmt: str) -> LocalCorrection:
+    """The ``[correction]`` table of a format-3 file (docs/model-file.md)."""
+    line = loc.header_line("correction")
+    if fmt != FORMAT_CORRECTION:
+        raise loc.error("correction", f'[correction] needs format = "{FORMAT_CORRECTION}"',
+                        line)
+    if not isinstance(raw, dict):
+        raise loc.error("correction", "correction must be a table", line)
+    _check_keys(loc, raw, CORRECTION_KEYS + COEFFICIENT_NAMES, "correction.", "correction")
+    vectors = {}
+    for key in CORRECTION_KEYS:
+        v = raw.get(key)
+        kline = loc.line_of(key, "correction")
+        if not isinstance(v, dict) or set(v) != set(VARIABLES):
+            raise loc.error(f"correction.{key}", f"correction.{key} must be an inline table "
+                                                 f"with the five variables "
+                                                 f"{', '.join(VARIABLES)}", kline)
+        vectors[key] = [_number(loc, v[n], f"correction.{key}.{n}", kline) for n in VARIABLES]
+    polys = {}
+    for key in COEFFICIENT_NAMES:
+        if key in raw:
+            polys[key], _ = _read_terms(loc, key, raw[key], False, table="correction")
+    try:
+        return LocalCorrection(vectors["center"], vectors["half_width"], vectors["ramp"], polys)
+    except InputError as exc:
+        raise loc.error(exc.field, str(exc), line) from None
 
 
 def read_model_file(path: str | os.PathLike) -> ModelFile:

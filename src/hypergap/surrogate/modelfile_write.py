@@ -16,7 +16,9 @@ import numpy as np
 
 from hypergap.fileio import atomic_write_text
 from hypergap.surrogate.modelfile_format import (
+    CORRECTION_KEYS,
     FORMAT,
+    FORMAT_CORRECTION,
     RATE_VARIABLE,
     VARIABLE_UNITS,
     VEHICLE_KEYS,
@@ -24,7 +26,7 @@ from hypergap.surrogate.modelfile_format import (
     ModelFile,
 )
 from hypergap.validation import InputError
-from hypergap.vocabulary import COEFFICIENT_NAMES
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
 __all__ = ["dumps_model_file", "write_model_file"]
 
@@ -83,7 +85,8 @@ def _value(v) -> str:
 
 def dumps_model_file(model: ModelFile) -> str:
     """The text of the model file for ``model`` (the format of ``docs/model-file.md``)."""
-    lines = [f'format = "{FORMAT}"', f"name = {_string(model.name)}", "",
+    fmt = FORMAT if model.correction is None else FORMAT_CORRECTION
+    lines = [f'format = "{fmt}"', f"name = {_string(model.name)}", "",
              "[vehicle]                 # SI units"]
     for key, unit in zip(VEHICLE_KEYS, VEHICLE_UNITS):
         lines.append(f"{key} = {_float(getattr(model.vehicle, key))}  # {unit}")
@@ -102,17 +105,32 @@ def dumps_model_file(model: ModelFile) -> str:
     for name in COEFFICIENT_NAMES:
         for poly, extra in ((model.coefficients[name], {}),
                             (model.rate_coefficients[name], {RATE_VARIABLE: 1})):
-            for term in poly.terms:
-                lines += ["", f"[[coefficients.{name}]]", f"c = {_float(term.coefficient)}"]
-                powers = {**term.powers, **extra}
-                if powers:
-                    inner = ", ".join(f"{k} = {int(p)}" for k, p in powers.items())
-                    lines.append(f"powers = {{ {inner} }}")
+            lines += _term_tables(f"coefficients.{name}", poly, extra)
+    if model.correction is not None:
+        corr = model.correction
+        lines += ["", "[correction]              # C += w(x) Q(u), u = (x - center) / half_width"]
+        for key in CORRECTION_KEYS:
+            inner = ", ".join(f"{v} = {_float(x)}" for v, x in zip(VARIABLES, getattr(corr, key)))
+            lines.append(f"{key} = {{ {inner} }}")
+        for name, poly in corr.coefficients.items():
+            lines += _term_tables(f"correction.{name}", poly, {})
     if model.provenance:
         lines += ["", "[provenance]"]
         for key, v in model.provenance.items():
             lines.append(f"{_key(str(key))} = {_value(v)}")
     return "\n".join(lines) + "\n"
+
+
+def _term_tables(section: str, poly, extra: Mapping) -> list[str]:
+    """One ``[[section]]`` table per term of ``poly`` (``extra`` powers added to each)."""
+    lines = []
+    for term in poly.terms:
+        lines += ["", f"[[{section}]]", f"c = {_float(term.coefficient)}"]
+        powers = {**term.powers, **extra}
+        if powers:
+            inner = ", ".join(f"{k} = {int(p)}" for k, p in powers.items())
+            lines.append(f"powers = {{ {inner} }}")
+    return lines
 
 
 def write_model_file(model: ModelFile, path: str | os.PathLike) -> Path:

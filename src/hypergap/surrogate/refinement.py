@@ -11,7 +11,10 @@ repeats (issue #16):
   :func:`hypergap.surrogate.sampling.latin_hypercube` in the sub-box), append them to the
   training database and redo the fits with the run's own screening ranking, settings and
   term selection (:func:`hypergap.surrogate.build.fit_all`), validated on the same held-out
-  database.
+  database;
+* :func:`corridor_correction`: the local corridor correction of
+  :mod:`hypergap.surrogate.correction` fitted to the residuals of the fits in value and
+  gradient at corridor points (the original model's values and partial derivatives there).
 """
 
 from __future__ import annotations
@@ -26,13 +29,50 @@ import numpy as np
 from hypergap.hashing import content_hash
 from hypergap.surrogate.build import SurrogateResult, bounds_array, fit_all
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, CandidateSet
+from hypergap.surrogate.correction import fit_correction
 from hypergap.surrogate.database import SampleDatabase, build_database
 from hypergap.surrogate.fitting import GradientData
 from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import VARIABLES
 
-__all__ = ["refit", "sub_box", "subbox_samples"]
+__all__ = ["CorrectionSettings", "corridor_correction", "refit", "sub_box", "subbox_samples"]
+
+
+@dataclasses.dataclass(frozen=True)
+class CorrectionSettings:
+    """Shape of the local corridor correction (:mod:`hypergap.surrogate.correction`).
+
+    Attributes
+    ----------
+    margin : float
+        Plateau half-width beyond the corridor's bounding box, per variable, as a fraction of
+        the database domain width (> 0) [-].
+    ramp : float
+        Ramp width of the window as a fraction of the domain width (> 0) [-].
+    degree : int
+        Total degree of the correction polynomial Q.
+    transverse_degree : int
+        Largest summed power of alpha, delta_e and phi in Q (1: linear across the corridor).
+    ridge : float
+        Relative ridge weight of the fit.
+    """
+
+    margin: float = 0.02
+    ramp: float = 0.1
+    degree: int = 3
+    transverse_degree: int = 1
+    ridge: float = 1e-6
+
+    def __post_init__(self) -> None:
+        check_range("correction margin", self.margin, 0.0, 1.0, lo_open=True)
+        check_range("correction ramp", self.ramp, 0.0, 1.0, lo_open=True)
+        check_range("correction ridge", self.ridge, 0.0, None)
+        for name in ("degree", "transverse_degree"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise InputError(f"correction {name}", f"correction {name} = {v!r} must be an "
+                                                       f"integer >= 0")
 
 
 def sub_box(bounds, center, fraction: float) -> np.ndarray:
@@ -139,7 +179,53 @@ def refit(result: SurrogateResult, func: Callable, new_points, *,
         gradient_weight=weight,
         table=tuple(rows), cache_key=content_hash(
             "hypergap-surrogate-refined/2", result.cache_key, added.key, weight, selection_vaf,
-            *[(k, g.points, g.values, g.gradients) for k, g in sorted(grads.items())]))
+            *[(k, g.points, g.values, g.gradients) for k, g in sorted(grads.items())]),
+        correction=None)  # a correction belongs to the fits it was fitted on
+
+
+def corridor_correction(result: SurrogateResult, data: Mapping[str, GradientData],
+                        settings: CorrectionSettings | None = None) -> SurrogateResult:
+    """``result`` with a local corridor correction fitted at the points of ``data``.
+
+    Per coefficient of ``data`` the residuals of the selected fit (the original model minus the
+    polynomial, in value and gradient at q_hat = 0) are fitted by
+    :func:`hypergap.surrogate.correction.fit_correction` with a window whose plateau is the
+    points' bounding box widened by ``settings.margin`` of the database domain
+    (``result.bounds``) per side and whose ramps are ``settings.ramp`` of it.
+
+    Parameters
+    ----------
+    result : SurrogateResult
+        The fits to correct (any previous correction is replaced).
+    data : mapping of str to GradientData
+        The original model's values and partial derivatives at the corridor points (the same
+        points for every coefficient).
+    settings : CorrectionSettings, optional
+
+    Returns
+    -------
+    SurrogateResult
+        Same fits, ``correction`` set; its cache key extended.
+    """
+    s = settings or CorrectionSettings()
+    if not data:
+        raise InputError("corridor", "no corridor data for the correction")
+    b = bounds_array(result.bounds)
+    width = b[:, 1] - b[:, 0]
+    x = np.vstack([g.points for g in data.values()])
+    lo, hi = x.min(axis=0), x.max(axis=0)
+    shape = dict(center=0.5 * (lo + hi), half_width=0.5 * (hi - lo) + s.margin * width,
+                 ramp=s.ramp * width, degree=s.degree, transverse_degree=s.transverse_degree,
+                 ridge=s.ridge)
+    polys = {}
+    for k, g in data.items():  # each coefficient on its own finite points, one window
+        poly = result.fits[k].polynomial
+        resid = (g.values - poly.evaluate(*g.points.T), g.gradients - poly.gradient(*g.points.T))
+        polys[k] = fit_correction(g.points, {k: resid}, **shape).coefficients[k]
+    corr = dataclasses.replace(fit_correction(x[:1], {}, **shape), coefficients=polys)
+    return dataclasses.replace(result, correction=corr, cache_key=content_hash(
+        "hypergap-surrogate-corrected/1", result.cache_key, dataclasses.asdict(s),
+        *[(k, g.points, g.values, g.gradients) for k, g in sorted(data.items())]))
 
 
 def _merge_gradients(old: Mapping[str, GradientData], new: Mapping[str, GradientData]

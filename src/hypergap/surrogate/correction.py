@@ -1,0 +1,270 @@
+"""Local corridor correction of a polynomial model: a windowed polynomial added along the ascent.
+
+A global least-squares polynomial of a few dozen terms cannot follow the full model's slopes
+along the narrow flight corridor where they change quickly (the shock-on-lip kinks of the
+thrust coefficient, docs/surrogate-fidelity.md).  The correction adds, per coefficient,
+
+``C(x) = P(x) + w(x) Q(u)``,   ``u_j = (x_j - c_j) / a_j``,
+
+with ``Q`` a polynomial in the centred, scaled variables ``u`` (non-negative powers) and ``w`` a
+C1 window: the product over the five variables of plateaus that equal 1 for ``|x_j - c_j| <=
+a_j``, fall to 0 by the cubic smoothstep ``1 - (3 t^2 - 2 t^3)``, ``t = (|x_j - c_j| - a_j) /
+r_j``, over the ramp width ``r_j`` and stay 0 beyond.  Outside the ramps the model is exactly the
+global polynomial; value and gradient are continuous everywhere (the smoothstep has zero slope
+at both ends).  Derivatives are analytic: ``dC/dx_j = dP/dx_j + w (dQ/du_j) / a_j + Q dw/dx_j``.
+
+The coefficients of ``Q`` are fitted (:func:`fit_correction`) to the residuals of ``P`` in value
+and gradient at corridor points inside the plateau (w = 1, grad w = 0 there), by Hermite least
+squares (Roderick, Anitescu & Fischer 2010, *Nucl. Sci. Eng.* 164, 122-139) with a small
+ridge term (Tikhonov regularization; Hastie, Tibshirani & Friedman, *The Elements of
+Statistical Learning*, 2nd ed. 2009, section 3.4.1) for the directions the corridor does not
+determine.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from hypergap.records import Record
+from hypergap.surrogate.polynomial import Polynomial, monomial_gradient_matrix, monomial_matrix
+from hypergap.validation import InputError, check_array
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
+
+__all__ = ["LocalCorrection", "fit_correction", "smooth_plateau", "total_degree_powers"]
+
+_N_VAR = len(VARIABLES)
+
+
+def smooth_plateau(x, center: float, half_width: float, ramp: float
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """C1 plateau window and its derivative (module docstring).
+
+    Parameters
+    ----------
+    x : array_like
+        Variable values [its unit].
+    center, half_width, ramp : float
+        Plateau centre, half-width (>= 0) and ramp width (> 0) [its unit].
+
+    Returns
+    -------
+    (w, dw/dx) : numpy.ndarray, numpy.ndarray
+        1 on the plateau, 0 beyond the ramps; dw/dx [1/its unit].
+    """
+    d = np.asarray(x, dtype=float) - center
+    t = np.clip((np.abs(d) - half_width) / ramp, 0.0, 1.0)
+    w = 1.0 - t * t * (3.0 - 2.0 * t)
+    dw = -6.0 * t * (1.0 - t) / ramp * np.sign(d)
+    return w, dw
+
+
+def total_degree_powers(degree: int, transverse_degree: int | None = None) -> np.ndarray:
+    """Powers (n, 5) of every monomial of total degree <= ``degree`` in the five variables
+    whose powers of alpha, delta_e and phi sum to at most ``transverse_degree`` (default: no
+    limit): with 1, Q is linear across the corridor in the controls and the angle of attack
+    and of full degree along it (Mach, altitude)."""
+    lim = degree if transverse_degree is None else transverse_degree
+    rows = [p for p in itertools.product(range(degree + 1), repeat=_N_VAR)
+            if sum(p) <= degree and p[0] + p[1] + p[3] <= lim]
+    rows.sort(key=lambda p: (sum(p), tuple(-v for v in p)))
+    return np.asarray(rows, dtype=np.int64).reshape(-1, _N_VAR)
+
+
+def _vector(name: str, v, *, positive: bool, allow_zero: bool = False) -> np.ndarray:
+    a = np.asarray(v, dtype=float).reshape(-1)
+    if a.shape != (_N_VAR,) or not np.all(np.isfinite(a)):
+        raise InputError(f"correction.{name}", f"correction.{name} = {a.tolist()} must be five "
+                                               f"finite numbers ({', '.join(VARIABLES)})")
+    if positive:
+        bad = a < 0.0 if allow_zero else a <= 0.0
+        if np.any(bad):
+            j = int(np.flatnonzero(bad)[0])
+            rng = "[0, inf)" if allow_zero else "(0, inf)"
+            raise InputError(f"correction.{name}.{VARIABLES[j]}",
+                             f"correction.{name}.{VARIABLES[j]} = {a[j]!r} is outside the "
+                             f"allowed range {rng}")
+    a = a.copy()
+    a.flags.writeable = False
+    return a
+
+
+@dataclass(frozen=True)
+class LocalCorrection(Record):
+    """A windowed polynomial correction ``w(x) Q(u)`` per coefficient (module docstring).
+
+    Attributes
+    ----------
+    center : numpy.ndarray
+        (5,) plateau centre c in :data:`VARIABLES` order [rad, rad, -, -, m].
+    half_width : numpy.ndarray
+        (5,) plateau half-widths a (> 0), also the scale of u [same units].
+    ramp : numpy.ndarray
+        (5,) ramp widths r (> 0) [same units].
+    coefficients : Mapping[str, Polynomial]
+        Q per coefficient name (a subset of CL, CD, Cm, CT), a polynomial of u (its five
+        arguments are u_alpha ... u_altitude, dimensionless); non-negative powers only.
+    """
+
+    center: np.ndarray
+    half_width: np.ndarray
+    ramp: np.ndarray
+    coefficients: Mapping[str, Polynomial] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "center", _vector("center", self.center, positive=False))
+        object.__setattr__(self, "half_width", _vector("half_width", self.half_width,
+                                                       positive=True))
+        object.__setattr__(self, "ramp", _vector("ramp", self.ramp, positive=True))
+        coefs = dict(self.coefficients)
+        for k, p in coefs.items():
+            if k not in COEFFICIENT_NAMES:
+                raise InputError("correction", f"correction coefficient {k!r} is not one of "
+                                               f"{', '.join(COEFFICIENT_NAMES)}")
+            if not isinstance(p, Polynomial):
+                raise InputError(f"correction.{k}", f"correction.{k} must be a Polynomial")
+            if p.has_negative_mach_powers:
+                raise InputError(f"correction.{k}", f"correction.{k}: powers must be >= 0 (a "
+                                                    f"polynomial of the centred variables)")
+        object.__setattr__(self, "coefficients", MappingProxyType(
+            {k: coefs[k] for k in COEFFICIENT_NAMES if k in coefs}))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, LocalCorrection):
+            return NotImplemented
+        return (all(np.array_equal(getattr(self, f), getattr(other, f))
+                    for f in ("center", "half_width", "ramp"))
+                and dict(self.coefficients) == dict(other.coefficients))
+
+    __hash__ = None  # mutable-looking arrays: not hashable (as other records with arrays)
+
+    def _u(self, args) -> list[np.ndarray]:
+        return [(np.asarray(x, dtype=float) - c) / a
+                for x, c, a in zip(args, self.center, self.half_width)]
+
+    def window(self, alpha, delta_e, mach, phi, altitude) -> tuple[np.ndarray, np.ndarray]:
+        """w(x) and its gradient (..., 5) [1/unit of each variable] (broadcast)."""
+        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                     for v in (alpha, delta_e, mach, phi, altitude)))
+        parts = [smooth_plateau(x, c, a, r)
+                 for x, c, a, r in zip(args, self.center, self.half_width, self.ramp)]
+        w = np.prod([p[0] for p in parts], axis=0)
+        grad = np.stack([np.prod([parts[i][0] if i != j else parts[j][1]
+                                  for i in range(_N_VAR)], axis=0) for j in range(_N_VAR)],
+                        axis=-1)
+        return w, grad
+
+    def evaluate(self, name: str, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """w(x) Q(u) of coefficient ``name`` (0 if it has no correction), broadcast."""
+        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                     for v in (alpha, delta_e, mach, phi, altitude)))
+        q = self.coefficients.get(name)
+        if q is None or q.n_terms == 0:
+            return np.zeros(args[0].shape)
+        w, _ = self.window(*args)
+        return w * q.evaluate(*self._u(args))
+
+    def gradient(self, name: str, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """Exact gradient of w(x) Q(u), shape (..., 5) [per unit of each variable]."""
+        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                     for v in (alpha, delta_e, mach, phi, altitude)))
+        q = self.coefficients.get(name)
+        if q is None or q.n_terms == 0:
+            return np.zeros(args[0].shape + (_N_VAR,))
+        u = self._u(args)
+        w, dw = self.window(*args)
+        return w[..., None] * q.gradient(*u) / self.half_width + q.evaluate(*u)[..., None] * dw
+
+
+    def values(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4), the window evaluated once."""
+        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                     for v in (alpha, delta_e, mach, phi, altitude)))
+        w, _ = self.window(*args)
+        u = self._u(args)
+        out = np.zeros(args[0].shape + (len(COEFFICIENT_NAMES),))
+        for i, k in enumerate(COEFFICIENT_NAMES):
+            q = self.coefficients.get(k)
+            if q is not None and q.n_terms:
+                out[..., i] = w * q.evaluate(*u)
+        return out
+
+    def gradients(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
+        """Exact gradients of w(x) Q(u) of (CL, CD, Cm, CT), shape (4, ..., 5)."""
+        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                     for v in (alpha, delta_e, mach, phi, altitude)))
+        w, dw = self.window(*args)
+        u = self._u(args)
+        out = np.zeros((len(COEFFICIENT_NAMES),) + args[0].shape + (_N_VAR,))
+        for i, k in enumerate(COEFFICIENT_NAMES):
+            q = self.coefficients.get(k)
+            if q is not None and q.n_terms:
+                out[i] = w[..., None] * q.gradient(*u) / self.half_width \
+                    + q.evaluate(*u)[..., None] * dw
+        return out
+
+
+def fit_correction(points, residuals: Mapping[str, tuple], *, half_width, ramp, center=None,
+                   degree: int = 3, transverse_degree: int | None = 1,
+                   ridge: float = 1e-6) -> LocalCorrection:
+    """Fit Q per coefficient to value and gradient residuals at corridor points.
+
+    Minimizes, for each coefficient, ``sum_k [(Q(u_k) - r_k)^2 + sum_j (dQ/du_j(u_k) - a_j
+    g_kj)^2] + ridge * m * |q|^2`` over the coefficients q of all monomials of total degree
+    <= ``degree`` in u (Hermite least squares with a ridge term, module docstring); the
+    points must lie on the plateau, where w = 1 and grad w = 0, so that the fitted model
+    matches ``P + r`` and ``grad P + g`` there up to the least-squares residual.
+
+    Parameters
+    ----------
+    points : array_like (m, 5)
+        Corridor points [rad, rad, -, -, m].
+    residuals : mapping of str to (values (m,), gradients (m, 5))
+        Per coefficient: full minus global model, in value [-] and gradient [per unit].
+    half_width, ramp : array_like (5,)
+        Plateau half-widths and ramp widths [units of the variables].
+    center : array_like (5,), optional
+        Plateau centre (default: the middle of the points' bounding box).
+    degree : int
+        Total degree of Q (>= 0).
+    ridge : float
+        Relative ridge weight (>= 0).
+
+    Returns
+    -------
+    LocalCorrection
+    """
+    x = check_array("corridor", points, ndim=2)
+    if x.shape[1] != _N_VAR or x.shape[0] < 1 or not np.all(np.isfinite(x)):
+        raise InputError("corridor", f"corridor must be finite, shape (m, 5); got {x.shape}")
+    if isinstance(degree, bool) or not isinstance(degree, int) or degree < 0:
+        raise InputError("degree", f"degree = {degree!r} must be an integer >= 0")
+    if not (np.isfinite(ridge) and ridge >= 0.0):
+        raise InputError("ridge", f"ridge = {ridge!r} is outside the allowed range [0, inf)")
+    c = 0.5 * (x.min(axis=0) + x.max(axis=0)) if center is None else center
+    shell = LocalCorrection(c, half_width, ramp)
+    w, _ = shell.window(*x.T)
+    if np.any(w < 1.0):
+        k = int(np.flatnonzero(w < 1.0)[0])
+        raise InputError("corridor", f"corridor point {k} = {x[k].tolist()} is outside the "
+                                     f"plateau of the window")
+    U = np.stack(shell._u(x.T), axis=-1)
+    P = total_degree_powers(degree, transverse_degree)
+    A = np.vstack([monomial_matrix(P, U)]
+                  + [monomial_gradient_matrix(P, U)[:, j, :] for j in range(_N_VAR)])
+    m = x.shape[0]
+    reg = np.sqrt(ridge * m) * np.eye(P.shape[0])
+    out = {}
+    for name, (values, grads) in residuals.items():
+        v = np.asarray(values, dtype=float).reshape(m)
+        g = np.asarray(grads, dtype=float).reshape(m, _N_VAR)
+        rhs = np.concatenate([v] + [shell.half_width[j] * g[:, j] for j in range(_N_VAR)])
+        ok = np.isfinite(rhs)
+        coef, *_ = np.linalg.lstsq(np.vstack([A[ok], reg]),
+                                   np.concatenate([rhs[ok], np.zeros(P.shape[0])]), rcond=None)
+        out[name] = Polynomial(coef, P)
+    return LocalCorrection(shell.center, shell.half_width, shell.ramp, out)
