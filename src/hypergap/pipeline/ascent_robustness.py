@@ -44,9 +44,11 @@ FIDELITY_PATH_POINTS = 12
 #: derivatives join the refits (gradient-enhanced least squares) and fit the local corridor
 #: correction (docs/surrogate-fidelity.md).
 FIDELITY_CORRIDOR_POINTS = 36
-#: Shape of the local corridor correction (plateau margin and ramps 2 % and 10 % of the
-#: database domain, cubic along the corridor and linear across it; docs/surrogate-fidelity.md).
-FIDELITY_CORRECTION = CorrectionSettings(margin=0.02, ramp=0.1, degree=3, transverse_degree=1)
+#: Shape of the local corridor correction (plateau margin and ramps 2 % and 20 % of the
+#: database domain; cubic in Mach along the corridor, linear across it in alpha, delta_e, phi
+#: and altitude; docs/surrogate-fidelity.md).
+FIDELITY_CORRECTION = CorrectionSettings(margin=0.02, ramp=0.2, degree=3, transverse_degree=1,
+                                         along=("mach",))
 #: Held-out VAF at which the refits' term selection stops: above any reachable VAF, so terms
 #: enter while each lowers the held-out error by ``min_improvement`` (up to ``max_terms``);
 #: the VAF target itself is unchanged.

@@ -63,14 +63,16 @@ def smooth_plateau(x, center: float, half_width: float, ramp: float
     return w, dw
 
 
-def total_degree_powers(degree: int, transverse_degree: int | None = None) -> np.ndarray:
+def total_degree_powers(degree: int, transverse_degree: int | None = None,
+                        along: tuple[str, ...] = VARIABLES) -> np.ndarray:
     """Powers (n, 5) of every monomial of total degree <= ``degree`` in the five variables
-    whose powers of alpha, delta_e and phi sum to at most ``transverse_degree`` (default: no
-    limit): with 1, Q is linear across the corridor in the controls and the angle of attack
-    and of full degree along it (Mach, altitude)."""
+    whose powers of the variables not in ``along`` sum to at most ``transverse_degree``
+    (default: no limit).  With ``along = ("mach",)`` and 1, Q is a polynomial of the corridor's
+    scheduling variable whose slopes across it (alpha, delta_e, phi, altitude) are linear."""
     lim = degree if transverse_degree is None else transverse_degree
+    across = [j for j, v in enumerate(VARIABLES) if v not in along]
     rows = [p for p in itertools.product(range(degree + 1), repeat=_N_VAR)
-            if sum(p) <= degree and p[0] + p[1] + p[3] <= lim]
+            if sum(p) <= degree and sum(p[j] for j in across) <= lim]
     rows.sort(key=lambda p: (sum(p), tuple(-v for v in p)))
     return np.asarray(rows, dtype=np.int64).reshape(-1, _N_VAR)
 
@@ -210,7 +212,7 @@ class LocalCorrection(Record):
 
 def fit_correction(points, residuals: Mapping[str, tuple], *, half_width, ramp, center=None,
                    degree: int = 3, transverse_degree: int | None = 1,
-                   ridge: float = 1e-6) -> LocalCorrection:
+                   along: tuple[str, ...] = ("mach",), ridge: float = 1e-6) -> LocalCorrection:
     """Fit Q per coefficient to value and gradient residuals at corridor points.
 
     Minimizes, for each coefficient, ``sum_k [(Q(u_k) - r_k)^2 + sum_j (dQ/du_j(u_k) - a_j
@@ -253,7 +255,11 @@ def fit_correction(points, residuals: Mapping[str, tuple], *, half_width, ramp, 
         raise InputError("corridor", f"corridor point {k} = {x[k].tolist()} is outside the "
                                      f"plateau of the window")
     U = np.stack(shell._u(x.T), axis=-1)
-    P = total_degree_powers(degree, transverse_degree)
+    unknown = [v for v in along if v not in VARIABLES]
+    if unknown:
+        raise InputError("along", f"along = {along!r}: unknown variable {unknown[0]!r}; "
+                                  f"allowed: {', '.join(VARIABLES)}")
+    P = total_degree_powers(degree, transverse_degree, tuple(along))
     A = np.vstack([monomial_matrix(P, U)]
                   + [monomial_gradient_matrix(P, U)[:, j, :] for j in range(_N_VAR)])
     m = x.shape[0]

@@ -53,15 +53,19 @@ class CorrectionSettings:
     degree : int
         Total degree of the correction polynomial Q.
     transverse_degree : int
-        Largest summed power of alpha, delta_e and phi in Q (1: linear across the corridor).
+        Largest summed power in Q of the variables not in ``along`` (1: linear across the
+        corridor).
+    along : tuple of str
+        Variables of full degree in Q: the corridor's scheduling variable(s).
     ridge : float
         Relative ridge weight of the fit.
     """
 
     margin: float = 0.02
-    ramp: float = 0.1
+    ramp: float = 0.2
     degree: int = 3
     transverse_degree: int = 1
+    along: tuple[str, ...] = ("mach",)
     ridge: float = 1e-6
 
     def __post_init__(self) -> None:
@@ -216,7 +220,7 @@ def corridor_correction(result: SurrogateResult, data: Mapping[str, GradientData
     lo, hi = x.min(axis=0), x.max(axis=0)
     shape = dict(center=0.5 * (lo + hi), half_width=0.5 * (hi - lo) + s.margin * width,
                  ramp=s.ramp * width, degree=s.degree, transverse_degree=s.transverse_degree,
-                 ridge=s.ridge)
+                 along=s.along, ridge=s.ridge)
     polys = {}
     for k, g in data.items():  # each coefficient on its own finite points, one window
         poly = result.fits[k].polynomial
