@@ -107,3 +107,29 @@ def test_corridor_gradients_enter_the_refit_and_pull_its_derivatives(toy, toy_ve
     with pytest.raises(InputError, match="gradient_weight"):
         refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, corridor=corridor,
                          gradient_weight=-1.0, **kw)
+
+
+def test_corridor_correction_lowers_the_gap_at_points_between_the_corridor(toy, toy_vehicle,
+                                                                         crude):
+    """The local corridor correction, fitted to the residuals of the crude (4-term) fits in
+    value and gradient at the reference's own trims midway between the judged conditions
+    (corridor_trims), lowers the largest nu-gap at the judged conditions below that of the same
+    refit without it; the kept surrogate's model file carries the correction (format 3)."""
+    from hypergap.analysis.fidelity import corridor_trims
+    from hypergap.surrogate.modelfile import FORMAT_CORRECTION, dumps_model_file
+    from hypergap.surrogate.refinement import CorrectionSettings
+
+    corridor = corridor_trims(toy, 0.5 * (V[1:] + V[:-1]), 0.5 * (H[1:] + H[:-1]),
+                              bounds=BOUNDS)
+    assert corridor.shape == (V.size - 1, 5)
+    kw = dict(target=1e-9, bounds=BOUNDS, max_rounds=1, samples_per_round=12, seed=5,
+              corridor=corridor, **SCALE)
+    plain = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H, **kw)
+    corrected = refine_surrogate(crude, toy_func(toy), toy_vehicle, toy, V, H,
+                                 correction=CorrectionSettings(), **kw)
+    assert plain.surrogate.correction is None
+    assert corrected.best_round == 1 and corrected.surrogate.correction is not None
+    nu_plain = min(plain.history[1], plain.history[0])
+    assert corrected.after.max_nu < 0.5 * nu_plain  # measured 0.0032 against 0.0136
+    mf = corrected.surrogate.model_file(toy_vehicle)
+    assert dumps_model_file(mf).startswith(f'format = "{FORMAT_CORRECTION}"')

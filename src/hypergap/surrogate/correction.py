@@ -88,7 +88,7 @@ def _vector(name: str, v, *, positive: bool, allow_zero: bool = False) -> np.nda
             j = int(np.flatnonzero(bad)[0])
             rng = "[0, inf)" if allow_zero else "(0, inf)"
             raise InputError(f"correction.{name}.{VARIABLES[j]}",
-                             f"correction.{name}.{VARIABLES[j]} = {a[j]!r} is outside the "
+                             f"correction.{name}.{VARIABLES[j]} = {float(a[j])!r} is outside the "
                              f"allowed range {rng}")
     a = a.copy()
     a.flags.writeable = False
