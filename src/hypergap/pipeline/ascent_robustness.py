@@ -39,11 +39,15 @@ __all__ = ["boundary_stage", "fidelity_stage", "schedule_stage"]
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
 FIDELITY_PATH_POINTS = 12
-#: Flight conditions of the planned ascent (midway between 37 evenly spread samples, so
-#: between the judged ones) where the full model's own trims, coefficients and partial
-#: derivatives join the refits (gradient-enhanced least squares) and fit the local corridor
-#: correction (docs/surrogate-fidelity.md).
-FIDELITY_CORRIDOR_POINTS = 36
+#: Corridor conditions per interval between consecutive judged samples, at 1/6, 1/2 and 5/6 of
+#: it: a uniform grid offset by half a step from the judged samples, so each judged sample lies
+#: midway between two corridor conditions.  There the full model's own trims, coefficients and
+#: partial derivatives join the refits (gradient-enhanced least squares) and fit the local
+#: corridor correction (docs/surrogate-fidelity.md).
+FIDELITY_CORRIDOR_PER_GAP = 3
+#: Corridor conditions closer than this (relative to the ascent's range of V and of h) to a
+#: judged sample are left out (the cruise repeats one condition): no data at a judged point.
+FIDELITY_CORRIDOR_SEPARATION = 1e-3
 #: Shape of the local corridor correction (plateau margin and ramps 2 % and 20 % of the
 #: database domain; cubic in Mach along the corridor, linear across it in alpha, delta_e, phi
 #: and altitude; docs/surrogate-fidelity.md).
@@ -57,15 +61,31 @@ SELECTION_VAF = 100.0
 FIDELITY_GRID = (3, 3)
 
 
-def corridor_conditions(plan, n: int):
-    """The plan's flight conditions midway between ``n + 1`` evenly spread samples:
-    ``(velocity [m/s], altitude [m], gamma [rad], guess (m, 3))``, the guess the plan's
-    schedule (alpha [rad], delta_e [rad], phi [-]) there."""
-    edges = path_samples(plan, n + 1).index
-    mid = np.unique((edges[:-1] + edges[1:]) // 2)
-    v, h, g = (np.asarray(a, dtype=float)[mid]
+def corridor_conditions(plan, judged, per_gap: int = FIDELITY_CORRIDOR_PER_GAP,
+                        separation: float = FIDELITY_CORRIDOR_SEPARATION):
+    """The plan's flight conditions between consecutive ``judged`` samples
+    (:class:`~hypergap.analysis.ascent_path.PathSamples`), ``per_gap`` per interval at the
+    fractions (k + 1/2) / per_gap of it, without those within ``separation`` (relative to the
+    ascent's range of V and h) of a judged sample.
+
+    Returns
+    -------
+    (velocity [m/s], altitude [m], gamma [rad], guess (m, 3))
+        The guess is the plan's schedule there (alpha [rad], delta_e [rad], phi [-]).
+    """
+    j = np.asarray(judged.index, dtype=float)
+    frac = (np.arange(per_gap) + 0.5) / per_gap
+    idx = np.unique(np.round(j[:-1, None] + frac[None, :] * np.diff(j)[:, None]).astype(int))
+    v_all, h_all = (np.asarray(a, dtype=float) for a in (plan.velocity, plan.altitude))
+    span = np.array([np.ptp(v_all), np.ptp(h_all)])
+    span = np.where(span > 0.0, span, 1.0)
+    here = np.stack([v_all[idx], h_all[idx]], -1) / span
+    there = np.stack([judged.velocity, judged.altitude], -1) / span
+    far = np.min(np.max(np.abs(here[:, None, :] - there[None, :, :]), axis=-1), axis=1)
+    idx = idx[far > separation]
+    v, h, g = (np.asarray(a, dtype=float)[idx]
                for a in (plan.velocity, plan.altitude, plan.flight_path_angle))
-    guess = np.stack([np.asarray(getattr(plan, k), dtype=float)[mid]
+    guess = np.stack([np.asarray(getattr(plan, k), dtype=float)[idx]
                       for k in ("alpha", "delta_e", "phi")], axis=-1)
     return v, h, g, guess
 
@@ -84,9 +104,10 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
                 "robustness": cfg.section_settings("robustness"),
                 "envelope": cfg.section_settings("envelope"),
                 "points": FIDELITY_PATH_POINTS, "grid": FIDELITY_GRID,
-                "corridor": FIDELITY_CORRIDOR_POINTS, "fit": "gradient-enhanced/1",
+                "corridor": [FIDELITY_CORRIDOR_PER_GAP, FIDELITY_CORRIDOR_SEPARATION],
+                "fit": "gradient-enhanced/1",
                 "correction": dataclasses.asdict(FIDELITY_CORRECTION),
-                "corridor_at": "full-model trims/1"}
+                "corridor_at": "full-model trims between the judged samples/1"}
 
     def compute(progress):
         # the run's surrogate again (its databases come from the cache), then the refinement
@@ -106,7 +127,7 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
 
         rb = cfg.robustness
         reference = FlightModel.from_full_model(full, earth=cfg.run.earth)
-        cv, ch, cg, cguess = corridor_conditions(plan, FIDELITY_CORRIDOR_POINTS)
+        cv, ch, cg, cguess = corridor_conditions(plan, path)
         corridor = corridor_trims(reference, cv, ch, cg, bounds=stages.trim_bounds(cfg),
                                   guess=cguess)
         out = refine_surrogate(
