@@ -162,25 +162,11 @@ class LocalCorrection(Record):
 
     def evaluate(self, name: str, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """w(x) Q(u) of coefficient ``name`` (0 if it has no correction), broadcast."""
-        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
-                                     for v in (alpha, delta_e, mach, phi, altitude)))
-        q = self.coefficients.get(name)
-        if q is None or q.n_terms == 0:
-            return np.zeros(args[0].shape)
-        w, _ = self.window(*args)
-        return w * q.evaluate(*self._u(args))
+        return self.values(alpha, delta_e, mach, phi, altitude)[..., _index(name)]
 
     def gradient(self, name: str, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """Exact gradient of w(x) Q(u), shape (..., 5) [per unit of each variable]."""
-        args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
-                                     for v in (alpha, delta_e, mach, phi, altitude)))
-        q = self.coefficients.get(name)
-        if q is None or q.n_terms == 0:
-            return np.zeros(args[0].shape + (_N_VAR,))
-        u = self._u(args)
-        w, dw = self.window(*args)
-        return w[..., None] * q.gradient(*u) / self.half_width + q.evaluate(*u)[..., None] * dw
-
+        """Exact gradient of w(x) Q(u) of ``name``, shape (..., 5) [per unit of each variable]."""
+        return self.gradients(alpha, delta_e, mach, phi, altitude)[_index(name)]
 
     def values(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4), the window evaluated once."""
@@ -208,6 +194,13 @@ class LocalCorrection(Record):
                 out[i] = w[..., None] * q.gradient(*u) / self.half_width \
                     + q.evaluate(*u)[..., None] * dw
         return out
+
+
+def _index(name: str) -> int:
+    if name not in COEFFICIENT_NAMES:
+        raise InputError("name", f"coefficient {name!r} is not one of "
+                                 f"{', '.join(COEFFICIENT_NAMES)}")
+    return COEFFICIENT_NAMES.index(name)
 
 
 def fit_correction(points, residuals: Mapping[str, tuple], *, half_width, ramp, center=None,
