@@ -32,6 +32,7 @@ import numpy as np
 
 from hypergap.records import Record
 from hypergap.surrogate.polynomial import Polynomial, monomial_gradient_matrix, monomial_matrix
+from hypergap.surrogate.polynomial_set import PolynomialSet
 from hypergap.validation import InputError, check_array
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
@@ -134,6 +135,9 @@ class LocalCorrection(Record):
                                                     f"polynomial of the centred variables)")
         object.__setattr__(self, "coefficients", MappingProxyType(
             {k: coefs[k] for k in COEFFICIENT_NAMES if k in coefs}))
+        # the four Q evaluated in one call (not a field: eq and records see the mapping)
+        object.__setattr__(self, "_set", PolynomialSet.of(
+            [coefs.get(k, Polynomial.zero()) for k in COEFFICIENT_NAMES]))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, LocalCorrection):
@@ -169,17 +173,11 @@ class LocalCorrection(Record):
         return self.gradients(alpha, delta_e, mach, phi, altitude)[_index(name)]
 
     def values(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4), the window evaluated once."""
+        """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4) (one window, one polynomial-set call)."""
         args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                      for v in (alpha, delta_e, mach, phi, altitude)))
         w, _ = self.window(*args)
-        u = self._u(args)
-        out = np.zeros(args[0].shape + (len(COEFFICIENT_NAMES),))
-        for i, k in enumerate(COEFFICIENT_NAMES):
-            q = self.coefficients.get(k)
-            if q is not None and q.n_terms:
-                out[..., i] = w * q.evaluate(*u)
-        return out
+        return w[..., None] * self._set.evaluate(*self._u(args))
 
     def gradients(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """Exact gradients of w(x) Q(u) of (CL, CD, Cm, CT), shape (4, ..., 5)."""
@@ -187,13 +185,9 @@ class LocalCorrection(Record):
                                      for v in (alpha, delta_e, mach, phi, altitude)))
         w, dw = self.window(*args)
         u = self._u(args)
-        out = np.zeros((len(COEFFICIENT_NAMES),) + args[0].shape + (_N_VAR,))
-        for i, k in enumerate(COEFFICIENT_NAMES):
-            q = self.coefficients.get(k)
-            if q is not None and q.n_terms:
-                out[i] = w[..., None] * q.gradient(*u) / self.half_width \
-                    + q.evaluate(*u)[..., None] * dw
-        return out
+        g = (w[..., None, None] * self._set.gradient(*u) / self.half_width
+             + self._set.evaluate(*u)[..., None] * dw[..., None, :])
+        return np.moveaxis(g, -2, 0)
 
 
 def _index(name: str) -> int:
