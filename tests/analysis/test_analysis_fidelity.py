@@ -133,3 +133,35 @@ def test_corridor_correction_lowers_the_gap_at_points_between_the_corridor(toy, 
     assert corrected.after.max_nu < 0.5 * nu_plain  # measured 0.0032 against 0.0136
     mf = corrected.surrogate.model_file(toy_vehicle)
     assert dumps_model_file(mf).startswith(f'format = "{FORMAT_CORRECTION}"')
+
+
+def test_corridor_conditions_lie_between_the_judged_samples_and_skip_repeats():
+    """Corridor conditions at 1/6, 1/2, 5/6 of each interval between judged samples: every
+    judged sample lies midway between two corridor conditions, none coincides with a judged
+    one, and a cruise that repeats one condition gets none (no data at a judged point)."""
+    from types import SimpleNamespace
+
+    from hypergap.analysis.ascent_path import path_samples
+    from hypergap.pipeline.ascent_robustness import corridor_conditions
+
+    n, cruise = 241, 60
+    s = np.minimum(np.arange(n), n - 1 - cruise) / (n - 1 - cruise)  # climb, then cruise
+    plan = SimpleNamespace(t=np.arange(n, dtype=float), velocity=1900.0 + 400.0 * s,
+                           altitude=23_500.0 + 3000.0 * s, flight_path_angle=0.01 * (1 - s),
+                           alpha=0.01 + 0.004 * s, delta_e=0.17 + 0.0 * s, phi=0.4 + 0.2 * s)
+    judged = path_samples(plan, 12)
+    v, h, g, guess = corridor_conditions(plan, judged)
+    assert guess.shape == (v.size, 3) and h.size == v.size == g.size
+    t_judged = judged.t
+    t_corr = np.interp(v, plan.velocity[: n - cruise], plan.t[: n - cruise])
+    step = np.diff(t_judged)[0]
+    # in the climb: one corridor condition 1/6 of a judged interval on each side of a sample
+    for tj in t_judged[1:-1][t_judged[1:-1] < n - 1 - cruise - step]:
+        d = np.sort(np.abs(t_corr - tj))[:2]
+        # judged and corridor indices are both rounded to the plan's 1 s samples: +-1 s
+        np.testing.assert_allclose(d, step / 6, atol=1.0)
+    span_v, span_h = np.ptp(plan.velocity), np.ptp(plan.altitude)
+    gap = np.min(np.maximum(np.abs(v[:, None] - judged.velocity) / span_v,
+                            np.abs(h[:, None] - judged.altitude) / span_h), axis=1)
+    assert np.all(gap > 1e-3)
+    assert np.all(v < plan.velocity[-1] - 1e-6)  # the repeated cruise condition is left out
