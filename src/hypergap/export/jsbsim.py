@@ -405,6 +405,13 @@ def export_jsbsim(model_file: ModelFile, out: str | Path, *, mach: float = 6.0,
     if not isinstance(model_file, ModelFile):
         raise InputError("model_file", f"model_file must be a ModelFile, got "
                                        f"{type(model_file).__name__}")
+    if model_file.correction is not None:
+        # the XML functions are the polynomials only: exporting would silently drop it
+        raise InputError("model_file.correction",
+                         f"model file {model_file.name!r} has a local corridor correction "
+                         f"([correction], format 3), which the JSBSim export cannot write; "
+                         f"export a model without one (e.g. the surrogate stage's fit: "
+                         f"'hypergap export jsbsim' without --model)")
     t, _ = trim_for_jsbsim(model_file, mach, altitude, bounds=bounds)
     root = Path(out)
     folder = root / "aircraft" / AIRCRAFT
