@@ -333,3 +333,46 @@ def test_the_printed_jsbsim_command_flies_as_written(tmp_path):
     h = rows[:, header.index("/fdm/jsbsim/position/h-sl-meters")]
     assert rows[-1, header.index("Time")] == pytest.approx(2.0, abs=0.05)  # --end=2, 20 Hz
     assert np.max(np.abs(h - h[0])) < 2.0                      # issue #18's altitude bound
+
+
+def test_rate_terms_and_the_local_correction_fly_in_jsbsim(tmp_path):
+    # a format-3 model (pitch-rate terms and a corridor correction around the trim): JSBSim's
+    # force functions at a pitching state equal q S C(x, q_hat) of the model file, C with
+    # every part (exact translation, 1e-12 relative as above)
+    from hypergap.surrogate.modelfile import dumps_model_file
+
+    from ._models import model_with_rates_and_correction
+
+    mf = model_with_rates_and_correction()
+    path = tmp_path / "model3.toml"
+    path.write_text(dumps_model_file(mf))
+    assert read_model_file(path).correction is not None
+    out = tmp_path / "jsb"
+    assert main(["export", "jsbsim", "--model", str(path), "--out", str(out)]) == 0
+    t = json.loads((out / "trim.json").read_text())
+    fdm = jsbsim.FGFDMExec(str(out))
+    fdm.set_debug_level(0)
+    fdm.disable_output()
+    assert fdm.load_model("hypergap") and fdm.load_ic("trim", True)
+    fdm["ic/q-rad_sec"] = 0.02
+    fdm["fcs/elevator-pos-rad"] = t["delta_e_rad"]
+    fdm["fcs/equivalence-ratio"] = t["phi"]
+    assert fdm.run_ic()
+    q, v = fdm["velocities/q-rad_sec"], fdm["velocities/vt-fps"]
+    assert q == pytest.approx(0.02, rel=1e-6)
+    q_hat = q * fdm["metrics/cbarw-ft"] / (2.0 * v)
+    assert fdm["aero/hypergap/q-hat"] == pytest.approx(q_hat, rel=1e-12)
+    alpha, de = fdm["aero/alpha-rad"], fdm["fcs/elevator-pos-rad"]
+    mach, h = fdm["velocities/mach"], fdm["position/h-sl-ft"] * FT
+    c = mf.evaluate(alpha, de, mach, t["phi"], h, q_hat=q_hat)
+    plain = mf.evaluate(alpha, de, mach, t["phi"], h)  # the rate terms matter at this q
+    assert abs(float(c.Cm) - float(plain.Cm)) > 1e-5
+    corr = mf.correction.values(alpha, de, mach, t["phi"], h)  # and the correction is active
+    assert abs(float(corr[..., 3])) > 1e-4
+    qs = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"]
+    assert fdm["aero/hypergap/lift-lbs"] == pytest.approx(qs * c.CL, rel=1e-12)
+    assert fdm["aero/hypergap/drag-lbs"] == pytest.approx(qs * c.CD, rel=1e-12)
+    assert fdm["aero/hypergap/pitch-lbsft"] == pytest.approx(
+        qs * fdm["metrics/cbarw-ft"] * c.Cm, rel=1e-12)
+    assert fdm["propulsion/hypergap/thrust-lbs"] == pytest.approx(
+        fdm["aero/qbar-psf"] * mf.vehicle.capture_area / FT**2 * c.CT, rel=1e-12)

@@ -23,6 +23,8 @@ from hypergap.surrogate.polynomial import Polynomial
 from hypergap.validation import InputError
 from hypergap.vocabulary import VARIABLES
 
+from ._models import model_with_rates_and_correction
+
 PROPS = {"aero/alpha-rad": "alpha", "fcs/elevator-pos-rad": "delta_e", "velocities/mach": "mach",
          "fcs/equivalence-ratio": "phi", "aero/hypergap/altitude-m": "altitude",
          "aero/hypergap/q-hat": "q_hat"}
@@ -41,6 +43,16 @@ def evaluate(node, values):
         return math.prod(args)
     if tag == "pow":
         return args[0] ** args[1]
+    if tag == "difference":
+        return args[0] - math.fsum(args[1:])
+    if tag == "quotient":
+        return args[0] / args[1]
+    if tag == "abs":
+        return abs(args[0])
+    if tag == "min":
+        return min(args)
+    if tag == "max":
+        return max(args)
     raise AssertionError(f"unexpected element {tag}")
 
 
@@ -77,3 +89,21 @@ def test_unknown_variable_refused():
     poly = SimpleNamespace(coefficients=np.array([1.0]), powers=np.array([[1]]))
     with pytest.raises(InputError, match="beta"):
         polynomial_xml(poly, ("beta",))
+
+
+@settings(max_examples=80, deadline=None, database=None)
+@given(point=st.tuples(st.floats(-0.1, 0.2), st.floats(-0.35, 0.35), st.floats(4.0, 8.0),
+                       st.floats(0.0, 1.5), st.floats(2e4, 3.5e4), st.floats(-0.01, 0.01)))
+def test_coefficient_xml_is_the_model_files_coefficient(point):
+    # C = P + q_hat P_q + w Q(u): every part of a format-3 model file is in its function
+    from hypergap.export.jsbsim import coefficient_xml
+    from hypergap.vocabulary import COEFFICIENT_NAMES
+
+    mf = model_with_rates_and_correction()
+    *x, q_hat = point
+    values = dict(zip(VARIABLES, x, strict=True), q_hat=q_hat)
+    want = mf.evaluate(*x, q_hat=q_hat)
+    for name in COEFFICIENT_NAMES:
+        got = evaluate(ET.fromstring(coefficient_xml(mf, name)), values)
+        # the same sums in another order: round-off of the largest term (|C| < 10 here)
+        assert got == pytest.approx(float(getattr(want, name)), rel=1e-11, abs=1e-13), name

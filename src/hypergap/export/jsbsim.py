@@ -51,10 +51,12 @@ from hypergap.fileio import atomic_write_text
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.units import FT, G0, LBF
 from hypergap.validation import InputError, check_range
-from hypergap.vocabulary import OperatingPoint
+from hypergap.vocabulary import VARIABLES, OperatingPoint
 
 __all__ = [
     "AIRCRAFT",
+    "coefficient_xml",
+    "window_xml",
     "CONTROL_PROPERTIES",
     "G0",
     "PLANET_GM",
@@ -173,7 +175,7 @@ def _num(x: float) -> str:
     return repr(float(x))
 
 
-def polynomial_xml(poly, variables, indent: str = "") -> str:
+def polynomial_xml(poly, variables, indent: str = "", *, expressions=None) -> str:
     """A JSBSim ``<sum>`` of ``<product>`` terms equal to the polynomial.
 
     Parameters
@@ -184,6 +186,9 @@ def polynomial_xml(poly, variables, indent: str = "") -> str:
         Variable names of the powers' columns (the model's ``VARIABLES``).
     indent : str
         Prefix of every line.
+    expressions : mapping of str to str, optional
+        A JSBSim expression per variable name instead of its property (the centred, scaled
+        variables of a local correction).
 
     Raises
     ------
@@ -197,20 +202,56 @@ def polynomial_xml(poly, variables, indent: str = "") -> str:
             p = int(p)
             if p == 0:
                 continue
-            prop = _VARIABLE_PROPS.get(name)
-            if prop is None:
-                raise InputError("variables", f"model variable {name!r} has no JSBSim property; "
-                                              f"known: {sorted(_VARIABLE_PROPS)}")
-            if p == 1:
-                factors.append(f"<property>{prop}</property>")
-            else:
-                factors.append(f"<pow><property>{prop}</property><value>{p}</value></pow>")
+            expr = (expressions or {}).get(name)
+            if expr is None:
+                prop = _VARIABLE_PROPS.get(name)
+                if prop is None:
+                    raise InputError("variables", f"model variable {name!r} has no JSBSim "
+                                                  f"property; known: {sorted(_VARIABLE_PROPS)}")
+                expr = f"<property>{prop}</property>"
+            factors.append(expr if p == 1 else f"<pow>{expr}<value>{p}</value></pow>")
         if len(factors) == 1:  # the constant term
             lines.append(f"{indent}  {factors[0]}")
         else:
             lines.append(f"{indent}  <product>{''.join(factors)}</product>")
     lines.append(f"{indent}</sum>")
     return "\n".join(lines)
+
+
+def window_xml(correction) -> str:
+    """The C1 window w(x) of a local correction as a JSBSim expression: the product over the
+    five variables of ``1 - t^2 (3 - 2 t)``, ``t = min(max((|x - c| - a) / r, 0), 1)``
+    (:func:`hypergap.surrogate.correction.smooth_plateau`)."""
+    factors = []
+    for name, c, a, r in zip(VARIABLES, correction.center, correction.half_width,
+                             correction.ramp, strict=True):
+        x = f"<property>{_VARIABLE_PROPS[name]}</property>"
+        t = (f"<min><max><quotient><difference><abs><difference>{x}<value>{_num(c)}</value>"
+             f"</difference></abs><value>{_num(a)}</value></difference><value>{_num(r)}</value>"
+             f"</quotient><value>0.0</value></max><value>1.0</value></min>")
+        factors.append(f"<difference><value>1.0</value><product><pow>{t}<value>2</value></pow>"
+                       f"<difference><value>3.0</value><product><value>2.0</value>{t}</product>"
+                       f"</difference></product></difference>")
+    return f"<product>{''.join(factors)}</product>"
+
+
+def coefficient_xml(model_file: ModelFile, name: str, indent: str = "") -> str:
+    """Coefficient ``name`` of a model file as a JSBSim expression, exactly
+    C = P(x) + q_hat P_q(x) + w(x) Q(u) (:meth:`ModelFile.evaluate`): the polynomial, its
+    pitch-rate part (``aero/hypergap/q-hat``) and the local correction when the file has them."""
+    parts = [polynomial_xml(model_file.coefficients[name], VARIABLES, indent + "  ")]
+    rate = model_file.rate_coefficients[name]
+    if rate.n_terms:
+        parts.append(f"{indent}  <product><property>{_QHAT_PROP}</property>\n"
+                     f"{polynomial_xml(rate, VARIABLES, indent + '    ')}\n{indent}  </product>")
+    corr = model_file.correction
+    if corr is not None and name in corr.coefficients:
+        u = {v: (f"<quotient><difference><property>{_VARIABLE_PROPS[v]}</property>"
+                 f"<value>{_num(c)}</value></difference><value>{_num(a)}</value></quotient>")
+             for v, c, a in zip(VARIABLES, corr.center, corr.half_width, strict=True)}
+        q = polynomial_xml(corr.coefficients[name], VARIABLES, indent + "    ", expressions=u)
+        parts.append(f"{indent}  <product>{window_xml(corr)}\n{q}\n{indent}  </product>")
+    return "\n".join([f"{indent}<sum>", *parts, f"{indent}</sum>"])
 
 
 def _force(name: str, body: str, scale_props: tuple[str, ...], extra: float = 1.0) -> str:
@@ -230,16 +271,12 @@ def aircraft_xml(model_file: ModelFile, trim_point: JsbsimTrim) -> str:
     trim_point : JsbsimTrim
         Sets the initial value of ``fcs/equivalence-ratio``.
     """
-    from hypergap.vocabulary import VARIABLES
-
-    variables = getattr(model_file, "variables", VARIABLES)
     veh = model_file.vehicle
-    c = model_file.coefficients
     ind = " " * 10
     cs_ft2 = veh.capture_area / FT**2
     sref_ft2 = veh.reference_area / FT**2
     cbar_ft = veh.reference_length / FT
-    has_qhat = "q_hat" in variables
+    has_qhat = model_file.has_rate_terms
     qhat = ""
     if has_qhat:
         qhat = (f'    <function name="{_QHAT_PROP}">\n      <quotient><product>'
@@ -248,7 +285,7 @@ def aircraft_xml(model_file: ModelFile, trim_point: JsbsimTrim) -> str:
                 "</property><value>1.0</value></max></quotient>\n    </function>\n")
     thrust = (f'      <function name="propulsion/hypergap/thrust-lbs">\n        <product>'
               f"<property>aero/qbar-psf</property><value>{_num(cs_ft2)}</value>\n"
-              f"{polynomial_xml(c['CT'], variables, ind)}\n        </product>\n"
+              f"{coefficient_xml(model_file, 'CT', ind)}\n        </product>\n"
               "      </function>")
     return f"""<?xml version="1.0"?>
 <!-- Written by hypergap export jsbsim from the model file "{model_file.name}".
@@ -294,15 +331,15 @@ def aircraft_xml(model_file: ModelFile, trim_point: JsbsimTrim) -> str:
       <product><property>position/h-sl-ft</property><value>{_num(FT)}</value></product>
     </function>
 {qhat}    <axis name="LIFT">
-{_force("lift-lbs", polynomial_xml(c["CL"], variables, ind),
+{_force("lift-lbs", coefficient_xml(model_file, "CL", ind),
         ("aero/qbar-psf", "metrics/Sw-sqft"))}
     </axis>
     <axis name="DRAG">
-{_force("drag-lbs", polynomial_xml(c["CD"], variables, ind),
+{_force("drag-lbs", coefficient_xml(model_file, "CD", ind),
         ("aero/qbar-psf", "metrics/Sw-sqft"))}
     </axis>
     <axis name="PITCH">
-{_force("pitch-lbsft", polynomial_xml(c["Cm"], variables, ind),
+{_force("pitch-lbsft", coefficient_xml(model_file, "Cm", ind),
         ("aero/qbar-psf", "metrics/Sw-sqft", "metrics/cbarw-ft"))}
     </axis>
   </aerodynamics>
@@ -405,13 +442,6 @@ def export_jsbsim(model_file: ModelFile, out: str | Path, *, mach: float = 6.0,
     if not isinstance(model_file, ModelFile):
         raise InputError("model_file", f"model_file must be a ModelFile, got "
                                        f"{type(model_file).__name__}")
-    if model_file.correction is not None:
-        # the XML functions are the polynomials only: exporting would silently drop it
-        raise InputError("model_file.correction",
-                         f"model file {model_file.name!r} has a local corridor correction "
-                         f"([correction], format 3), which the JSBSim export cannot write; "
-                         f"export a model without one (e.g. the surrogate stage's fit: "
-                         f"'hypergap export jsbsim' without --model)")
     t, _ = trim_for_jsbsim(model_file, mach, altitude, bounds=bounds)
     root = Path(out)
     folder = root / "aircraft" / AIRCRAFT
