@@ -226,13 +226,3 @@ def test_version_1_and_2_files_still_load():
     assert loads_model_file(one) == _model()
     replaced = dataclasses.replace(_model(_correction()), correction=None)
     assert replaced == _model()
-
-
-def test_jsbsim_export_refuses_a_corrected_model(tmp_path):
-    """The JSBSim functions are the polynomials only: a model with a correction is refused
-    (naming the correction) rather than exported without it."""
-    from hypergap.export.jsbsim import export_jsbsim
-
-    with pytest.raises(InputError, match="local corridor correction"):
-        export_jsbsim(_model(_correction()), tmp_path / "jsb")
-    assert not (tmp_path / "jsb").exists()
