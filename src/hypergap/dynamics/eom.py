@@ -55,7 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.dynamics.model import EarthModel
+from hypergap.dynamics.model import ALL_VARIABLES, EarthModel
 from hypergap.validation import InputError, check_range
 from hypergap.vocabulary import (
     INPUT_NAMES,
@@ -69,6 +69,8 @@ from hypergap.vocabulary import (
 
 __all__ = ["Forces", "derivatives", "forces", "eom_jacobian", "STATE_NAMES", "INPUT_NAMES"]
 
+#: Coefficient partials a trim iteration needs: alpha, delta_e, phi.
+_TRIM_VARIABLES = (0, 1, 3)
 
 
 @dataclass(frozen=True)
@@ -192,8 +194,19 @@ def _rates(model, x, lift, drag, thrust, moment) -> np.ndarray:
     return out
 
 
-def eom_jacobian(model, x, u) -> tuple[np.ndarray, np.ndarray]:
+def eom_jacobian(model, x, u, *, trim_columns: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """f(x, u) and its Jacobian with respect to [x, u].
+
+    Parameters
+    ----------
+    model : FlightModel
+    x, u : array_like
+        States [h, V, alpha, theta, q] (..., 5) and inputs [delta_e, phi] (..., 2).
+    trim_columns : bool
+        Only the columns a trim iteration uses (alpha, theta, q, delta_e, phi) are exact; the
+        h and V columns are NaN (no Mach and altitude partials of the coefficients: 6
+        finite-difference stencil points instead of 10).
 
     Returns
     -------
@@ -213,11 +226,12 @@ def eom_jacobian(model, x, u) -> tuple[np.ndarray, np.ndarray]:
     qbar = dynamic_pressure(rho, v)
     cbar2v = veh.reference_length / (2.0 * v)
     q_hat = q * cbar2v
-    c = model.evaluate(alpha, de, mach, phi, h, q_hat=q_hat)
     shape = x.shape[:-1]
-    cv = np.stack([np.broadcast_to(np.asarray(getattr(c, n), dtype=float), shape)
-                   for n in ("CL", "CD", "Cm", "CT")])          # (4, ...)
-    gr = model.coefficient_gradient(alpha, de, mach, phi, h, q_hat=q_hat)  # (4, ..., 5)
+    # (4, ...) and (4, ..., 5): one stacked evaluation for finite differences
+    cv, gr = model.coefficients_and_gradient(alpha, de, mach, phi, h, q_hat=q_hat,
+                                             variables=_TRIM_VARIABLES if trim_columns
+                                             else ALL_VARIABLES)
+    cv = np.broadcast_to(cv, (4,) + shape)
     rd = np.broadcast_to(model.rate_derivatives(alpha, de, mach, phi, h), (4,) + shape)
     # partials of the coefficients w.r.t. (h, V, alpha, delta_e, phi, q)
     dmach_dh = -v / (a * a) * da

@@ -69,6 +69,8 @@ _CD_REL_STEP = 6.0e-6  # ~ eps^(1/3)
 _PHYSICAL_LOW = np.array([-np.inf, -np.inf, 0.0, 0.0, 0.0])  # no negative Mach, phi, h
 _CS_STEP = 1.0e-30
 _MAX_ALTITUDE = 86000.0  # top of US 1976 as implemented in hypergap.atmosphere [m]
+#: Indices of all five variables (alpha, delta_e, mach, phi, altitude).
+ALL_VARIABLES = (0, 1, 2, 3, 4)
 
 
 class DerivativeMethod:
@@ -294,45 +296,95 @@ class FlightModel:
         numpy.ndarray
             Shape (4, ..., 5) over the broadcast shape of the inputs.
         """
+        return self.coefficients_and_gradient(alpha, delta_e, mach, phi, altitude,
+                                              q_hat=q_hat, value=False)[1]
+
+    def coefficients_and_gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=None, *,
+                                  variables=ALL_VARIABLES, value: bool = True
+                                  ) -> tuple[np.ndarray | None, np.ndarray]:
+        """(CL, CD, Cm, CT) and their partials, from one vectorized coefficient evaluation
+        when they are taken by central differences.
+
+        Parameters
+        ----------
+        alpha, delta_e, mach, phi, altitude : array_like
+            Conditions [rad, rad, -, -, m], broadcast.
+        q_hat : array_like, optional
+            Dimensionless pitch rate [-] (see :meth:`evaluate`).
+        variables : tuple of int
+            Indices into (alpha, delta_e, mach, phi, altitude) of the partials wanted; the
+            other columns are NaN (a trim iteration needs alpha, delta_e and phi only: 6
+            stencil points instead of 10).
+        value : bool
+            Also return the coefficients (``None`` otherwise).
+
+        Returns
+        -------
+        values : numpy.ndarray or None
+            Shape (4, ...).
+        gradient : numpy.ndarray
+            Shape (4, ..., 5).
+        """
         args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
                                      (alpha, delta_e, mach, phi, altitude)))
         shape = args[0].shape
         with_rate = q_hat is not None and self.rate_dependent
         kw = {"q_hat": q_hat} if with_rate else {}
+        if self.derivative_method == DerivativeMethod.CENTRAL_DIFFERENCE:
+            return self._central_difference(args, shape, q_hat, tuple(variables), value)
+        c0 = _as_stack(self.evaluate(*args, q_hat=q_hat), shape) if value else None
         if self.derivative_method == DerivativeMethod.ANALYTIC:
             grad = np.asarray(self.coefficients.gradient(*args, **kw), dtype=float)
-            return np.broadcast_to(grad, (4,) + shape + (5,))
+            return c0, np.broadcast_to(grad, (4,) + shape + (5,))
         out = np.empty((4,) + shape + (5,))
-        if self.derivative_method == DerivativeMethod.COMPLEX_STEP:
-            for k in range(5):
-                z = [a.astype(complex) for a in args]
-                z[k] = z[k] + 1j * _CS_STEP
-                c = self.coefficients.evaluate(*z, **kw)
-                out[..., k] = np.imag(_as_stack(c, shape)) / _CS_STEP
-            return out
-        c0 = None
-        lo_lim, hi_lim = self._fd_limits()
         for k in range(5):
+            z = [a.astype(complex) for a in args]
+            z[k] = z[k] + 1j * _CS_STEP
+            c = self.coefficients.evaluate(*z, **kw)
+            out[..., k] = np.imag(_as_stack(c, shape)) / _CS_STEP
+        return c0, out
+
+    def _central_difference(self, args, shape, q_hat, variables, value):
+        """Values and central-difference partials (4, ..., 5) from ONE vectorized evaluation.
+
+        The stencil points (two per variable; one-sided second-order formulas at the limits
+        of :meth:`_fd_limits`, which also need the centre) and, when asked or needed, the
+        centre are stacked on a leading axis and evaluated in one call of the coefficient
+        object: the full model is vectorized over conditions, so the 11 points cost about
+        36 ms + 10 x 8.5 ms at one condition instead of 11 x 36 ms (docs/dynamics.md).
+        """
+        lo_lim, hi_lim = self._fd_limits()
+        steps, fwd, bwd, points = {}, {}, {}, []
+        for k in variables:
             x = args[k]
             step = _CD_REL_STEP * np.maximum(np.abs(x), _TYPICAL[k])
             # never step outside the coefficient object's accepted range (phi, Mach, h >= 0 and
             # its ``hard_limits``): second-order one-sided formulas there
-            fwd = x - step < lo_lim[k]
-            bwd = ~fwd & (x + step > hi_lim[k])
+            fwd[k] = x - step < lo_lim[k]
+            bwd[k] = ~fwd[k] & (x + step > hi_lim[k])
             za = list(args)
             zb = list(args)
-            za[k] = np.where(bwd, x - step, x + step)
-            zb[k] = np.where(fwd, x + 2.0 * step, np.where(bwd, x - 2.0 * step, x - step))
-            fa = _as_stack(self.evaluate(*za, q_hat=q_hat), shape)
-            fb = _as_stack(self.evaluate(*zb, q_hat=q_hat), shape)
-            d = (fa - fb) / (2.0 * step)
-            if np.any(fwd | bwd):
-                if c0 is None:
-                    c0 = _as_stack(self.evaluate(*args, q_hat=q_hat), shape)
-                d = np.where(fwd, (-3.0 * c0 + 4.0 * fa - fb) / (2.0 * step), d)
-                d = np.where(bwd, (3.0 * c0 - 4.0 * fa + fb) / (2.0 * step), d)
+            za[k] = np.where(bwd[k], x - step, x + step)
+            zb[k] = np.where(fwd[k], x + 2.0 * step, np.where(bwd[k], x - 2.0 * step, x - step))
+            points += [za, zb]
+            steps[k] = step
+        one_sided = any(bool(np.any(fwd[k] | bwd[k])) for k in variables)
+        centre = value or one_sided
+        if centre:
+            points.append(list(args))
+        stacked = [np.stack([p[j] for p in points]) for j in range(5)]
+        qh = None if q_hat is None else np.asarray(q_hat, dtype=float)
+        vals = _as_stack(self.evaluate(*stacked, q_hat=qh), (len(points),) + shape)
+        c0 = vals[:, -1] if centre else None
+        out = np.full((4,) + shape + (5,), np.nan)
+        for i, k in enumerate(variables):
+            fa, fb = vals[:, 2 * i], vals[:, 2 * i + 1]
+            d = (fa - fb) / (2.0 * steps[k])
+            if one_sided:
+                d = np.where(fwd[k], (-3.0 * c0 + 4.0 * fa - fb) / (2.0 * steps[k]), d)
+                d = np.where(bwd[k], (3.0 * c0 - 4.0 * fa + fb) / (2.0 * steps[k]), d)
             out[..., k] = d
-        return out
+        return (c0 if value else None), out
 
     def _fd_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Range the finite-difference stencil may use: physical limits and ``hard_limits``."""

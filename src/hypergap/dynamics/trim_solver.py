@@ -99,7 +99,7 @@ class TrimProblem:
 
 def residuals(model, p: TrimProblem, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Scaled residuals (N, 3) and their Jacobian (N, 3, 3) w.r.t. z (all three equations)."""
-    f, jac = eom_jacobian(model, p.states(z[:, 0]), z[:, 1:])
+    f, jac = eom_jacobian(model, p.states(z[:, 0]), z[:, 1:], trim_columns=True)
     rows = list(_ROWS)
     r = f[:, rows]
     r[:, 0] -= p.acceleration
@@ -250,7 +250,10 @@ def levenberg_marquardt(model, p: TrimProblem, z, max_iter: int, tol: float):
                 step[i] = np.linalg.lstsq(hess[i], rhs[i], rcond=None)[0]
         znew = np.clip(z + step, lo, hi)
         znew = np.where(act[:, None], znew, z)
-        rn, jn = residuals(model, p, znew)
+        rn, jn = r.copy(), j.copy()
+        # only the points still iterating are evaluated (the others keep their values)
+        idx = np.flatnonzero(act)
+        rn[idx], jn[idx] = residuals(model, p.take(idx) if idx.size < n else p, znew[idx])
         rnw = rn * w
         cn = 0.5 * np.sum(rnw * rnw, axis=-1)
         ok_step = act & np.isfinite(cn) & (cn < cost)
