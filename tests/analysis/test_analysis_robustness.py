@@ -78,8 +78,10 @@ def test_boundary_reports_trim_limits():
                         step=100.0, precision=0.5)
     assert b.limited_by_trim == (False, True)
     assert b.increase == np.inf and b.decrease == np.inf
-    # 1 (design) + 6 steps up + 5 steps down to 500 m/s (the last one finds no plant)
-    assert b.evaluations == 11
+    # the batched search (analysis._bracket.bracket_roots_batched, every 4th grid step):
+    # 400 and 600 m/s up; 400 and 600 down, 600 finds no plant, so the grid point inside
+    # that cell, 500 m/s, is checked and finds none either: the edge on the same grid
+    assert b.evaluations == 5
 
 
 def test_points_without_a_plant_carry_the_reason_of_their_trim():

@@ -19,6 +19,7 @@ import numpy as np
 from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimPoint
 from hypergap.dynamics import linearize as linearize_point
 from hypergap.dynamics import trim as trim_point
+from hypergap.dynamics.envelope import trim_sequence
 from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
 from hypergap.flightcontrol import LQIController
@@ -59,6 +60,49 @@ def loop_plant_at(model: FlightModel, point: TrimPoint, controller: LQIControlle
     return scale_plant(controller.loop_plant(lin), scaling.inputs, scaling.outputs)
 
 
+class _PlantFamily:
+    """(V, h) -> scaled loop plant or None; ``many`` does a batch in one vectorized trim and
+    linearization.  Results are memoized by condition."""
+
+    def __init__(self, model, bounds, scaling, design, controller) -> None:
+        self.model, self.bounds, self.scaling = model, bounds, scaling
+        self.controller = controller
+        self.design = (design.alpha, design.delta_e, design.phi)
+        self.last = self.design
+        self.cache: dict[tuple[float, float], control.StateSpace | None] = {}
+
+    @staticmethod
+    def _key(velocity, altitude) -> tuple[float, float]:
+        return (round(float(velocity), 9), round(float(altitude), 6))
+
+    def __call__(self, velocity: float, altitude: float):
+        key = self._key(velocity, altitude)
+        if key in self.cache:
+            return self.cache[key]
+        tp = trim_point(self.model, velocity, altitude, bounds=self.bounds, guess=self.last)
+        if not tp.ok:
+            tp = trim_point(self.model, velocity, altitude, bounds=self.bounds)
+        plant = None
+        if tp.ok:
+            self.last = (tp.alpha, tp.delta_e, tp.phi)
+            plant = loop_plant_at(self.model, tp, self.controller, self.scaling)
+        self.cache[key] = plant
+        return plant
+
+    def many(self, velocities, altitudes) -> list:
+        """Plants at the conditions (V_k, h_k): one vectorized trim warm-started from the
+        design trim (continuation and the lattice search with restarts where that fails,
+        :func:`hypergap.dynamics.trim_sequence`), one vectorized linearization."""
+        keys = [self._key(v, h) for v, h in zip(velocities, altitudes)]
+        todo = sorted({k for k in keys if k not in self.cache})
+        if todo:
+            vel, alt = (np.array(c) for c in zip(*todo))
+            sol = trim_sequence(self.model, vel, alt, bounds=self.bounds, guess=self.design)
+            for k, plant in zip(todo, _solution_plants(self.model, self.scaling, sol)):
+                self.cache[k] = plant
+        return [self.cache[k] for k in keys]
+
+
 def plant_family(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
                  design: TrimPoint, controller: LQIController
                  ) -> Callable[[float, float], control.StateSpace | None]:
@@ -66,26 +110,20 @@ def plant_family(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
     no trim exists strictly inside ``bounds``.
 
     Each trim is warm-started from the last one found (first the design trim ``design``),
-    then from the multi-start lattice; results are memoized by condition.
+    then from the multi-start lattice; results are memoized by condition.  The returned
+    family also has ``many(velocities, altitudes)``: a batch in one vectorized trim and
+    linearization (what the boundary searches use).
     """
-    cache: dict[tuple[float, float], control.StateSpace | None] = {}
-    last = [(design.alpha, design.delta_e, design.phi)]
+    return _PlantFamily(model, bounds, scaling, design, controller)
 
-    def plant_at(velocity: float, altitude: float):
-        key = (round(velocity, 9), round(altitude, 6))
-        if key in cache:
-            return cache[key]
-        tp = trim_point(model, velocity, altitude, bounds=bounds, guess=last[0])
-        if not tp.ok:
-            tp = trim_point(model, velocity, altitude, bounds=bounds)
-        plant = None
-        if tp.ok:
-            last[0] = (tp.alpha, tp.delta_e, tp.phi)
-            plant = loop_plant_at(model, tp, controller, scaling)
-        cache[key] = plant
-        return plant
 
-    return plant_at
+def _solution_plants(model: FlightModel, scaling: PlantScaling, sol) -> list:
+    """Scaled loop plants at the points of a trim solution (None where not OK)."""
+    ok = sol.ok
+    a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
+                                  outputs=("V", "h"))
+    return [scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs) if ok[k]
+            else None for k in range(ok.size)]
 
 
 def scaled_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling, velocity,
@@ -99,11 +137,7 @@ def scaled_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
 def _trimmed_plants(model, bounds, scaling, velocity, altitude, gamma, guess):
     """:func:`scaled_plants` and the trim status of each condition."""
     sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
-    ok = sol.ok
-    a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
-                                  outputs=("V", "h"))
-    return ([scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs) if ok[k]
-             else None for k in range(ok.size)], sol.status)
+    return _solution_plants(model, scaling, sol), sol.status
 
 
 def grid_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling, velocities,

@@ -24,11 +24,11 @@ from enum import Enum
 import numpy as np
 
 from hypergap._blas import single_blas_threaded
-from hypergap.analysis._bracket import bracket_roots
+from hypergap.analysis._bracket import bracket_roots_batched
 from hypergap.analysis.closed_loop import is_internally_stable
 from hypergap.dynamics.trim_types import TrimStatus
 from hypergap.records import Record
-from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
+from hypergap.robust import ncf_margin, ncf_margins, nu_gap_to
 from hypergap.units import to_db
 from hypergap.validation import InputError, TrimInfeasible, as_enum, check_range
 
@@ -183,11 +183,27 @@ class RobustnessMap(Record):
             return to_db(self.nu_gap)
 
 
-def along_axis(axis: Axis, velocity: float, altitude: float, d: float) -> tuple[float, float]:
-    """(velocity [m/s], altitude [m]) at deviation ``d`` [m/s or m] from a point along ``axis``."""
+def along_axis(axis: Axis, velocity: float, altitude: float, d):
+    """(velocity [m/s], altitude [m]) at deviation ``d`` [m/s or m] from a point along ``axis``
+    (floats for a scalar ``d``, arrays for an array)."""
+    if np.ndim(d):
+        d = np.asarray(d, dtype=float)
+        zero = np.zeros_like(d)
+        if axis is Axis.ALTITUDE:
+            return velocity + zero, altitude + d
+        return velocity + d, altitude + zero
     if axis is Axis.ALTITUDE:
         return float(velocity), float(altitude + d)
     return float(velocity + d), float(altitude)
+
+
+def batch_plants(plant_at: PlantFamily, velocities, altitudes) -> list:
+    """Plants at many conditions: the family's vectorized ``many`` when it has one
+    (:func:`hypergap.analysis.plant_family.plant_family`), else one call per point."""
+    many = getattr(plant_at, "many", None)
+    if many is not None:
+        return many(velocities, altitudes)
+    return [plant_at(float(v), float(h)) for v, h in zip(velocities, altitudes)]
 
 
 def _plant_grid(plant_at: PlantFamily, velocities, altitudes):
@@ -433,14 +449,14 @@ def margin_boundary(
                              f"h = {design_altitude:.0f} m", field="design_point")
     b_design = float(ncf_margin(design, controller, sign=sign).value)
 
-    def f(d: float) -> float:
-        plant = plant_at(*along_axis(axis, design_velocity, design_altitude, d))
-        if plant is None:
-            return float("nan")
-        mu = b_design if margin == "certified" else ncf_margin(plant, controller, sign=sign).value
-        return float(mu - nu_gap(design, plant).value)
+    def f_many(ds: np.ndarray) -> np.ndarray:
+        vel, alt = along_axis(axis, design_velocity, design_altitude, ds)
+        pm = plant_margins(design, controller, batch_plants(plant_at, vel, alt), sign=sign)
+        mu = b_design if margin == "certified" else pm.ncsm
+        return np.where(pm.available, mu - pm.nu_gap, np.nan)
 
-    br = bracket_roots(f, max_deviation=max_deviation, step=step, precision=precision)
+    br = bracket_roots_batched(f_many, max_deviation=max_deviation, step=step,
+                               precision=precision)
     return MarginBoundary(
         axis=axis,
         increase=br.increase,

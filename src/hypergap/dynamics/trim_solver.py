@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap.dynamics.eom import derivatives, eom_jacobian
+from hypergap.dynamics.model import DerivativeMethod
 from hypergap.vocabulary import State
 
 #: Relative cost decrease below which an accepted step counts as stagnation.
@@ -95,6 +96,16 @@ class TrimProblem:
         x[..., State.THETA] = self.gamma[lead] + alpha
         x[..., State.Q] = self.gamma_rate[lead]
         return x
+
+
+def residual_values(model, p: TrimProblem, z: np.ndarray) -> np.ndarray:
+    """Scaled residuals (N, ..., 3) of all three equations at z (N, ..., 3), without their
+    Jacobian (one evaluation of the coefficients)."""
+    lead = (slice(None),) + (None,) * (z.ndim - 2)
+    f = derivatives(model, p.states(z[..., 0]), z[..., 1:])
+    r = f[..., list(_ROWS)]
+    r[..., 0] -= p.acceleration[lead]
+    return r * p.scale[lead]
 
 
 def residuals(model, p: TrimProblem, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -173,10 +184,7 @@ def lattice_starts(model, p: TrimProblem, k: int = LATTICE_STARTS,
         z[:, :, axis] = vals
     if p.phi_fixed:
         z[:, :, 2] = p.lo[:, 2:3]
-    f = derivatives(model, p.states(z[..., 0]), z[..., 1:])
-    r = f[..., list(_ROWS)]
-    r[..., 0] -= p.acceleration[:, None]
-    r = r * p.scale[:, None, :]
+    r = residual_values(model, p, z)
     # component-major residuals (k, n, 5, 5[, 5]): each solved equation's values on the lattice
     r = np.moveaxis(r[..., rows], -1, 0).reshape((rows.size, n) + (n_per_axis,) * nf)
     cols = [c.reshape(rows.size, n, m) for c in
@@ -209,65 +217,101 @@ def levenberg_marquardt(model, p: TrimProblem, z, max_iter: int, tol: float):
     and the iterations used per point. Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
     sections 10.3 and 16.7 (active set of variables held at their bounds when the gradient of
     the cost points out of the box); stagnation test as MINPACK's ``ftol``.
+
+    For a model whose partials are central differences (the full model: 6 stencil points
+    per Jacobian), the Jacobian of an accepted step is Broyden's rank-one secant update
+    (Broyden 1965; Nocedal & Wright section 11.1) and costs one evaluation; a step that a
+    quasi-Newton Jacobian gets rejected or creeping is retried from the exact Jacobian at the
+    current point, and only a step from the exact Jacobian counts for the stagnation tests
+    (the trims found are the same roots, to the tolerance ``tol``).
     """
     n = p.size
-    lo, hi = p.lo, p.hi
-    width = hi - lo
     w = p.weight
-    frozen = ~p.free
+    broyden = getattr(model, "derivative_method", None) == DerivativeMethod.CENTRAL_DIFFERENCE
     mu = np.full(n, 1e-6)
     r, j = residuals(model, p, z)
-    rw, jw = r * w, j * w[:, None]
-    cost = 0.5 * np.sum(rw * rw, axis=-1)
-    cost = np.where(np.isfinite(cost), cost, np.inf)
-    done = np.max(np.abs(rw), axis=-1) <= tol
+    fresh = np.ones(n, dtype=bool)   # j is the exact Jacobian at z
+    cost = _cost(r * w)
+    done = np.max(np.abs(r * w), axis=-1) <= tol
     iters = np.zeros(n, dtype=int)
-    eye = np.eye(3)
     for _ in range(max_iter):
         act = ~done
         if not np.any(act):
             break
         iters[act] += 1
-        grad = np.einsum("nij,ni->nj", jw, rw)
-        at_lo = z <= lo + 1e-12 * width
-        at_hi = z >= hi - 1e-12 * width
-        fixed = (at_lo & (grad > 0)) | (at_hi & (grad < 0)) | frozen
-        free = ~fixed
-        jf = jw * free[:, None, :]
-        jtj = np.einsum("nki,nkj->nij", jf, jf)
-        dg = np.einsum("nii->ni", jtj)
-        hess = jtj + (mu[:, None] * (dg + 1e-12 * (1 + dg.max(axis=1, keepdims=True))))[
-            :, :, None] * eye + fixed[:, :, None] * eye
-        rhs = -np.einsum("nij,ni->nj", jf, rw)
-        bad = ~(np.all(np.isfinite(hess), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1))
-        hess = np.where(bad[:, None, None], eye, hess)
-        rhs = np.where(bad[:, None], 0.0, rhs)
-        try:
-            step = np.linalg.solve(hess, rhs[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            step = np.zeros_like(z)
-            for i in np.flatnonzero(act):
-                step[i] = np.linalg.lstsq(hess[i], rhs[i], rcond=None)[0]
-        znew = np.clip(z + step, lo, hi)
-        znew = np.where(act[:, None], znew, z)
+        znew = np.where(act[:, None], _lm_step(p, z, r * w, j * w[:, None], mu, act), z)
         rn, jn = r.copy(), j.copy()
         # only the points still iterating are evaluated (the others keep their values)
         idx = np.flatnonzero(act)
-        rn[idx], jn[idx] = residuals(model, p.take(idx) if idx.size < n else p, znew[idx])
-        rnw = rn * w
-        cn = 0.5 * np.sum(rnw * rnw, axis=-1)
-        ok_step = act & np.isfinite(cn) & (cn < cost)
+        sub = p.take(idx) if idx.size < n else p
+        if broyden:
+            rn[idx] = residual_values(model, sub, znew[idx])
+            jn[idx] = _broyden_update(j[idx], znew[idx] - z[idx], rn[idx] - r[idx])
+        else:
+            rn[idx], jn[idx] = residuals(model, sub, znew[idx])
+        cn = _cost(rn * w)
+        ok_step = act & (cn < cost)
         # stagnation at a local minimum with a residual left (on a bound or at a fold): an
         # accepted step that lowers the cost by less than FTOL of itself (the ftol test of
         # Moré's MINPACK LM); a root is approached quadratically and never trips it
         creep = ok_step & (cost - cn <= FTOL * cost)
+        was_fresh = fresh.copy()
         z = np.where(ok_step[:, None], znew, z)
         r = np.where(ok_step[:, None], rn, r)
-        rw = np.where(ok_step[:, None], rnw, rw)
-        jw = np.where(ok_step[:, None, None], jn * w[:, None], jw)
+        j = np.where(ok_step[:, None, None], jn, j)
+        fresh = np.where(ok_step, not broyden, fresh)
         cost = np.where(ok_step, cn, cost)
-        mu = np.where(ok_step, np.maximum(mu * 0.1, 1e-12), np.minimum(mu * 10.0, 1e12))
-        done = done | (np.max(np.abs(rw), axis=-1) <= tol)
-        stalled = (act & ~ok_step & (mu >= 1e12)) | creep
-        done = done | stalled
+        mu = np.where(ok_step, np.maximum(mu * 0.1, 1e-12),
+                      np.where(was_fresh, np.minimum(mu * 10.0, 1e12), mu))
+        stalled = act & was_fresh & ((~ok_step & (mu >= 1e12)) | creep)
+        refresh = np.flatnonzero(act & ~was_fresh & (~ok_step | creep))
+        if refresh.size:
+            r[refresh], j[refresh] = residuals(model, p.take(refresh), z[refresh])
+            fresh[refresh] = True
+        done = done | (np.max(np.abs(r * w), axis=-1) <= tol) | stalled
     return z, r, cost, iters
+
+
+def _cost(rw: np.ndarray) -> np.ndarray:
+    """Half the sum of squares of the weighted residuals (inf where not finite)."""
+    c = 0.5 * np.sum(rw * rw, axis=-1)
+    return np.where(np.isfinite(c), c, np.inf)
+
+
+def _broyden_update(j: np.ndarray, dz: np.ndarray, dr: np.ndarray) -> np.ndarray:
+    """Broyden's ("good") update J + (dr - J dz) dz^T / (dz^T dz), per point; J kept where
+    the step is zero (Broyden, Math. Comp. 19, 1965)."""
+    den = np.einsum("ni,ni->n", dz, dz)
+    u = dr - np.einsum("nij,nj->ni", j, dz)
+    safe = np.where(den > 0.0, den, 1.0)
+    upd = u[:, :, None] * dz[:, None, :] / safe[:, None, None]
+    return np.where((den > 0.0)[:, None, None], j + upd, j)
+
+
+def _lm_step(p: TrimProblem, z, rw, jw, mu, act) -> np.ndarray:
+    """The projected LM step from z: variables on a bound whose cost gradient points out of
+    the box (and a fixed phi) are held; the result is clipped to the box."""
+    lo, hi = p.lo, p.hi
+    width = hi - lo
+    eye = np.eye(3)
+    grad = np.einsum("nij,ni->nj", jw, rw)
+    at_lo = z <= lo + 1e-12 * width
+    at_hi = z >= hi - 1e-12 * width
+    fixed = (at_lo & (grad > 0)) | (at_hi & (grad < 0)) | ~p.free
+    free = ~fixed
+    jf = jw * free[:, None, :]
+    jtj = np.einsum("nki,nkj->nij", jf, jf)
+    dg = np.einsum("nii->ni", jtj)
+    hess = jtj + (mu[:, None] * (dg + 1e-12 * (1 + dg.max(axis=1, keepdims=True))))[
+        :, :, None] * eye + fixed[:, :, None] * eye
+    rhs = -np.einsum("nij,ni->nj", jf, rw)
+    bad = ~(np.all(np.isfinite(hess), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1))
+    hess = np.where(bad[:, None, None], eye, hess)
+    rhs = np.where(bad[:, None], 0.0, rhs)
+    try:
+        step = np.linalg.solve(hess, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        step = np.zeros_like(z)
+        for i in np.flatnonzero(act):
+            step[i] = np.linalg.lstsq(hess[i], rhs[i], rcond=None)[0]
+    return np.clip(z + step, lo, hi)
