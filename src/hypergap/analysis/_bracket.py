@@ -31,7 +31,7 @@ __all__ = ["Bracketed", "bracket_roots", "bracket_roots_batched"]
 
 #: Grid steps per coarse sample and coarse samples per direction and call (batched search).
 STRIDE = 4
-BATCH = 3
+BATCH = 2
 
 
 @dataclass(frozen=True)
@@ -191,11 +191,17 @@ def _fine_check(g, grid, signs, seen, ends) -> None:
             seen[i].append((float(d), float(fv)))
 
 
-def _estimate(points, lo: float, hi: float, precision: float) -> float:
+def _estimate(points, lo: float, hi: float, precision: float, near: float) -> float:
     """Root estimate in [lo + precision/2, hi - precision/2]: inverse polynomial interpolation
-    d(f) through the (up to) four finite samples nearest the bracket, else its midpoint."""
-    pts = sorted((p for p in points if np.isfinite(p[1])),
-                 key=lambda p: abs(p[0] - 0.5 * (lo + hi)))[:4]
+    d(f) through the (up to) four finite samples nearest ``near`` (the last estimate, or the
+    bracket's middle), else the bracket's middle."""
+    finite = [p for p in points if np.isfinite(p[1])]
+    pts = []
+    for p in sorted(finite, key=lambda p: abs(p[0] - near)):
+        if all(abs(p[0] - q[0]) > 0.25 * precision for q in pts):  # no near-duplicate nodes
+            pts.append(p)
+        if len(pts) == 4:
+            break
     x = 0.5 * (lo + hi)
     fs = np.array([p[1] for p in pts])
     if len(pts) >= 2 and np.unique(fs).size == fs.size:
@@ -212,22 +218,24 @@ def _refine(g, signs, seen, brackets: dict, precision: float) -> dict:
     """Shrink each bracket ((a, f_a > 0), (b, f_b <= 0)) to width <= ``precision``, all
     directions per call: two points ``precision`` apart around the estimate; bisection when a
     round did not halve the bracket.  NaN inside a bracket counts as outside."""
-    state = {i: [a[0], b[0], list(seen[i]) + [b], False] for i, (a, b) in brackets.items()}
+    state = {i: [a[0], b[0], list(seen[i]) + [b], 0, 0.5 * (a[0] + b[0])]
+             for i, (a, b) in brackets.items()}
     roots = {}
     for _ in range(200):
-        for i, (lo, hi, _, _) in list(state.items()):
+        for i, (lo, hi, _, _, _) in list(state.items()):
             if hi - lo <= precision * (1 + 1e-9):
                 roots[i] = 0.5 * (lo + hi)
                 del state[i]
         if not state:
             break
         xs = {}
-        for i, (lo, hi, pts, bisect) in state.items():
-            x = 0.5 * (lo + hi) if bisect else _estimate(pts, lo, hi, precision)
+        for i, (lo, hi, pts, slow, near) in state.items():
+            # bisection after two rounds in a row that did not halve the bracket
+            x = 0.5 * (lo + hi) if slow >= 2 else _estimate(pts, lo, hi, precision, near)
             xs[i] = (x - 0.5 * precision, x + 0.5 * precision)
         vals = g(np.concatenate([signs[i] * np.array(xs[i]) for i in state]))
         for k, i in enumerate(list(state)):
-            lo, hi, pts, _ = state[i]
+            lo, hi, pts, slow, _ = state[i]
             (x0, x1), (f0, f1) = xs[i], vals[2 * k:2 * k + 2]
             pts += [(x0, f0), (x1, f1)]
             if not f0 > 0.0:
@@ -236,5 +244,6 @@ def _refine(g, signs, seen, brackets: dict, precision: float) -> dict:
                 new = (x0, x1)
             else:
                 new = (x1, hi)
-            state[i] = [new[0], new[1], pts, (new[1] - new[0]) > 0.5 * (hi - lo)]
+            slow = slow + 1 if (new[1] - new[0]) > 0.5 * (hi - lo) else 0
+            state[i] = [new[0], new[1], pts, slow, 0.5 * (x0 + x1)]
     return roots

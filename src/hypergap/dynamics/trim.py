@@ -42,7 +42,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from hypergap._blas import single_blas_threaded
-from hypergap.dynamics.eom import forces
 from hypergap.dynamics.trim_solver import (
     LATTICE_POINTS,
     LATTICE_STARTS,
@@ -358,8 +357,8 @@ def _classify(model, p: TrimProblem, mach, qbar, z, r, iters, tol) -> TrimSoluti
         else:
             message[i] = (f"not converged after {int(iters[i])} iterations; residual left: "
                           f"{left}")
-    f = forces(model, p.states(z[:, 0]), z[:, 1:])
-    excess = (f.thrust * np.cos(z[:, 0]) - f.drag) / model.vehicle.mass
+    # (T cos alpha - D)/m = V' + g(h) sin(gamma), V' from the residual at z (no evaluation)
+    excess = resid[:, 0] + p.acceleration + model.gravity(h) * np.sin(p.gamma)
     return TrimSolution(velocity=p.velocity, altitude=h, gamma=p.gamma, mach=mach,
                         dynamic_pressure=qbar, z=z, residuals=resid, scaled_residual=smax,
                         status=status, message=message, iterations=iters,

@@ -131,6 +131,20 @@ def combustor(
     return state, choked
 
 
+def _single_step_limit(entry: GasState, params: CombustionParameters) -> np.ndarray:
+    """phi at which ONE constant-area step burning all the fuel at the entry state chokes [-]
+    (closed form, see :func:`limiting_phi`); not clipped."""
+    k = entry.gamma / (entry.gamma - 1.0)
+    big_k = (k * entry.impulse_flux / entry.mass_flux) ** 2 / (2.0 * (2.0 * k - 1.0))
+    h0 = entry.total_enthalpy
+    f = params.fuel_air_stoichiometric
+    eh = params.combustion_efficiency * params.heating_value
+    a = eh * f**2
+    b = f * (eh + h0)
+    c = h0 - big_k
+    return (-b + np.sqrt(np.maximum(b**2 - 4.0 * a * c, 0.0))) / (2.0 * a)
+
+
 def limiting_phi(
     entry: GasState, entry_area: float, exit_area: float, params: CombustionParameters,
     phi_max: float = 50.0,
@@ -158,31 +172,36 @@ def limiting_phi(
     For one step the discriminant condition is a quadratic in phi (closed form):
     eta H f^2 phi^2 + f (eta H + h03) phi + h03 - K = 0, K = (k I / G3)^2 / (2 (2k - 1)).
     For several steps the smallest step margin (discriminant / b^2) is continuous and
-    decreasing in phi; its root is bracketed and found by the Illinois method (vectorized);
-    the returned value is the bracket's lower end (not choked) to 1e-12 relative.
+    decreasing in phi; its root lies in [phi_1, n phi_1] (phi_1 the single-step limit, n the
+    steps: the first step alone chokes at n phi_1) and is found by the Illinois method
+    (vectorized); the returned value is the bracket's lower end (not choked) to 1e-12
+    relative.
     """
-    if params.combustor_steps == 1:
-        k = entry.gamma / (entry.gamma - 1.0)
-        big_k = (k * entry.impulse_flux / entry.mass_flux) ** 2 / (2.0 * (2.0 * k - 1.0))
-        h0 = entry.total_enthalpy
-        f = params.fuel_air_stoichiometric
-        eh = params.combustion_efficiency * params.heating_value
-        a = eh * f**2
-        b = f * (eh + h0)
-        c = h0 - big_k
-        root = (-b + np.sqrt(np.maximum(b**2 - 4.0 * a * c, 0.0))) / (2.0 * a)
-        return np.clip(root, 0.0, phi_max)
-    # Illinois (modified regula falsi) on the smallest choking margin, bracketed in
-    # [0, phi_max]; the margin is continuous and decreasing in phi (Dowell & Jarratt, BIT 11,
-    # 1971).
+    phi_one = _single_step_limit(entry, params)
+    n = params.combustor_steps
+    if n == 1:
+        return np.clip(phi_one, 0.0, phi_max)
+
+    # Illinois (modified regula falsi) on the smallest choking margin, which is continuous and
+    # decreasing in phi (Dowell & Jarratt, BIT 11, 1971), from the bracket [phi_1, n phi_1]:
+    # the first step burns phi / n at the entry state, so it chokes exactly at n phi_1 (the
+    # closed-form single-step limit), and all the fuel burnt at the entry area, phi_1, chokes
+    # no later than the stepped combustor (checked: where the margin at phi_1 is not positive
+    # the bracket starts at 0)
     def margin(phi):
         return combustor(entry, entry_area, exit_area, phi, params, return_margin=True)[2]
 
-    shape = np.shape(entry.pressure)
-    lo = np.zeros(shape)
-    hi = np.full(shape, phi_max)
-    f_lo = margin(lo)
-    f_hi = margin(hi)
+    shape = np.broadcast_shapes(np.shape(entry.pressure), np.shape(phi_one))
+    one = np.clip(np.nan_to_num(np.broadcast_to(phi_one, shape), nan=0.0), 0.0, phi_max)
+    ends = np.stack([one, np.minimum(n * one * (1.0 + 1e-9), phi_max)])
+    f_ends = margin(ends)
+    lo_ok = f_ends[0] > 0.0
+    lo = np.where(lo_ok, ends[0], 0.0)
+    f_lo = np.where(lo_ok, f_ends[0], margin(np.zeros(shape)) if not np.all(lo_ok) else 1.0)
+    hi_cut = f_ends[1] <= 0.0
+    hi = np.where(hi_cut, ends[1], phi_max)
+    f_hi = np.where(hi_cut, f_ends[1], margin(np.full(shape, phi_max))
+                    if not np.all(hi_cut) else -1.0)
     never = f_hi > 0.0
     side = np.zeros(shape, dtype=int)
     x = lo
