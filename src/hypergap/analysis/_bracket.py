@@ -103,92 +103,107 @@ def _grid(max_deviation: float, step: float) -> np.ndarray:
     return np.arange(step, max_deviation + 1e-12 * max(1.0, max_deviation), step)
 
 
-class _Counted:
-    """A batched criterion of signed deviations that counts its points."""
+class _Direction:
+    """One outward search: its grid, sign, precision, samples and state (internal)."""
 
-    def __init__(self, f_many: Callable) -> None:
+    def __init__(self, search: int, sign: float, max_deviation: float, step: float,
+                 precision: float, stride: int) -> None:
+        self.search, self.sign, self.precision = search, sign, float(precision)
+        self.grid = _grid(max_deviation, step)
+        coarse = self.grid[stride - 1::stride]
+        if coarse.size == 0 or coarse[-1] != self.grid[-1]:
+            coarse = np.append(coarse, self.grid[-1])
+        self.coarse = coarse
+        self.next = 0
+        self.seen = [(0.0, np.inf)]   # (|d|, f) with f > 0, outward; f(0) > 0
+        self.end = None               # first (|d|, f) with f <= 0 or NaN
+        self.root = np.inf
+
+    def scan(self, ds, values) -> None:
+        """Take samples in outward order until the first one that is NaN or <= 0."""
+        for d, fv in zip(ds, values):
+            if np.isnan(fv) or fv <= 0.0:
+                self.end = (float(d), float(fv))
+                return
+            self.seen.append((float(d), float(fv)))
+
+    @property
+    def limited(self) -> bool:
+        """The search stopped where the criterion is NaN."""
+        return self.end is not None and bool(np.isnan(self.end[1]))
+
+
+class _Batched:
+    """Evaluates the points of several directions in one call and counts them per search."""
+
+    def __init__(self, f_many: Callable, n_searches: int) -> None:
         self.f_many = f_many
-        self.count = 0
+        self.count = [0] * n_searches
 
-    def __call__(self, d) -> np.ndarray:
-        d = np.asarray(d, dtype=float).ravel()
-        if d.size == 0:
-            return np.empty(0)
-        self.count += d.size
-        return np.asarray(self.f_many(d), dtype=float).reshape(d.size)
+    def __call__(self, requests: dict) -> dict:
+        """{direction: |d| array} -> {direction: values}, one call of ``f_many``."""
+        requests = {k: np.asarray(v, dtype=float) for k, v in requests.items() if len(v)}
+        if not requests:
+            return {}
+        which = np.concatenate([np.full(v.size, k.search) for k, v in requests.items()])
+        d = np.concatenate([k.sign * v for k, v in requests.items()])
+        for k, v in requests.items():
+            self.count[k.search] += v.size
+        vals = np.asarray(self.f_many(which, d), dtype=float).reshape(d.size)
+        out, i = {}, 0
+        for k, v in requests.items():
+            out[k], i = vals[i:i + v.size], i + v.size
+        return out
 
 
-def bracket_roots_batched(f_many: Callable[[np.ndarray], np.ndarray], *, max_deviation: float,
-                          step: float, precision: float, stride: int = STRIDE,
-                          batch: int = BATCH) -> Bracketed:
-    """First sign change of a batched criterion going outward from d = 0 in both directions.
+def bracket_roots_batched(f_many: Callable[[np.ndarray, np.ndarray], np.ndarray], searches, *,
+                          stride: int = STRIDE, batch: int = BATCH) -> list[Bracketed]:
+    """First sign change going outward from d = 0 in both directions, for several searches
+    (e.g. both axes) whose points are evaluated together.
 
     Parameters
     ----------
     f_many : callable
-        Signed deviations d (n,) [axis units] -> criterion (n,); positive inside, <= 0
-        outside, NaN not evaluable; evaluated on many points per call.
-    max_deviation, step, precision : float
-        Search limit, grid step and root precision [axis units], as :func:`bracket_roots`.
+        (search index (n,) int, signed deviation d (n,) [axis units]) -> criterion (n,);
+        positive inside, <= 0 outside, NaN not evaluable; many points per call.
+    searches : sequence of (max_deviation, step, precision)
+        Search limit, grid step and root precision of each search [its axis units], as
+        :func:`bracket_roots`.
     stride, batch : int
         Grid steps per coarse sample; coarse samples per direction and call.
 
     Returns
     -------
-    Bracketed
-        The root is the midpoint of a bracket no wider than ``precision``.
+    list of Bracketed
+        One per search; each root is the midpoint of a bracket no wider than its
+        ``precision``.
     """
-    g = _Counted(f_many)
-    grid = _grid(max_deviation, step)
-    coarse = grid[stride - 1::stride]
-    if coarse.size == 0 or coarse[-1] != grid[-1]:
-        coarse = np.append(coarse, grid[-1])
-    seen = [[(0.0, np.inf)], [(0.0, np.inf)]]   # (|d|, f) per direction, f(0) > 0
-    ends: list = [None, None]                    # first coarse (|d|, f) with f <= 0 or NaN
-    nxt = [0, 0]
-    signs = (1.0, -1.0)
-    while any(e is None and nxt[i] < coarse.size for i, e in enumerate(ends)):
-        todo = [i for i in (0, 1) if ends[i] is None and nxt[i] < coarse.size]
-        chunks = [coarse[nxt[i]:nxt[i] + batch] for i in todo]
-        vals = g(np.concatenate([signs[i] * c for i, c in zip(todo, chunks)]))
-        for i, chunk in zip(todo, chunks):
-            v, vals = vals[:chunk.size], vals[chunk.size:]
-            nxt[i] += chunk.size
-            for d, fv in zip(chunk, v):
-                if np.isnan(fv) or fv <= 0.0:
-                    ends[i] = (float(d), float(fv))
-                    break
-                seen[i].append((float(d), float(fv)))
-    _fine_check(g, grid, signs, seen, ends)
-    roots = [np.inf, np.inf]
-    brackets = {i: (seen[i][-1], ends[i]) for i in (0, 1)
-                if ends[i] is not None and not np.isnan(ends[i][1])}
-    for i, r in _refine(g, signs, seen, brackets, precision).items():
-        roots[i] = r
-    limited = tuple(bool(e is not None and np.isnan(e[1])) for e in ends)
-    return Bracketed(float(roots[0]), float(roots[1]), limited, g.count)
-
-
-def _fine_check(g, grid, signs, seen, ends) -> None:
-    """Grid points inside a coarse cell that ends where the criterion is NaN: the first that
-    is NaN or non-positive becomes the end (the sequential search would have stopped there)."""
+    dirs = [_Direction(k, sign, *srch, stride) for k, srch in enumerate(searches)
+            for sign in (1.0, -1.0)]
+    g = _Batched(f_many, len(dirs) // 2)
+    while True:
+        todo = {d: d.coarse[d.next:d.next + batch] for d in dirs
+                if d.end is None and d.next < d.coarse.size}
+        if not todo:
+            break
+        for d, vals in g(todo).items():
+            d.next += todo[d].size
+            d.scan(todo[d], vals)
+    # grid points inside a coarse cell that ends where the criterion is NaN: the sequential
+    # search would have stopped at the first of them that is NaN or non-positive
     cells = {}
-    for i in (0, 1):
-        if ends[i] is not None and np.isnan(ends[i][1]):
-            lo = seen[i][-1][0]
-            inside = grid[(grid > lo * (1 + 1e-12)) & (grid < ends[i][0] * (1 - 1e-12))]
-            if inside.size:
-                cells[i] = inside
-    if not cells:
-        return
-    vals = g(np.concatenate([signs[i] * c for i, c in cells.items()]))
-    for i, inside in cells.items():
-        v, vals = vals[:inside.size], vals[inside.size:]
-        for d, fv in zip(inside, v):
-            if np.isnan(fv) or fv <= 0.0:
-                ends[i] = (float(d), float(fv))
-                break
-            seen[i].append((float(d), float(fv)))
+    for d in dirs:
+        if d.limited:
+            lo, hi = d.seen[-1][0], d.end[0]
+            cells[d] = d.grid[(d.grid > lo * (1 + 1e-12)) & (d.grid < hi * (1 - 1e-12))]
+    for d, vals in g(cells).items():
+        coarse_end, d.end = d.end, None
+        d.scan(cells[d], vals)
+        if d.end is None:
+            d.end = coarse_end
+    _refine(g, [d for d in dirs if d.end is not None and not d.limited])
+    return [Bracketed(float(up.root), float(down.root), (up.limited, down.limited),
+                      g.count[k]) for k, (up, down) in enumerate(zip(dirs[::2], dirs[1::2]))]
 
 
 def _estimate(points, lo: float, hi: float, precision: float, near: float) -> float:
@@ -214,29 +229,27 @@ def _estimate(points, lo: float, hi: float, precision: float, near: float) -> fl
     return float(np.clip(x, lo + 0.5 * precision, hi - 0.5 * precision))
 
 
-def _refine(g, signs, seen, brackets: dict, precision: float) -> dict:
-    """Shrink each bracket ((a, f_a > 0), (b, f_b <= 0)) to width <= ``precision``, all
-    directions per call: two points ``precision`` apart around the estimate; bisection when a
-    round did not halve the bracket.  NaN inside a bracket counts as outside."""
-    state = {i: [a[0], b[0], list(seen[i]) + [b], 0, 0.5 * (a[0] + b[0])]
-             for i, (a, b) in brackets.items()}
-    roots = {}
+def _refine(g: _Batched, dirs: list) -> None:
+    """Shrink each bracket ((a, f_a > 0), (b, f_b <= 0)) to width <= its precision, all
+    directions per call: two points ``precision`` apart around the estimate; bisection after
+    two rounds in a row that did not halve the bracket.  NaN inside a bracket counts as
+    outside.  Sets ``root`` of each direction to the final bracket's midpoint."""
+    state = {d: [d.seen[-1][0], d.end[0], list(d.seen) + [d.end], 0,
+                 0.5 * (d.seen[-1][0] + d.end[0])] for d in dirs}
     for _ in range(200):
-        for i, (lo, hi, _, _, _) in list(state.items()):
-            if hi - lo <= precision * (1 + 1e-9):
-                roots[i] = 0.5 * (lo + hi)
-                del state[i]
+        for d, (lo, hi, _, _, _) in list(state.items()):
+            if hi - lo <= d.precision * (1 + 1e-9):
+                d.root = 0.5 * (lo + hi)
+                del state[d]
         if not state:
-            break
-        xs = {}
-        for i, (lo, hi, pts, slow, near) in state.items():
-            # bisection after two rounds in a row that did not halve the bracket
-            x = 0.5 * (lo + hi) if slow >= 2 else _estimate(pts, lo, hi, precision, near)
-            xs[i] = (x - 0.5 * precision, x + 0.5 * precision)
-        vals = g(np.concatenate([signs[i] * np.array(xs[i]) for i in state]))
-        for k, i in enumerate(list(state)):
-            lo, hi, pts, slow, _ = state[i]
-            (x0, x1), (f0, f1) = xs[i], vals[2 * k:2 * k + 2]
+            return
+        pairs = {}
+        for d, (lo, hi, pts, slow, near) in state.items():
+            x = 0.5 * (lo + hi) if slow >= 2 else _estimate(pts, lo, hi, d.precision, near)
+            pairs[d] = np.array([x - 0.5 * d.precision, x + 0.5 * d.precision])
+        for d, (f0, f1) in g(pairs).items():
+            lo, hi, pts, slow, _ = state[d]
+            x0, x1 = pairs[d]
             pts += [(x0, f0), (x1, f1)]
             if not f0 > 0.0:
                 new = (lo, x0)
@@ -245,5 +258,4 @@ def _refine(g, signs, seen, brackets: dict, precision: float) -> dict:
             else:
                 new = (x1, hi)
             slow = slow + 1 if (new[1] - new[0]) > 0.5 * (hi - lo) else 0
-            state[i] = [new[0], new[1], pts, slow, 0.5 * (x0 + x1)]
-    return roots
+            state[d] = [new[0], new[1], pts, slow, 0.5 * (x0 + x1)]

@@ -33,9 +33,15 @@ from enum import Enum
 
 import numpy as np
 
-from hypergap.analysis._bracket import bracket_roots
+from hypergap.analysis._bracket import bracket_roots, bracket_roots_batched
 from hypergap.analysis.closed_loop import closed_loop_poles
-from hypergap.analysis.robustness import Axis, MarginBoundary, along_axis, margin_boundary
+from hypergap.analysis.robustness import (
+    Axis,
+    MarginBoundary,
+    along_axis,
+    batch_plants,
+    margin_boundary,
+)
 from hypergap.dynamics.trim import TrimBounds, trim
 from hypergap.flightcontrol.simulate import ActuatorLimits, simulate_ascent
 from hypergap.records import Record
@@ -140,11 +146,13 @@ def linear_stability_boundary(plant_at: Callable, controller, design_velocity: f
         raise TrimInfeasible("the design point has no trim or its closed loop is not stable",
                              field="design_point")
 
-    def f(d: float) -> float:
-        p = plant_at(*along_axis(axis, design_velocity, design_altitude, d))
-        return float("nan") if p is None else -stability_abscissa(p, controller, sign)
+    def f_many(_, ds: np.ndarray) -> np.ndarray:
+        at = [along_axis(axis, design_velocity, design_altitude, d) for d in ds]
+        plants = batch_plants(plant_at, [v for v, _ in at], [h for _, h in at])
+        return np.array([np.nan if p is None else -stability_abscissa(p, controller, sign)
+                         for p in plants])
 
-    br = bracket_roots(f, max_deviation=max_deviation, step=step, precision=precision)
+    br, = bracket_roots_batched(f_many, [(max_deviation, step, precision)])
     return AxisBoundary(Criterion.LINEAR_STABILITY, axis, br.decrease, br.increase,
                         float(max_deviation), float(precision), br.limited, br.evaluations)
 

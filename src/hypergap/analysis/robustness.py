@@ -40,6 +40,7 @@ __all__ = [
     "TheoremCheck",
     "PlantMargins",
     "margin_boundary",
+    "margin_boundaries_along",
     "plant_margins",
     "robustness_map",
 ]
@@ -183,15 +184,8 @@ class RobustnessMap(Record):
             return to_db(self.nu_gap)
 
 
-def along_axis(axis: Axis, velocity: float, altitude: float, d):
-    """(velocity [m/s], altitude [m]) at deviation ``d`` [m/s or m] from a point along ``axis``
-    (floats for a scalar ``d``, arrays for an array)."""
-    if np.ndim(d):
-        d = np.asarray(d, dtype=float)
-        zero = np.zeros_like(d)
-        if axis is Axis.ALTITUDE:
-            return velocity + zero, altitude + d
-        return velocity + d, altitude + zero
+def along_axis(axis: Axis, velocity: float, altitude: float, d: float) -> tuple[float, float]:
+    """(velocity [m/s], altitude [m]) at deviation ``d`` [m/s or m] from a point along ``axis``."""
     if axis is Axis.ALTITUDE:
         return float(velocity), float(altitude + d)
     return float(velocity + d), float(altitude)
@@ -421,10 +415,13 @@ def margin_boundary(
 ) -> MarginBoundary:
     """Deviation from the design point where the gap margin vanishes, by root bracketing.
 
-    The margin f(d) = mu(d) - nu(d) along the axis is sampled outward in steps of ``step``
-    until it changes sign, then the root is refined by Brent's method (scipy ``brentq``) to
-    ``precision`` (Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4;
-    :func:`hypergap.analysis._bracket.bracket_roots`).
+    The margin f(d) = mu(d) - nu(d) along the axis is sampled outward on the grid of
+    ``step`` until it changes sign, then the root is refined to ``precision``
+    (:func:`hypergap.analysis._bracket.bracket_roots_batched`: every 4th grid point first,
+    several per vectorized trim and linearization, then interpolation certified by a bracket
+    of width ``precision``; the same root as the step-by-step search with Brent's method,
+    Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4, within
+    ``precision``).  :func:`margin_boundaries_along` searches both axes together.
 
     Parameters
     ----------
@@ -437,10 +434,35 @@ def margin_boundary(
     margin : {"paper", "certified"}
         "paper": mu = b(P_j, K_i) as in the paper's Eq. 39; "certified": b(P_i, K_i).
     """
-    axis = as_enum("axis", axis, Axis)
-    check_range("max_deviation", max_deviation, 0.0, None, lo_open=True)
-    check_range("step", step, 0.0, max_deviation, lo_open=True)
-    check_range("precision", precision, 0.0, step, lo_open=True)
+    return margin_boundaries_along(plant_at, controller, design_velocity, design_altitude,
+                             {axis: (max_deviation, step, precision)}, sign=sign,
+                             margin=margin)[0]
+
+
+@single_blas_threaded
+def margin_boundaries_along(plant_at: PlantFamily, controller, design_velocity: float,
+                      design_altitude: float, searches, *, sign: int = -1,
+                      margin: str = "paper") -> tuple[MarginBoundary, ...]:
+    """:func:`margin_boundary` along several axes, their plants trimmed and linearized
+    together (one vectorized batch per round of the search).
+
+    Parameters
+    ----------
+    searches : mapping
+        Axis -> (max_deviation, step, precision) [m or m/s].
+    plant_at, controller, design_velocity, design_altitude, sign, margin
+        As in :func:`margin_boundary`.
+
+    Returns
+    -------
+    tuple of MarginBoundary
+        In the order of ``searches``.
+    """
+    axes = [as_enum("axis", a, Axis) for a in searches]
+    for max_deviation, step, precision in searches.values():
+        check_range("max_deviation", max_deviation, 0.0, None, lo_open=True)
+        check_range("step", step, 0.0, max_deviation, lo_open=True)
+        check_range("precision", precision, 0.0, step, lo_open=True)
     if margin not in ("paper", "certified"):
         raise InputError("margin", f"margin = {margin!r} is not one of ['paper', 'certified']")
     design = plant_at(float(design_velocity), float(design_altitude))
@@ -449,20 +471,16 @@ def margin_boundary(
                              f"h = {design_altitude:.0f} m", field="design_point")
     b_design = float(ncf_margin(design, controller, sign=sign).value)
 
-    def f_many(ds: np.ndarray) -> np.ndarray:
-        vel, alt = along_axis(axis, design_velocity, design_altitude, ds)
-        pm = plant_margins(design, controller, batch_plants(plant_at, vel, alt), sign=sign)
+    def f_many(which: np.ndarray, ds: np.ndarray) -> np.ndarray:
+        alt = np.array([axes[k] is Axis.ALTITUDE for k in which])
+        vel = design_velocity + np.where(alt, 0.0, ds)
+        hgt = design_altitude + np.where(alt, ds, 0.0)
+        pm = plant_margins(design, controller, batch_plants(plant_at, vel, hgt), sign=sign)
         mu = b_design if margin == "certified" else pm.ncsm
         return np.where(pm.available, mu - pm.nu_gap, np.nan)
 
-    br = bracket_roots_batched(f_many, max_deviation=max_deviation, step=step,
-                               precision=precision)
-    return MarginBoundary(
-        axis=axis,
-        increase=br.increase,
-        decrease=br.decrease,
-        precision=float(precision),
-        max_deviation=float(max_deviation),
-        limited_by_trim=br.limited,
-        evaluations=br.evaluations,
-    )
+    found = bracket_roots_batched(f_many, [tuple(map(float, v)) for v in searches.values()])
+    return tuple(MarginBoundary(axis=a, increase=br.increase, decrease=br.decrease,
+                                precision=float(srch[2]), max_deviation=float(srch[0]),
+                                limited_by_trim=br.limited, evaluations=br.evaluations)
+                 for a, srch, br in zip(axes, searches.values(), found))

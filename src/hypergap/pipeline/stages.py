@@ -16,7 +16,7 @@ from hypergap.analysis import (
     Axis,
     MarginBoundary,
     RobustnessMap,
-    margin_boundary,
+    margin_boundaries_along,
     robustness_map,
 )
 from hypergap.analysis.ascent_path import PathMargins, map_grid, path_margins
@@ -297,10 +297,9 @@ def margin_boundaries(model: FlightModel, cfg: RunConfig, design: DesignPoint, *
     v0, h0 = design.trim.velocity, design.trim.altitude
     plant_at = design_plant_family(model, cfg, design) if plant_at is None else plant_at
     k = scaled_controller(design.controller, plant_scaling(cfg))
-    alt_b = margin_boundary(plant_at, k, v0, h0, Axis.ALTITUDE,
-                            max_deviation=2 * rb.altitude_span_m,
-                            step=rb.altitude_span_m / 20, precision=rb.altitude_precision_m)
-    vel_b = margin_boundary(plant_at, k, v0, h0, Axis.VELOCITY,
-                            max_deviation=2 * rb.velocity_span_mps,
-                            step=rb.velocity_span_mps / 20, precision=rb.velocity_precision_mps)
-    return alt_b, vel_b
+    # both axes in one batched search (their plants trimmed and linearized together)
+    return margin_boundaries_along(plant_at, k, v0, h0, {
+        Axis.ALTITUDE: (2 * rb.altitude_span_m, rb.altitude_span_m / 20,
+                        rb.altitude_precision_m),
+        Axis.VELOCITY: (2 * rb.velocity_span_mps, rb.velocity_span_mps / 20,
+                        rb.velocity_precision_mps)})
