@@ -204,9 +204,10 @@ def eom_jacobian(model, x, u, *, trim_columns: bool = False
     x, u : array_like
         States [h, V, alpha, theta, q] (..., 5) and inputs [delta_e, phi] (..., 2).
     trim_columns : bool
-        Only the columns a trim iteration uses (alpha, theta, q, delta_e, phi) are exact; the
-        h and V columns are NaN (no Mach and altitude partials of the coefficients: 6
-        finite-difference stencil points instead of 10).
+        The iteration matrix of a trim: only the columns it uses (alpha, theta, q, delta_e,
+        phi), the h and V columns NaN, and for a model with finite-difference partials by
+        one-sided differences (3 stencil points and the centre instead of 11; the trim's roots
+        do not depend on its iteration matrix).
 
     Returns
     -------
@@ -230,7 +231,7 @@ def eom_jacobian(model, x, u, *, trim_columns: bool = False
     # (4, ...) and (4, ..., 5): one stacked evaluation for finite differences
     cv, gr = model.coefficients_and_gradient(alpha, de, mach, phi, h, q_hat=q_hat,
                                              variables=_TRIM_VARIABLES if trim_columns
-                                             else ALL_VARIABLES)
+                                             else ALL_VARIABLES, forward=trim_columns)
     cv = np.broadcast_to(cv, (4,) + shape)
     rd = np.broadcast_to(model.rate_derivatives(alpha, de, mach, phi, h), (4,) + shape)
     # partials of the coefficients w.r.t. (h, V, alpha, delta_e, phi, q)

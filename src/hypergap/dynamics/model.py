@@ -300,7 +300,8 @@ class FlightModel:
                                               q_hat=q_hat, value=False)[1]
 
     def coefficients_and_gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=None, *,
-                                  variables=ALL_VARIABLES, value: bool = True
+                                  variables=ALL_VARIABLES, value: bool = True,
+                                  forward: bool = False
                                   ) -> tuple[np.ndarray | None, np.ndarray]:
         """(CL, CD, Cm, CT) and their partials, from one vectorized coefficient evaluation
         when they are taken by central differences.
@@ -317,6 +318,10 @@ class FlightModel:
             stencil points instead of 10).
         value : bool
             Also return the coefficients (``None`` otherwise).
+        forward : bool
+            First-order one-sided differences instead (one point per variable and the
+            centre; truncation ~ step = 6e-6 relative): for the iteration matrix of a
+            solver, whose roots do not depend on it, never for a linearization.
 
         Returns
         -------
@@ -331,6 +336,8 @@ class FlightModel:
         with_rate = q_hat is not None and self.rate_dependent
         kw = {"q_hat": q_hat} if with_rate else {}
         if self.derivative_method == DerivativeMethod.CENTRAL_DIFFERENCE:
+            if forward:
+                return self._forward_difference(args, shape, q_hat, tuple(variables))
             return self._central_difference(args, shape, q_hat, tuple(variables), value)
         c0 = _as_stack(self.evaluate(*args, q_hat=q_hat), shape) if value else None
         if self.derivative_method == DerivativeMethod.ANALYTIC:
@@ -343,6 +350,26 @@ class FlightModel:
             c = self.coefficients.evaluate(*z, **kw)
             out[..., k] = np.imag(_as_stack(c, shape)) / _CS_STEP
         return c0, out
+
+    def _forward_difference(self, args, shape, q_hat, variables):
+        """Values and one-sided first-order partials from one stacked evaluation (the
+        centre and one point per variable, stepping down at an upper limit)."""
+        _, hi_lim = self._fd_limits()
+        points, steps = [list(args)], {}
+        for k in variables:
+            x = args[k]
+            step = _CD_REL_STEP * np.maximum(np.abs(x), _TYPICAL[k])
+            steps[k] = np.where(x + step > hi_lim[k], -step, step)
+            z = list(args)
+            z[k] = x + steps[k]
+            points.append(z)
+        stacked = [np.stack([p[j] for p in points]) for j in range(5)]
+        qh = None if q_hat is None else np.asarray(q_hat, dtype=float)
+        vals = _as_stack(self.evaluate(*stacked, q_hat=qh), (len(points),) + shape)
+        out = np.full((4,) + shape + (5,), np.nan)
+        for i, k in enumerate(variables):
+            out[..., k] = (vals[:, i + 1] - vals[:, 0]) / steps[k]
+        return vals[:, 0], out
 
     def _central_difference(self, args, shape, q_hat, variables, value):
         """Values and central-difference partials (4, ..., 5) from ONE vectorized evaluation.
