@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from hypergap.analysis import Axis, margin_boundary
-from hypergap.analysis._bracket import bracket_roots
+from hypergap.analysis._bracket import bracket_roots, bracket_roots_batched
 from hypergap.analysis.boundaries import (
     AxisBoundary,
     BoundaryValidation,
@@ -196,3 +196,78 @@ def test_conservatism_has_no_ratio_where_stability_is_lost_at_the_design_point()
                              nonlinear=pair(np.inf, np.inf))
     assert val.conservatism()[0] is None
     assert val.conservatism()[1] == pytest.approx(0.5, rel=1e-12)  # 800 / 1600 exactly
+
+
+# ------------------------------------------------------------------ the batched search
+def _batched(f, max_deviation, step, precision):
+    """bracket_roots_batched of a scalar f (one search), with the calls it made."""
+    calls = []
+
+    def f_many(which, ds):
+        calls.append(ds.size)
+        return np.array([f(d) for d in ds])
+
+    br, = bracket_roots_batched(f_many, [(max_deviation, step, precision)])
+    return br, calls
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(0.2, 4.0), st.floats(0.5, 6.0))
+def test_batched_search_finds_the_closed_form_root_of_the_margin(a0, gain):
+    """The certified margin of the first-order family (closed forms of the module docstring,
+    Vinnicombe 2001 ch. 2-3) has its roots at certified_roots(a0, k): the batched search
+    (every 4th grid step, interpolation certified by a bracket of width precision) lands on
+    them within the precision, as the sequential search with Brent's method does."""
+    k = a0 + gain
+    a_lo, a_hi = certified_roots(a0, k)
+
+    def margin(d):
+        return b_closed(a0, k) - nu_closed(a0, a0 + d)
+
+    br, calls = _batched(margin, 20.0, 0.5, 1e-6)
+    seq = bracket_roots(margin, max_deviation=20.0, step=0.5, precision=1e-6)
+    for got, ref, exact in ((br.increase, seq.increase, a_hi - a0),
+                            (br.decrease, seq.decrease, a0 - a_lo)):
+        if exact <= 20.0 - 0.5:
+            assert got == pytest.approx(exact, abs=1e-6)
+            assert got == pytest.approx(ref, abs=2e-6)
+        else:
+            assert not np.isfinite(ref) or got == pytest.approx(ref, abs=2e-6)
+    assert br.evaluations == sum(calls)
+
+
+def test_batched_search_stops_at_the_first_grid_point_without_trim():
+    """NaN from |d| >= 6.5 (no trim) and a root at 9 beyond it: the sequential search stops
+    at the grid point 7 (limited, no root); the batched one samples 4 and 8 first, then the
+    grid inside (4, 8) and stops at 7 as well.  Downward the root at -2.5 is found."""
+    def f(d):
+        if d >= 6.5:
+            return np.nan
+        return 9.0 - d if d > 0 else 2.5 + d
+
+    br, calls = _batched(f, 20.0, 1.0, 1e-6)
+    seq = bracket_roots(f, max_deviation=20.0, step=1.0, precision=1e-6)
+    assert br.limited == seq.limited == (True, False)
+    assert br.increase == seq.increase == np.inf
+    assert br.decrease == pytest.approx(2.5, abs=1e-6)
+    assert seq.decrease == pytest.approx(2.5, abs=1e-6)
+    assert calls[0] == 4   # 4 and 8 in each direction, one call
+
+
+def test_batched_search_of_two_axes_in_one_call_per_round():
+    """Two searches with their own grids and precisions are sampled together: every call of
+    the criterion carries points of both (until one is done), and each root is within its
+    own precision of the exact one (sqrt(2) and -3; 40 and -25)."""
+    seen = []
+
+    def f_many(which, ds):
+        seen.append(set(which.tolist()))
+        return np.where(which == 0, np.where(ds > 0, 2.0 - ds * ds, 3.0 + ds),
+                        np.where(ds > 0, 40.0 - ds, 25.0 + ds))
+
+    a, b = bracket_roots_batched(f_many, [(5.0, 0.25, 1e-4), (100.0, 5.0, 0.5)])
+    assert a.increase == pytest.approx(np.sqrt(2.0), abs=1e-4)
+    assert a.decrease == pytest.approx(3.0, abs=1e-4)
+    assert b.increase == pytest.approx(40.0, abs=0.5)
+    assert b.decrease == pytest.approx(25.0, abs=0.5)
+    assert seen[0] == {0, 1}

@@ -131,3 +131,29 @@ def test_heat_addition_agrees_with_rayleigh_relations(m, frac, g):
     r2 = rayleigh_ratios(m_ref, g)
     assert out.pressure / s.pressure == pytest.approx(
         r2.pressure_ratio / r1.pressure_ratio, rel=1e-7)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(1.5, 5.0), st.floats(400.0, 1200.0), st.floats(1.0, 2.5),
+       st.integers(2, 8))
+def test_stepped_limit_lies_in_its_closed_form_bracket_and_equals_bisection(mach, t, ratio,
+                                                                            steps):
+    """The stepped combustor's choking phi lies in [phi_1, n phi_1], phi_1 the closed-form
+    single-step limit at the entry state (the first of n steps burns phi / n there, so it
+    chokes exactly at n phi_1: Shapiro 1953 ch. 8 with the module's quadratic), and it is the
+    root of the smallest step margin to 1e-10 relative: an independent bisection of
+    ``combustor``'s choking flag (60 halvings from [0, 50]) lands on the same phi."""
+    p = CombustionParameters(combustor_steps=steps)
+    s = _state(np.array(mach), gamma=1.3, t=t)
+    lim = float(limiting_phi(s, 1.0, ratio, p))
+    one = float(limiting_phi(s, 1.0, 1.0, CombustionParameters(combustor_steps=1)))
+    assume(lim < 50.0)
+    assert one * (1 - 1e-12) <= lim <= steps * one * (1 + 1e-9)
+    lo, hi = 0.0, 50.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if combustor(s, 1.0, ratio, np.array(mid), p)[1]:
+            hi = mid
+        else:
+            lo = mid
+    assert lim == pytest.approx(lo, rel=1e-10)
