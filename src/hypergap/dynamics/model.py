@@ -42,6 +42,8 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
+from hypergap.dynamics.differences import as_stack as _as_stack
+from hypergap.dynamics.differences import central_difference, forward_difference
 from hypergap.model.full import INPUT_LIMITS, RateDerivatives
 from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
@@ -62,10 +64,6 @@ class EarthModel(enum.Enum):
     SPHERICAL = "spherical"
 
 
-#: Typical magnitudes of (alpha [rad], delta_e [rad], mach [-], phi [-], altitude [m]) for the
-#: central-difference step sizes.
-_TYPICAL = np.array([1.0, 1.0, 1.0, 1.0, 1000.0])
-_CD_REL_STEP = 6.0e-6  # ~ eps^(1/3)
 _PHYSICAL_LOW = np.array([-np.inf, -np.inf, 0.0, 0.0, 0.0])  # no negative Mach, phi, h
 _CS_STEP = 1.0e-30
 _MAX_ALTITUDE = 86000.0  # top of US 1976 as implemented in hypergap.atmosphere [m]
@@ -336,9 +334,14 @@ class FlightModel:
         with_rate = q_hat is not None and self.rate_dependent
         kw = {"q_hat": q_hat} if with_rate else {}
         if self.derivative_method == DerivativeMethod.CENTRAL_DIFFERENCE:
+            def stacked(*z):
+                return _as_stack(self.evaluate(*z, q_hat=qh), np.shape(z[0]))
+
+            qh = None if q_hat is None else np.asarray(q_hat, dtype=float)
+            lo_lim, hi_lim = self._fd_limits()
             if forward:
-                return self._forward_difference(args, shape, q_hat, tuple(variables))
-            return self._central_difference(args, shape, q_hat, tuple(variables), value)
+                return forward_difference(stacked, args, tuple(variables), hi_lim)
+            return central_difference(stacked, args, tuple(variables), lo_lim, hi_lim, value)
         c0 = _as_stack(self.evaluate(*args, q_hat=q_hat), shape) if value else None
         if self.derivative_method == DerivativeMethod.ANALYTIC:
             grad = np.asarray(self.coefficients.gradient(*args, **kw), dtype=float)
@@ -350,68 +353,6 @@ class FlightModel:
             c = self.coefficients.evaluate(*z, **kw)
             out[..., k] = np.imag(_as_stack(c, shape)) / _CS_STEP
         return c0, out
-
-    def _forward_difference(self, args, shape, q_hat, variables):
-        """Values and one-sided first-order partials from one stacked evaluation (the
-        centre and one point per variable, stepping down at an upper limit)."""
-        _, hi_lim = self._fd_limits()
-        points, steps = [list(args)], {}
-        for k in variables:
-            x = args[k]
-            step = _CD_REL_STEP * np.maximum(np.abs(x), _TYPICAL[k])
-            steps[k] = np.where(x + step > hi_lim[k], -step, step)
-            z = list(args)
-            z[k] = x + steps[k]
-            points.append(z)
-        stacked = [np.stack([p[j] for p in points]) for j in range(5)]
-        qh = None if q_hat is None else np.asarray(q_hat, dtype=float)
-        vals = _as_stack(self.evaluate(*stacked, q_hat=qh), (len(points),) + shape)
-        out = np.full((4,) + shape + (5,), np.nan)
-        for i, k in enumerate(variables):
-            out[..., k] = (vals[:, i + 1] - vals[:, 0]) / steps[k]
-        return vals[:, 0], out
-
-    def _central_difference(self, args, shape, q_hat, variables, value):
-        """Values and central-difference partials (4, ..., 5) from ONE vectorized evaluation.
-
-        The stencil points (two per variable; one-sided second-order formulas at the limits
-        of :meth:`_fd_limits`, which also need the centre) and, when asked or needed, the
-        centre are stacked on a leading axis and evaluated in one call of the coefficient
-        object: the full model is vectorized over conditions, so the 11 points cost about
-        36 ms + 10 x 8.5 ms at one condition instead of 11 x 36 ms (docs/dynamics.md).
-        """
-        lo_lim, hi_lim = self._fd_limits()
-        steps, fwd, bwd, points = {}, {}, {}, []
-        for k in variables:
-            x = args[k]
-            step = _CD_REL_STEP * np.maximum(np.abs(x), _TYPICAL[k])
-            # never step outside the coefficient object's accepted range (phi, Mach, h >= 0 and
-            # its ``hard_limits``): second-order one-sided formulas there
-            fwd[k] = x - step < lo_lim[k]
-            bwd[k] = ~fwd[k] & (x + step > hi_lim[k])
-            za = list(args)
-            zb = list(args)
-            za[k] = np.where(bwd[k], x - step, x + step)
-            zb[k] = np.where(fwd[k], x + 2.0 * step, np.where(bwd[k], x - 2.0 * step, x - step))
-            points += [za, zb]
-            steps[k] = step
-        one_sided = any(bool(np.any(fwd[k] | bwd[k])) for k in variables)
-        centre = value or one_sided
-        if centre:
-            points.append(list(args))
-        stacked = [np.stack([p[j] for p in points]) for j in range(5)]
-        qh = None if q_hat is None else np.asarray(q_hat, dtype=float)
-        vals = _as_stack(self.evaluate(*stacked, q_hat=qh), (len(points),) + shape)
-        c0 = vals[:, -1] if centre else None
-        out = np.full((4,) + shape + (5,), np.nan)
-        for i, k in enumerate(variables):
-            fa, fb = vals[:, 2 * i], vals[:, 2 * i + 1]
-            d = (fa - fb) / (2.0 * steps[k])
-            if one_sided:
-                d = np.where(fwd[k], (-3.0 * c0 + 4.0 * fa - fb) / (2.0 * steps[k]), d)
-                d = np.where(bwd[k], (3.0 * c0 - 4.0 * fa + fb) / (2.0 * steps[k]), d)
-            out[..., k] = d
-        return (c0 if value else None), out
 
     def _fd_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Range the finite-difference stencil may use: physical limits and ``hard_limits``."""
@@ -433,14 +374,6 @@ class FlightModel:
                 v = np.asarray(val, dtype=float)
                 ok &= (v >= b[0] * (1 - 1e-12)) & (v <= b[1] * (1 + 1e-12))
         return ok
-
-
-def _as_stack(c, shape) -> np.ndarray:
-    if not isinstance(c, AeroCoefficients):
-        c = getattr(c, "coefficients", c)
-    arr = np.stack([np.broadcast_to(np.asarray(getattr(c, n)), shape) for n in
-                    ("CL", "CD", "Cm", "CT")])
-    return arr
 
 
 @runtime_checkable
