@@ -69,6 +69,8 @@ class _PlantFamily:
         self.controller = controller
         self.design = (design.alpha, design.delta_e, design.phi)
         self.last = self.design
+        # trims found by ``many``: (V, h) -> (alpha, delta_e, phi), the warm starts of the next
+        self.trims = {(float(design.velocity), float(design.altitude)): self.design}
         self.cache: dict[tuple[float, float], control.StateSpace | None] = {}
 
     @staticmethod
@@ -90,17 +92,31 @@ class _PlantFamily:
         return plant
 
     def many(self, velocities, altitudes) -> list:
-        """Plants at the conditions (V_k, h_k): one vectorized trim warm-started from the
-        design trim (continuation and the lattice search with restarts where that fails,
+        """Plants at the conditions (V_k, h_k): one vectorized trim, each condition
+        warm-started from the nearest trim found so far (the design trim first; continuation
+        and the lattice search with restarts where that fails,
         :func:`hypergap.dynamics.trim_sequence`), one vectorized linearization."""
         keys = [self._key(v, h) for v, h in zip(velocities, altitudes)]
         todo = sorted({k for k in keys if k not in self.cache})
         if todo:
             vel, alt = (np.array(c) for c in zip(*todo))
-            sol = trim_sequence(self.model, vel, alt, bounds=self.bounds, guess=self.design)
-            for k, plant in zip(todo, _solution_plants(self.model, self.scaling, sol)):
+            sol = trim_sequence(self.model, vel, alt, bounds=self.bounds,
+                                guess=self._nearest_trims(vel, alt))
+            for i, (k, plant) in enumerate(zip(todo, _solution_plants(self.model, self.scaling,
+                                                                       sol))):
                 self.cache[k] = plant
+                if plant is not None:
+                    self.trims[k] = tuple(sol.z[i])
         return [self.cache[k] for k in keys]
+
+    def _nearest_trims(self, velocities, altitudes) -> np.ndarray:
+        """(n, 3) the known trim nearest each condition, distance |dV| / 100 m/s + |dh| /
+        1000 m (about the same change of dynamic pressure; only the start depends on it)."""
+        known = np.array(list(self.trims))
+        z = np.array(list(self.trims.values()))
+        dist = (np.abs(velocities[:, None] - known[None, :, 0]) / 100.0
+                + np.abs(altitudes[:, None] - known[None, :, 1]) / 1000.0)
+        return z[np.argmin(dist, axis=1)]
 
 
 def plant_family(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling,
