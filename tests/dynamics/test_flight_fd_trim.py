@@ -107,3 +107,26 @@ def test_quasi_newton_trim_finds_the_exact_newton_trim(rich_model, rich_model_fd
     if exact.status[0] is TrimStatus.OK:
         assert quasi.scaled_residual[0] <= 1e-9
         np.testing.assert_allclose(quasi.z, exact.z, atol=1e-7)
+
+
+def test_tangent_starts_are_first_order_accurate(rich_model):
+    """tangent_starts is the implicit-function-theorem tangent of the trim curve: its error
+    against the exact trims falls as the square of the offset (halving the offset divides it
+    by about 4, here within [3, 5]), and it is exact at the point itself."""
+    from hypergap.dynamics import StateSet, linearize, trim
+    from hypergap.dynamics.trim import tangent_starts
+
+    h0 = 26000.0
+    v0 = 7.0 * standard_atmosphere(h0).speed_of_sound
+    tp = trim(rich_model, v0, h0)
+    lin = linearize(rich_model, tp, states=StateSet.FLIGHT)
+    errors = []
+    for scale in (1.0, 0.5, 0.25):
+        dv, dh = 80.0 * scale, 800.0 * scale
+        pred = tangent_starts(tp, lin.A, lin.B, [v0 + dv, v0], [h0, h0 + dh])
+        exact = solve_trim(rich_model, [v0 + dv, v0], [h0, h0 + dh])
+        errors.append(np.max(np.abs(pred - exact.z)))
+    np.testing.assert_allclose(tangent_starts(tp, lin.A, lin.B, [v0], [h0])[0],
+                               [tp.alpha, tp.delta_e, tp.phi], atol=1e-15)
+    for big, small in zip(errors, errors[1:]):
+        assert 3.0 <= big / small <= 5.0

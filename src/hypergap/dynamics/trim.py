@@ -62,7 +62,8 @@ from hypergap.dynamics.trim_types import (
 from hypergap.validation import InputError, check_finite, check_range
 from hypergap.vocabulary import dynamic_pressure, input_vector, mach_number, state_vector
 
-__all__ = ["TrimBounds", "TrimPoint", "TrimSolution", "TrimStatus", "solve_trim", "trim"]
+__all__ = ["TrimBounds", "TrimPoint", "TrimSolution", "TrimStatus", "solve_trim",
+           "tangent_starts", "trim"]
 
 _TRIMMED = (TrimStatus.OK, TrimStatus.BOUND_ACTIVE)
 
@@ -403,3 +404,32 @@ def trim(model, velocity: float, altitude: float, gamma: float = 0.0, *,
     sol = solve_trim(model, velocity, altitude, gamma, acceleration=acceleration,
                      gamma_rate=gamma_rate, bounds=bounds, guess=guess)
     return sol.point(0)
+
+
+def tangent_starts(point: TrimPoint, a, b, velocity, altitude) -> np.ndarray:
+    """First-order predictions of level trims near a level trim ``point``: starts for
+    :func:`solve_trim` at the conditions (``velocity`` [m/s], ``altitude`` [m]).
+
+    By the implicit function theorem on the trim equations r(z; V, h) = (V', alpha', q') = 0,
+    dz = -J_z^-1 (J_V dV + J_h dh), with J from the linearization at ``point`` on the flight
+    states [h, V, alpha, theta, q]: ``a`` (5, 5) and ``b`` (5, 2) (J_z: the alpha column plus
+    the theta column, since theta = alpha in level flight, and the delta_e and phi columns).
+    Only where a trim starts depends on it.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 3) (alpha [rad], delta_e [rad], phi [-]); the point's own trim where J_z is
+        singular.
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    rows = [1, 2, 4]   # V', alpha', q'
+    jz = np.stack([a[rows, 2] + a[rows, 3], b[rows, 0], b[rows, 1]], axis=-1)
+    jvh = np.stack([a[rows, 1], a[rows, 0]], axis=-1)
+    d = np.stack([np.ravel(velocity) - point.velocity, np.ravel(altitude) - point.altitude])
+    z0 = np.array([point.alpha, point.delta_e, point.phi])
+    try:
+        dz = -np.linalg.solve(jz, jvh @ d)
+    except np.linalg.LinAlgError:
+        return np.tile(z0, (d.shape[1], 1))
+    return z0 + dz.T

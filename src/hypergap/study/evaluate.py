@@ -27,6 +27,7 @@ import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, StateSet, linearize, modal_analysis, trim_sequence
+from hypergap.dynamics.trim import tangent_starts
 from hypergap.geometry import build_vehicle
 from hypergap.guidance.dynamic_pressure import altitude_for_dynamic_pressure
 from hypergap.model import FullModel
@@ -144,7 +145,7 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
         model = FlightModel.from_full_model(full, earth=cfg.run.earth)
         v0, h0 = _ascent_start(cfg)
         guess = None
-    design = None
+    design = flight = None
     if metrics & {Metric.DESIGN, *NEEDS_DESIGN}:
         design = timed("controller", lambda: stages.design_controller(
             model, cfg, "ascent start", v0, h0, guess=guess))
@@ -157,8 +158,8 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
                        trim_delta_e_deg=math.degrees(tp.delta_e), trim_phi=tp.phi,
                        lift_to_drag=float(np.asarray(c.CL) / np.asarray(c.CD)))
         if Metric.MODES in metrics:
-            modes = timed("modes", lambda: modal_analysis(
-                linearize(model, tp, states=StateSet.FLIGHT)))
+            flight = timed("modes", lambda: linearize(model, tp, states=StateSet.FLIGHT))
+            modes = modal_analysis(flight)
             sp = modes.short_period
             lam = np.asarray(sp.eigenvalues) if sp is not None else np.array([])
             unstable = lam[lam.real > 0]
@@ -172,17 +173,19 @@ def _compute(study: StudyConfig, values: dict[str, float], row: dict, timed) -> 
             row["altitude_boundary_m"] = float(alt_b.nearest)
             row["velocity_boundary_mps"] = float(vel_b.nearest)
     if Metric.COVERAGE in metrics:
-        row["trim_coverage"] = timed("coverage", lambda: _coverage(study, model, design))
+        row["trim_coverage"] = timed("coverage", lambda: _coverage(study, model, design,
+                                                                   flight))
 
 
-def _coverage(study: StudyConfig, model, design) -> float:
+def _coverage(study: StudyConfig, model, design, flight=None) -> float:
     """Share of the ``coverage_grid`` over ``[envelope]`` that trims.
 
-    With the ascent-start trim, every point starts from it (one vectorized Levenberg-Marquardt
-    solve) and only the points it leaves untrimmed get the lattice search with restarts
-    (:func:`~hypergap.dynamics.trim_sequence`): 2.7x less CPU than the lattice search at every
-    point (:func:`~hypergap.pipeline.stages.envelope_table`, 13 s against 36 s on the full
-    model's 5 x 5 grid) for the same coverage.
+    With the ascent-start trim, every point starts from its first-order prediction from that
+    trim (:func:`~hypergap.dynamics.trim.tangent_starts`, from the flight-state linearization
+    ``flight`` of the modes, or a new one) in one vectorized Levenberg-Marquardt solve, and
+    only the points it leaves untrimmed get the lattice search with restarts
+    (:func:`~hypergap.dynamics.trim_sequence`): the same coverage as the lattice search at
+    every point (:func:`~hypergap.pipeline.stages.envelope_table`) for a fraction of the CPU.
     """
     cfg = study.run
     if design is None:
@@ -194,6 +197,9 @@ def _coverage(study: StudyConfig, model, design) -> float:
                          np.linspace(*env.altitude, study.coverage_grid[1]), indexing="ij")
     _, a = model.atmosphere(hh.ravel())
     tp = design.trim
-    sol = trim_sequence(model, mm.ravel() * np.asarray(a), hh.ravel(),
-                        bounds=stages.trim_bounds(cfg), guess=(tp.alpha, tp.delta_e, tp.phi))
+    if flight is None:
+        flight = linearize(model, tp, states=StateSet.FLIGHT)
+    vel, alt = mm.ravel() * np.asarray(a), hh.ravel()
+    guess = tangent_starts(tp, flight.A, flight.B, vel, alt)
+    sol = trim_sequence(model, vel, alt, bounds=stages.trim_bounds(cfg), guess=guess)
     return float(np.mean(sol.ok))
