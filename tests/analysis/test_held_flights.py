@@ -77,3 +77,31 @@ def test_bad_input_names_the_field(toy, design):
                      **dict(ok, offset=np.zeros(5)))
     with pytest.raises(InputError, match="hold_time"):
         held_flights(toy, np.ones((1, 5)), np.zeros((1, 2)), design, **dict(ok, hold_time=-1.0))
+
+
+def test_batched_nonlinear_boundary_finds_the_sequential_searchs_root(toy, design):
+    # criterion (c) along altitude on the toy vehicle: the loop diverges about 6.1 km above
+    # the design point and trim is lost below it.  The batched search (every grid point flown
+    # at once, pairs of flights to refine) and the one-flight-at-a-time bracketed bisection on
+    # simulate_ascent (held_divergence) bracket the same sign change: their roots are brackets
+    # no wider than the precision each, so they agree to one precision.
+    from hypergap.analysis import Axis
+    from hypergap.analysis._bracket import bracket_roots
+    from hypergap.analysis.boundaries import nonlinear_boundary
+    from hypergap.analysis.robustness import along_axis
+
+    act = ActuatorLimits(delta_e_rate=None)
+    kw = dict(hold_time=60.0, offset=DEFAULT_OFFSET, actuator=act, abort_altitude_error=2000.0)
+    nl = nonlinear_boundary(toy, design, 2100.0, 26_000.0, Axis.ALTITUDE, bounds=BOUNDS,
+                            max_deviation=12_000.0, step=1000.0, precision=100.0, **kw)
+
+    def one(d):
+        tp = trim(toy, *along_axis(Axis.ALTITUDE, 2100.0, 26_000.0, d), bounds=BOUNDS)
+        return float("nan") if not tp.ok else (
+            1.0 if held_divergence(toy, tp, design, **kw) <= 1.0 else -1.0)
+
+    ref = bracket_roots(one, max_deviation=12_000.0, step=1000.0, precision=100.0)
+    assert np.isfinite(ref.increase) and 3000.0 < ref.increase < 10_000.0
+    assert nl.increase == pytest.approx(ref.increase, abs=100.0 + 1e-9)
+    assert nl.decrease == ref.decrease == np.inf  # trim is lost first going down
+    assert nl.limited_by_trim == (False, True) == ref.limited

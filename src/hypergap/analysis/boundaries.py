@@ -33,7 +33,7 @@ from enum import Enum
 
 import numpy as np
 
-from hypergap.analysis._bracket import bracket_roots, bracket_roots_batched
+from hypergap.analysis._bracket import bracket_roots_batched
 from hypergap.analysis.closed_loop import closed_loop_poles
 from hypergap.analysis.robustness import (
     Axis,
@@ -42,7 +42,9 @@ from hypergap.analysis.robustness import (
     batch_plants,
     margin_boundary,
 )
-from hypergap.dynamics.trim import TrimBounds, trim
+from hypergap.dynamics.envelope import trim_sequence
+from hypergap.dynamics.trim import TrimBounds
+from hypergap.flightcontrol.held import held_flights
 from hypergap.flightcontrol.simulate import ActuatorLimits, simulate_ascent
 from hypergap.records import Record
 from hypergap.validation import (
@@ -220,9 +222,14 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
                        axis: Axis, *, bounds: TrimBounds, actuator: ActuatorLimits,
                        max_deviation: float, step: float, precision: float,
                        hold_time: float = 120.0, offset=DEFAULT_OFFSET,
-                       abort_altitude_error: float = 2000.0, hint=(None, None),
-                       guess=None) -> AxisBoundary:
+                       abort_altitude_error: float = 2000.0, guess=None) -> AxisBoundary:
     """Criterion (c): first divergence of the held nonlinear closed loop along ``axis``.
+
+    Every grid point of both directions is flown at once (one vectorized trim, one stacked
+    integration: :func:`hypergap.flightcontrol.held.held_flights`), then each crossing is
+    refined by pairs of flights ``precision`` apart (:func:`hypergap.analysis._bracket.
+    bracket_roots_batched` with every grid step sampled, so no sign change between grid
+    points is skipped).
 
     Parameters
     ----------
@@ -238,7 +245,7 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
     actuator : ActuatorLimits
         Actuator limits of the flights.
     max_deviation, step, precision : float
-        Search range, coarse step and bisection precision [m or m/s].
+        Search range, grid step and root precision [m or m/s].
     hold_time : float
         Flight time per trial [s].
     offset : array_like
@@ -246,8 +253,6 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
         non-zero entries also scale the deviations of the criterion.
     abort_altitude_error : float
         Altitude deviation that counts as divergence [m].
-    hint : (float or None, float or None)
-        (up, down) first trials, e.g. the linear-stability boundary.
     guess : (alpha, delta_e, phi), optional
         Trim warm start.
     """
@@ -257,22 +262,24 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
     off = check_array("offset", offset, shape=(5,))
     if not np.any(off != 0.0):
         raise InputError("offset", "offset must have a non-zero entry (a perturbation to grow)")
-    last = [guess]
 
-    def f(d: float) -> float:
-        vel, alt = along_axis(axis, design_velocity, design_altitude, d)
-        tp = trim(model, vel, alt, bounds=bounds, guess=last[0])
-        if not tp.ok:
-            tp = trim(model, vel, alt, bounds=bounds)
-            if not tp.ok:
-                return float("nan")
-        last[0] = (tp.alpha, tp.delta_e, tp.phi)
-        ratio = held_divergence(model, tp, controller, hold_time=hold_time, offset=off,
-                                actuator=actuator, abort_altitude_error=abort_altitude_error)
-        return 1.0 if ratio <= 1.0 else -1.0
+    def f_many(_, ds: np.ndarray) -> np.ndarray:
+        at = [along_axis(axis, design_velocity, design_altitude, d) for d in ds]
+        vel, alt = (np.array(c, dtype=float) for c in zip(*at))
+        start = None if guess is None else np.tile(np.asarray(guess, dtype=float), (ds.size, 1))
+        sol = trim_sequence(model, vel, alt, bounds=bounds, guess=start)
+        ok = sol.ok
+        out = np.full(ds.size, np.nan)  # no trim: not evaluable
+        if ok.any():
+            flights = held_flights(model, sol.states[ok], sol.inputs[ok], controller,
+                                   hold_time=hold_time, offset=off, actuator=actuator,
+                                   abort_altitude_error=abort_altitude_error)
+            out[ok] = np.where(flights.diverged, -1.0, 1.0)
+        return out
 
-    br = bracket_roots(f, max_deviation=max_deviation, step=step, precision=precision,
-                       first_steps=hint)
+    n_grid = int(np.floor(max_deviation / step + 1e-9))
+    br, = bracket_roots_batched(f_many, [(max_deviation, step, precision)], stride=1,
+                                batch=max(n_grid, 1))
     return AxisBoundary(Criterion.NONLINEAR, axis, br.decrease, br.increase,
                         float(max_deviation), float(precision), br.limited, br.evaluations)
 
@@ -338,21 +345,21 @@ def validate_boundaries(plant_at: Callable, k_scaled, model, controller, design_
 
     ``plant_at`` and ``k_scaled`` are the (scaled) loop plant family and controller of
     :func:`hypergap.analysis.margin_boundary`; ``model`` and ``controller`` (an
-    :class:`~hypergap.flightcontrol.LQIController`) are flown for (c), bracketed around (b).
-    ``nonlinear_precision`` defaults to 10 ``precision`` and the coarse step of (c) is at least
-    ``max_deviation / 8`` (each evaluation is a flight).
+    :class:`~hypergap.flightcontrol.LQIController`) are flown for (c).
+    ``nonlinear_precision`` defaults to 10 ``precision`` and the grid step of (c) is at least
+    ``max_deviation / 8`` (each evaluation is a flight; the grid is flown at once).
     """
     kw = dict(max_deviation=max_deviation, step=step, precision=precision)
     gap = margin_boundary(plant_at, k_scaled, design_velocity, design_altitude, axis, **kw)
     lin = linear_stability_boundary(plant_at, k_scaled, design_velocity, design_altitude, axis,
                                     **kw)
-    # each evaluation of (c) is a flight: a coarse grid (8 steps over the range) beyond the
-    # 0.9 / 1.1 hints around (b), bisection to 10 x the precision of (a) and (b)
+    # each evaluation of (c) is a flight: the grid (8 steps each way) flown at once, the
+    # crossing refined by pairs of flights to 10 x the precision of (a) and (b)
     nl_step = max(step, max_deviation / 8.0)
     nl_prec = min(nl_step, 10.0 * precision) if nonlinear_precision is None else \
         nonlinear_precision
     nl = nonlinear_boundary(model, controller, design_velocity, design_altitude, axis,
                             bounds=bounds, actuator=actuator, max_deviation=max_deviation,
                             step=nl_step, precision=nl_prec, hold_time=hold_time,
-                            offset=offset, hint=(lin.increase, lin.decrease), guess=guess)
+                            offset=offset, guess=guess)
     return BoundaryValidation(gap, lin, nl)
