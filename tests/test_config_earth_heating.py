@@ -3,8 +3,8 @@
 import pytest
 
 from hypergap.config import load_run_config
-from hypergap.dynamics.model import EarthModel
 from hypergap.validation import InputError
+from hypergap.vocabulary import EarthModel
 
 
 def _cfg(tmp_path, text):

@@ -14,13 +14,13 @@ from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
 
-from hypergap.dynamics.model import EarthModel
 from hypergap.geometry.config import parse_vehicle_config
 from hypergap.hashing import content_hash
 from hypergap.options import Kind, Option, parse_section, parse_toml, read_toml_text
-from hypergap.surrogate.fitting import TARGET_VAF, FitMethod, Selection
+from hypergap.surrogate.fit_options import TARGET_VAF, FitMethod, Selection
 from hypergap.units import DEG, KPA
 from hypergap.validation import InputError
+from hypergap.vocabulary import EarthModel
 
 __all__ = ["RunConfig", "SECTIONS", "load_run_config"]
 

@@ -44,6 +44,7 @@ from hypergap.validation import check_range
 
 __all__ = [
     "AeroCoefficients",
+    "EarthModel",
     "COEFFICIENT_NAMES",
     "CONTROL_STATE_NAMES",
     "ControlState",
@@ -59,6 +60,14 @@ __all__ = [
     "mach_number",
     "state_vector",
 ]
+
+
+class EarthModel(enum.Enum):
+    """Shape of the Earth in the equations of motion (see :mod:`hypergap.dynamics.eom`; a
+    configuration key, ``run.earth``)."""
+
+    FLAT = "flat"
+    SPHERICAL = "spherical"
 
 
 class State(enum.IntEnum):

@@ -18,12 +18,12 @@ from scipy.optimize import brentq
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics import FlightModel, derivatives, linearize, load_model, trim
 from hypergap.dynamics.eom import eom_jacobian
-from hypergap.dynamics.model import EARTH_RADIUS, G0, EarthModel
+from hypergap.dynamics.model import EARTH_RADIUS, G0
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.units import FT, SLUG
 from hypergap.validation import InputError
-from hypergap.vocabulary import VehicleConstants
+from hypergap.vocabulary import EarthModel, VehicleConstants
 
 from .conftest import EXAMPLES, rich_model_file
 

@@ -55,12 +55,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hypergap.dynamics.model import ALL_VARIABLES, EarthModel
+from hypergap.dynamics.model import ALL_VARIABLES
 from hypergap.validation import InputError, check_range
 from hypergap.vocabulary import (
     INPUT_NAMES,
     STATE_NAMES,
     AeroCoefficients,
+    EarthModel,
     Input,
     State,
     dynamic_pressure,

@@ -33,7 +33,6 @@ spherical gravity is the one the atmosphere's geopotential altitude is built on.
 
 from __future__ import annotations
 
-import enum
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -47,21 +46,14 @@ from hypergap.dynamics.differences import central_difference, forward_difference
 from hypergap.model.full import INPUT_LIMITS, RateDerivatives
 from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
-from hypergap.vocabulary import VARIABLES, AeroCoefficients, VehicleConstants
+from hypergap.vocabulary import VARIABLES, AeroCoefficients, EarthModel, VehicleConstants
 
-__all__ = ["DampedFullModel", "DerivativeMethod", "EARTH_RADIUS", "EarthModel", "FlightModel", "G0",
+__all__ = ["DampedFullModel", "DerivativeMethod", "EARTH_RADIUS", "FlightModel", "G0",
            "load_model"]
 
 #: Standard gravity g0 [m/s^2] (US 1976).
 #: Effective Earth radius r0 of US 1976 [m] (the radius of its geopotential altitude).
 EARTH_RADIUS = 6356766.0
-
-
-class EarthModel(enum.Enum):
-    """Shape of the Earth in the equations of motion (see :mod:`hypergap.dynamics.eom`)."""
-
-    FLAT = "flat"
-    SPHERICAL = "spherical"
 
 
 _PHYSICAL_LOW = np.array([-np.inf, -np.inf, 0.0, 0.0, 0.0])  # no negative Mach, phi, h

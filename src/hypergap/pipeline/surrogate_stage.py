@@ -29,7 +29,7 @@ from hypergap.surrogate.build import (
     write_table_csv,
     write_table_json,
 )
-from hypergap.surrogate.fitting import FitMethod, Selection
+from hypergap.surrogate.fit_options import FitMethod, Selection
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 

@@ -33,15 +33,14 @@ increased until the fitting performance is satisfied"):
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
 
-from hypergap.options import Kind, Option
 from hypergap.surrogate.candidates import CandidateSet, monomial_name
+from hypergap.surrogate.fit_options import TARGET_VAF, FitMethod, Selection
 from hypergap.surrogate.metrics import FitMetrics, fit_metrics
 from hypergap.surrogate.polynomial import (
     MACH_INDEX,
@@ -51,31 +50,9 @@ from hypergap.surrogate.polynomial import (
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import VARIABLES
 
-__all__ = ["TARGET_VAF", "FitMethod", "FitStep", "GradientData", "PolynomialFit", "Selection",
-           "fit_polynomial", "order_by_ranking"]
+__all__ = ["FitStep", "GradientData", "PolynomialFit", "fit_polynomial", "order_by_ranking"]
 
 _N_VAR = len(VARIABLES)
-
-#: The one declaration of the held-out VAF target (config ``surrogate.target_vaf``, the CLI's
-#: ``--target-vaf``, :class:`~hypergap.surrogate.build.SurrogateSettings` and
-#: :func:`fit_polynomial` take their default from it) [%].
-TARGET_VAF = Option("target_vaf", Kind.FLOAT, 99.9, 50.0, 100.0, "held-out VAF target [%]")
-
-
-class FitMethod(enum.Enum):
-    """Solver of the linear least-squares problem."""
-
-    LSTSQ = "lstsq"                 #: SVD-based linear least squares
-    TRUST_REGION = "trust-region"   #: scipy.optimize.least_squares, method 'trf'
-
-
-class Selection(enum.Enum):
-    """Term selection strategy."""
-
-    RANKED = "ranked"    #: groups in IFFD-importance order, best term first (the paper's way)
-    GREEDY = "greedy"    #: best held-out improvement at each step
-    ALL = "all"          #: every candidate term, no selection
-
 
 @dataclass(frozen=True)
 class FitStep:
