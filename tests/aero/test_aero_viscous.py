@@ -294,7 +294,7 @@ def test_friction_force_sums_agree_across_geometry_layouts():
     # geometry), per-condition panels (einsum) and per-panel flow directions (explicit
     # tangent vectors t = d - (d.n) n): the same sums F = sum tau A t/|t|, M = sum r x F
     # (Anderson, Fundamentals of Aerodynamics, 6th ed., section 1.5), equal to round-off.
-    from hypergap.aero.viscous import FrictionGeometry, friction_coefficients
+    from hypergap.aero.friction_sums import FrictionGeometry, friction_coefficients
 
     rng = np.random.default_rng(7)
     m, n = 4, 50

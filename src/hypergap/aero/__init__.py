@@ -14,6 +14,7 @@ from hypergap.aero.friction import (
     flat_plate_skin_friction,
     sutherland_viscosity,
 )
+from hypergap.aero.friction_sums import friction_coefficients
 from hypergap.aero.integration import (
     PanelCoefficients,
     coefficients_from_body_vectors,
@@ -37,7 +38,6 @@ from hypergap.aero.viscous import (
     Freestream,
     ViscousSettings,
     WallTemperatureMode,
-    friction_coefficients,
     friction_stress,
 )
 

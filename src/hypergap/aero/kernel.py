@@ -14,16 +14,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.aero.friction_sums import FrictionGeometry, friction_coefficients
 from hypergap.aero.integration import inclination_from_cosines, load_weights, local_inclination
 from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
 from hypergap.aero.running_length import RunningLengths
 from hypergap.aero.scratch import current_pool, scratch_scope
-from hypergap.aero.viscous import (
-    FrictionGeometry,
-    ViscousSettings,
-    friction_coefficients,
-    friction_stress,
-)
+from hypergap.aero.viscous import ViscousSettings, friction_stress
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError
 
@@ -38,7 +34,7 @@ class FrictionInputs:
     Attributes
     ----------
     running_length : numpy.ndarray, shape (m, n)
-        Running length of each panel [m] (:func:`hypergap.aero.viscous.running_lengths`).
+        Running length of each panel [m] (:func:`hypergap.aero.running_length.running_lengths`).
     pressure, temperature : numpy.ndarray, shape (m, 1)
         Freestream static pressure [Pa] and temperature [K].
     gas_constant : float

@@ -44,22 +44,17 @@ from hypergap.aero.friction import (
     _van_driest_ii_fc,
     sutherland_viscosity,
 )
-from hypergap.aero.friction_sums import FrictionGeometry, friction_coefficients
-from hypergap.aero.running_length import running_lengths
 from hypergap.aero.scratch import FRESH, current_pool, scratch_scope
 from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
 from hypergap.validation import InputError, as_enum, check_range
 
 __all__ = [
     "Freestream",
-    "FrictionGeometry",
     "STEFAN_BOLTZMANN",
     "ViscousSettings",
     "WallTemperatureMode",
-    "friction_coefficients",
     "friction_stress",
     "radiative_wall_ratio",
-    "running_lengths",
 ]
 
 #: Stefan-Boltzmann constant [W/(m^2 K^4)] (CODATA 2018, exact in the SI).
