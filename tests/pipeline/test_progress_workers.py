@@ -12,8 +12,8 @@ from rich.console import Console
 
 from hypergap.pipeline.runner import Runner, Verbosity
 from hypergap.pipeline.store import StageStore
-from hypergap.pipeline.workers import map_forked
 from hypergap.records import Record
+from hypergap.workers import map_forked
 
 LINE = re.compile(r"^  (?P<step>.+): (?P<done>\d+)/(?P<total>\d+) \(\d+\.\d s\)$")
 

@@ -39,7 +39,10 @@ def poly_model(X):
     )
 
 
-def test_evaluate_function_chunks_and_flags_failures():
+def test_evaluate_function_chunks_and_flags_failures(monkeypatch):
+    # one worker: the calls are recorded in this process (tests/test_workers.py checks that
+    # two workers give the same database)
+    monkeypatch.setattr("hypergap.workers.available_workers", lambda: 1)
     X = np.column_stack([np.linspace(0, 0.1, 10), np.zeros(10), np.full(10, 6.0),
                          np.full(10, 0.5), np.full(10, 25000.0)])
     calls = []

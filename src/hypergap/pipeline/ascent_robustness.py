@@ -29,10 +29,10 @@ from hypergap.pipeline.ascent_results import (
     ScheduleResult,
 )
 from hypergap.pipeline.surrogate_stage import database_function, fit_full_model, vehicle_hash
-from hypergap.pipeline.workers import map_forked
 from hypergap.robust import ncf_margin
 from hypergap.surrogate.refinement import CorrectionSettings
 from hypergap.vocabulary import OperatingPoint
+from hypergap.workers import map_forked
 
 __all__ = ["boundary_stage", "fidelity_stage", "schedule_stage"]
 

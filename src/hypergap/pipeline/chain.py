@@ -47,9 +47,9 @@ from hypergap.pipeline.runner import Runner, peak_memory_mib
 from hypergap.pipeline.stages import RobustnessStudy, TrimRows
 from hypergap.pipeline.store import StageStore
 from hypergap.pipeline.surrogate_stage import vehicle_hash
-from hypergap.pipeline.workers import map_forked
 from hypergap.surrogate.modelfile import loads_model_file
 from hypergap.validation import InputError, StageFailure
+from hypergap.workers import map_forked
 
 __all__ = ["execute", "geometry_stage", "vehicle_and_full_model"]
 

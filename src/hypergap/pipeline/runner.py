@@ -252,7 +252,7 @@ class _PlainProgress:
 
 def peak_memory_mib() -> float:
     """Peak resident set size [MiB] of this process or of its largest finished worker
-    process (:mod:`hypergap.pipeline.workers`), whichever is larger (Linux ``ru_maxrss`` is
+    process (:mod:`hypergap.workers`), whichever is larger (Linux ``ru_maxrss`` is
     in KiB)."""
     return max(resource.getrusage(who).ru_maxrss
                for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)) / 1024.0

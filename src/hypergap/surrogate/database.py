@@ -27,6 +27,7 @@ from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.validation import InputError, check_array
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
+from hypergap.workers import map_forked
 
 __all__ = ["RATE_NAMES", "SampleDatabase", "atomic_write_bytes", "build_database",
            "evaluate_function"]
@@ -157,7 +158,12 @@ def evaluate_function(func: Callable, points, *, chunk_size: int = 256,
 
 
 def _evaluate(func, points, chunk_size, progress):
-    """:func:`evaluate_function` plus the (n, 2) rate derivatives (or None)."""
+    """:func:`evaluate_function` plus the (n, 2) rate derivatives (or None).
+
+    The chunks are independent: they are evaluated side by side in forked worker processes
+    (:func:`hypergap.workers.map_forked`, results in order, the same code per chunk whatever
+    the worker count, so the database does not depend on it).
+    """
     X = check_array("points", points, ndim=2)
     if X.shape[1] != len(VARIABLES):
         raise InputError("points", f"points must have {len(VARIABLES)} columns "
@@ -168,24 +174,15 @@ def _evaluate(func, points, chunk_size, progress):
     values = np.full((n, 4), np.nan)
     valid = np.zeros(n, dtype=bool)
     rates = None  # allocated at the first result that carries CL_q, Cm_q
-    for start in range(0, n, chunk_size):
+    starts = list(range(0, n, chunk_size))
+    def chunk_progress(done: int, total: int) -> None:  # points done, after each chunk
+        if progress is not None and done:
+            progress(min(n, done * chunk_size), n)
+
+    results = map_forked(lambda start: _evaluate_chunk(func, X[start:start + chunk_size]),
+                         starts, progress=chunk_progress)
+    for start, (vals, flags, rts) in zip(starts, results):
         stop = min(n, start + chunk_size)
-        chunk = X[start:stop]
-        try:
-            vals, flags, rts = _as_values_rates(func(chunk), stop - start)
-        except (ArithmeticError, np.linalg.LinAlgError):
-            vals = np.full((stop - start, 4), np.nan)
-            flags = np.zeros(stop - start, dtype=bool)
-            rts = None
-            for i in range(stop - start):          # isolate the failing points only
-                try:
-                    v, f, r = _as_values_rates(func(chunk[i:i + 1]), 1)
-                    vals[i], flags[i] = v[0], f[0]
-                    if r is not None:
-                        rts = np.full((stop - start, 2), np.nan) if rts is None else rts
-                        rts[i] = r[0]
-                except (ArithmeticError, np.linalg.LinAlgError):
-                    pass
         ok = flags & np.all(np.isfinite(vals), axis=1)
         if rts is not None:
             ok &= np.all(np.isfinite(rts), axis=1)
@@ -193,9 +190,30 @@ def _evaluate(func, points, chunk_size, progress):
             rates[start:stop][ok] = rts[ok]
         values[start:stop][ok] = vals[ok]
         valid[start:stop] = ok
-        if progress is not None:
-            progress(stop, n)
     return values, valid, rates
+
+
+def _evaluate_chunk(func, chunk: np.ndarray):
+    """(values, flags, rates or None) of one chunk; a chunk that raises an arithmetic or
+    linear-algebra error is evaluated point by point, so only the failing points are lost."""
+    m = chunk.shape[0]
+    try:
+        return _as_values_rates(func(chunk), m)
+    except (ArithmeticError, np.linalg.LinAlgError):
+        pass
+    vals = np.full((m, 4), np.nan)
+    flags = np.zeros(m, dtype=bool)
+    rts = None
+    for i in range(m):          # isolate the failing points only
+        try:
+            v, f, r = _as_values_rates(func(chunk[i:i + 1]), 1)
+        except (ArithmeticError, np.linalg.LinAlgError):
+            continue
+        vals[i], flags[i] = v[0], f[0]
+        if r is not None:
+            rts = np.full((m, 2), np.nan) if rts is None else rts
+            rts[i] = r[0]
+    return vals, flags, rts
 
 
 def build_database(func: Callable, points, *, chunk_size: int = 256,

@@ -8,8 +8,11 @@ same deterministic code whatever the number of workers, so a stage's result does
 it (tested).  Inside a worker BLAS runs on one thread (:func:`hypergap._blas.single_blas_thread`):
 two workers with a multi-threaded BLAS each would oversubscribe a 2-core machine.
 
-Where ``fork`` is not available (Windows, or a platform whose default forbids it), or with one
-worker or one item, the items are evaluated in this process, in order.  An exception in a
+Where ``fork`` is not available (Windows, or a platform whose default forbids it), with one
+worker or one item, inside a daemon process (which may not have children, e.g. a Dask worker's
+``multiprocessing`` process) or from a thread other than the main one (forking a process whose
+other threads may hold locks can deadlock the child, e.g. a Dask worker's task threads), the
+items are evaluated in this process, in order.  An exception in a
 worker propagates to the caller unchanged (the pool is shut down first); nothing is swallowed.
 """
 
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import TypeVar
@@ -38,6 +42,13 @@ def available_workers() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # pragma: no cover - platforms without sched_getaffinity
         return max(1, os.cpu_count() or 1)
+
+
+def _can_fork() -> bool:
+    """Whether worker processes may be forked here (module docstring)."""
+    return ("fork" in multiprocessing.get_all_start_methods()
+            and not multiprocessing.current_process().daemon
+            and threading.current_thread() is threading.main_thread())
 
 
 def _run(index: int):
@@ -74,7 +85,7 @@ def map_forked(func: Callable[[_T], _R], items: Sequence[_T], *, workers: int | 
         raise ValueError(f"workers = {workers} must be >= 1")
     if progress is not None:
         progress(0, n)
-    if workers == 1 or n <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+    if workers == 1 or n <= 1 or not _can_fork():
         out = []
         for x in items:
             out.append(func(x))
