@@ -6,10 +6,10 @@
   printed.
 * ``study scheduler overhead``: wall time per no-op task through a 1-worker LocalCluster
   (submit + run + gather as completed), which bounds a central scheduler's throughput.
-* ``study 2-worker speed-up``: throughput of 2 workers over 1 on 8 CPU-bound samples
-  (``design`` metric, full model; target >= 1.8; the cluster start is included, so fewer
-  samples understate it: 4 gave 1.68x where 8 gave 1.81x).  Only meaningful on an otherwise
-  idle machine.
+* ``study 2-worker speed-up``: steady throughput of 2 workers over 1 on 16 CPU-bound samples
+  (``design`` metric, full model; target >= 1.8), each worker warmed by one sample first
+  (its imports and first calls; the cluster start is not timed either): what a long study
+  sees.  Only meaningful on an otherwise idle machine.
 
 ``HYPERGAP_BENCH_STUDY=quick`` runs only the overhead, ``=scaling`` the overhead and the
 speed-up (not the per-sample CPU).
@@ -53,15 +53,27 @@ def _overhead(n: int = 400) -> float:
         return (time.perf_counter() - t) / n
 
 
+def _warm(study_text: str) -> None:
+    """One sample in this worker: its imports and first-call costs, paid before the timing."""
+    evaluate_sample(parse_study_config(study_text), 0, {"wing.leading_edge_sweep_deg": 55.0})
+
+
 def _throughput(workers: int, n: int) -> float:
+    """Samples per second of ``run_study`` on an attached, warmed ``workers``-worker cluster
+    (``--scheduler`` route): the steady throughput of a long study, without the cluster start
+    and the workers' first imports, which a study of hundreds of samples amortizes."""
     import tempfile
+
+    from distributed import Client, LocalCluster
 
     from hypergap.study import run_study
 
-    study = parse_study_config(ONE.format(extra='metrics = ["design"]',
-                                          values=[55.0 - 0.5 * k for k in range(n)]))
-    with tempfile.TemporaryDirectory() as out:
-        res = run_study(study, out, workers=workers)
+    text = ONE.format(extra='metrics = ["design"]', values=[55.0 - 0.5 * k for k in range(n)])
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                      dashboard_address=":0", silence_logs=40) as cluster, \
+            Client(cluster) as client, tempfile.TemporaryDirectory() as out:
+        client.run(_warm, ONE.format(extra='metrics = ["design"]', values=[55.0]))
+        res = run_study(parse_study_config(text), out, scheduler=cluster.scheduler_address)
     return n / res.summary["wall_seconds"]
 
 
@@ -89,7 +101,7 @@ def run() -> list[Measurement]:
 
 
 def _speed_up() -> list[Measurement]:
-    t1, t2 = _throughput(1, 8), _throughput(2, 8)
+    t1, t2 = _throughput(1, 16), _throughput(2, 16)
     return [Measurement("study throughput, 1 worker", t1 * 60, "samples/min", ""),
             Measurement("study throughput, 2 workers", t2 * 60, "samples/min", ""),
             Measurement("study 2-worker speed-up", t2 / t1, "x", ">= 1.8", t2 / t1 >= 1.8)]
