@@ -23,6 +23,7 @@ h2{font-size:1.3em;margin-top:2em;color:#234}
 table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
 th,td{border:1px solid #bbb;padding:.25em .5em;text-align:right}
 th{background:#eef2f6;font-weight:600} th.g{text-align:center} td.l,th.l{text-align:left}
+td.t{font-family:monospace;font-size:.9em;word-break:break-all}
 colgroup.g{border-left:2px solid #789;border-right:2px solid #789}
 caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}
 figure{margin:1.2em 0} figure img{display:block;max-width:100%;height:auto;
@@ -42,7 +43,9 @@ class Table:
     covering the columns left to right; a group with an empty label is a run of ungrouped
     columns whose header cell spans both rows.  Floats print with
     :func:`hypergap.report.numbers.eng` (4 significant digits); format a cell as a string to
-    choose otherwise.  The first column is left-aligned text.
+    choose otherwise.  The first column is left-aligned text; the columns in ``text_columns``
+    (indices: commands, paths) are left-aligned monospace, broken anywhere when too long (not at
+    their hyphens only, which would split ``--out``); the others align right.
     """
 
     caption: str
@@ -50,6 +53,7 @@ class Table:
     rows: tuple[tuple, ...]
     note: str = ""
     groups: tuple[tuple[str, int], ...] = ()
+    text_columns: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         if self.groups and sum(n for _, n in self.groups) != len(self.header):
@@ -96,15 +100,16 @@ def _cell(value) -> str:
     return html.escape(str(value))
 
 
-def _th(label: str, i: int, attrs: str = "") -> str:
-    cls = ' class="l"' if i == 0 else ""
+def _th(label: str, i: int, attrs: str = "", left: tuple[int, ...] = ()) -> str:
+    cls = ' class="l"' if i == 0 or i in left else ""
     return f"<th{cls}{attrs}>{html.escape(label)}</th>"
 
 
 def _head_html(t: Table) -> str:
     """``<colgroup>`` elements and the one- or two-row ``<thead>``."""
     if not t.groups:
-        return "<thead><tr>" + "".join(_th(h, i) for i, h in enumerate(t.header)) + "</tr></thead>"
+        return ("<thead><tr>" + "".join(_th(h, i, left=t.text_columns)
+                                        for i, h in enumerate(t.header)) + "</tr></thead>")
     cols, top, bottom, i = [], [], [], 0
     for label, span in t.groups:
         cls = ' class="g"' if label else ""
@@ -123,7 +128,8 @@ def _head_html(t: Table) -> str:
 def _table_html(t: Table) -> str:
     body = "".join(
         "<tr>"
-        + "".join(f'<td class="{"l" if i == 0 else ""}">{_cell(c)}</td>' for i, c in enumerate(r))
+        + "".join(f'<td class="{"l t" if i in t.text_columns else "l" if i == 0 else ""}">'
+                  f"{_cell(c)}</td>" for i, c in enumerate(r))
         + "</tr>"
         for r in t.rows
     )

@@ -10,6 +10,7 @@ import numpy as np
 
 from hypergap.report.figures import plt, png_bytes
 from hypergap.report.html import Figure, HtmlReport, Table
+from hypergap.report.numbers import eng
 
 __all__ = ["study_html"]
 
@@ -38,10 +39,20 @@ def _scatter_matrix(rows, params, metrics) -> bytes:
             if j == 0:
                 ax.set_ylabel(m, fontsize=8)
             ax.tick_params(labelsize=7)
-    fig.suptitle("parameters (columns) against metrics (rows); red x: failed samples",
-                 fontsize=9)
+            ax.ticklabel_format(useOffset=False, axis="both")
     fig.tight_layout()
     return png_bytes(fig)
+
+
+def _constant_metrics(rows, metrics) -> dict[str, float]:
+    """Metrics with one value over every sample that has one (not worth a row of plots)."""
+    out = {}
+    for m in metrics:
+        y = _values(rows, m)
+        y = y[np.isfinite(y)]
+        if y.size and np.all(y == y[0]):
+            out[m] = float(y[0])
+    return out
 
 
 #: Indices drawn per method (``study.json`` ``sensitivity``; lhs and grid: regression-based).
@@ -55,10 +66,14 @@ def _sensitivity_bars(sens: dict, params, method: str) -> bytes | None:
     if not usable:
         return None
     keys = _INDEX_KEYS.get(method, ("SRC", "spearman"))
-    fig, axes = plt.subplots(1, len(usable), figsize=(3.2 * len(usable) + 0.5, 2.8),
+    n_cols = min(3, len(usable))
+    n_rows = math.ceil(len(usable) / n_cols)
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.6 * n_cols + 0.4, 2.9 * n_rows + 0.3),
                              squeeze=False)
+    for ax in axes.flat[len(usable):]:
+        ax.set_visible(False)
     x = np.arange(len(params))
-    for ax, (metric, by_param) in zip(axes[0], usable.items()):
+    for ax, (metric, by_param) in zip(axes.flat, usable.items()):
         for k, key in enumerate(keys):
             vals = [by_param[p][key] for p in params]
             ax.bar(x + (k - 0.5) * 0.38, vals, width=0.38, label=key)
@@ -66,6 +81,7 @@ def _sensitivity_bars(sens: dict, params, method: str) -> bytes | None:
                       fontsize=7)
         r2 = by_param.get("r_squared")
         ax.set_title(metric if r2 is None else f"{metric} (R² = {r2:.2f})", fontsize=8)
+        ax.axhline(0.0, color="k", lw=0.6)
         ax.legend(fontsize=7)
         ax.tick_params(labelsize=7)
     fig.tight_layout()
@@ -82,10 +98,12 @@ def _feasible(rows, params, metric) -> bytes | None:
     sc = ax.scatter(x[ok], y[ok], c=z[ok], s=28, cmap="viridis")
     if ok.any():
         fig.colorbar(sc, ax=ax, label=metric)
-    ax.scatter(x[~ok], y[~ok], marker="x", c="#c22", s=30, label="failed (no trim, ...)")
+    if (~ok).any():
+        ax.scatter(x[~ok], y[~ok], marker="x", c="#c22", s=30,
+                   label=f"failed or no {metric} ({int((~ok).sum())})")
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.14), frameon=False)
     ax.set_xlabel(params[0])
     ax.set_ylabel(params[1])
-    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return png_bytes(fig)
 
@@ -115,13 +133,17 @@ def study_html(rows: list[dict], summary: dict, params: list[str], metrics: list
     sec = rep.section("Parameters")
     sec.table(Table("varied vehicle keys", ("key", "low", "high"),
                     tuple((p["key"], p["low"], p["high"]) for p in summary["parameters"])))
-    shown = [m for m in metrics if np.isfinite(_values(rows, m)).any()]
+    constant = _constant_metrics(rows, metrics)
+    shown = [m for m in metrics if np.isfinite(_values(rows, m)).any() and m not in constant]
     sec = rep.section("Scatter matrix")
     if shown:
-        sec.figure(Figure("every sample: parameter against metric",
-                          _scatter_matrix(rows, params, shown)))
+        sec.figure(Figure("every sample: parameter (columns) against metric (rows); red x: "
+                          "failed samples", _scatter_matrix(rows, params, shown)))
     else:
-        sec.paragraph("no metric has a finite value", css="warn")
+        sec.paragraph("no metric has a finite value that varies", css="warn")
+    if constant:
+        sec.paragraph("The same in every sample (not plotted): " + ", ".join(
+            f"{m} = {eng(v)}" for m, v in constant.items()) + ".")
     sec = rep.section("Sensitivity")
     png = _sensitivity_bars(summary["sensitivity"], params, summary["method"])
     if png is not None:
@@ -136,8 +158,8 @@ def study_html(rows: list[dict], summary: dict, params: list[str], metrics: list
     metric = "ncsm_ascent_start"
     png = _feasible(rows, params, metric)
     if png is not None:
-        sec.figure(Figure(f"{metric} over the first two parameters; crosses: failed samples",
-                          png))
+        sec.figure(Figure(f"{metric} over the first two parameters (colour); crosses: samples "
+                          "that failed or have no value", png))
     else:
         sec.paragraph("one parameter: see the scatter matrix")
     sec = rep.section("Best designs")
@@ -145,7 +167,8 @@ def study_html(rows: list[dict], summary: dict, params: list[str], metrics: list
                     ("sample", *params, "NCSM", "command"),
                     tuple((v["index"], *(v["values"][p] for p in params),
                            next(float(r[metric]) for r in rows if r["index"] == v["index"]),
-                           v["command"]) for v in variants)))
+                           v["command"]) for v in variants),
+                    text_columns=(len(params) + 2,)))
     failures = summary["failures"]
     if failures:
         sec = rep.section("Failed samples")
