@@ -72,7 +72,19 @@ def test_run_key_follows_configuration_and_code(tmp_path, monkeypatch):
     assert run_key(base) != k0  # edited (or upgraded) code
 
 
-def test_source_digest_covers_the_package_sources():
-    digest = source_digest()
-    assert len(digest) == 64 and int(digest, 16) >= 0
-    assert source_digest() == digest  # computed once per process
+def test_source_digest_follows_every_source_file_and_ignores_caches(tmp_path):
+    from hypergap.pipeline.uptodate import tree_digest
+
+    (tmp_path / "pkg" / "__pycache__").mkdir(parents=True)
+    (tmp_path / "pkg" / "a.py").write_text("x = 1\n")
+    (tmp_path / "pkg" / "data.toml").write_text("k = 1\n")
+    d0 = tree_digest(tmp_path / "pkg")
+    (tmp_path / "pkg" / "__pycache__" / "a.cpython-311.pyc").write_bytes(b"\0")
+    (tmp_path / "pkg" / "notes.txt").write_text("not a source")
+    assert tree_digest(tmp_path / "pkg") == d0           # caches and other files ignored
+    (tmp_path / "pkg" / "data.toml").write_text("k = 2\n")
+    assert tree_digest(tmp_path / "pkg") != d0           # an edited data file counts
+    (tmp_path / "pkg" / "data.toml").write_text("k = 1\n")
+    (tmp_path / "pkg" / "a.py").rename(tmp_path / "pkg" / "b.py")
+    assert tree_digest(tmp_path / "pkg") != d0           # so does a renamed module
+    assert source_digest() == source_digest()            # the installed package: once

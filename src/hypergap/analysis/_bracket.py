@@ -157,7 +157,7 @@ class _Batched:
 
 
 def bracket_roots_batched(f_many: Callable[[np.ndarray, np.ndarray], np.ndarray], searches, *,
-                          stride: int = STRIDE, batch: int = BATCH) -> list[Bracketed]:
+                          stride: int = STRIDE, batch: int | None = BATCH) -> list[Bracketed]:
     """First sign change going outward from d = 0 in both directions, for several searches
     (e.g. both axes) whose points are evaluated together.
 
@@ -170,7 +170,9 @@ def bracket_roots_batched(f_many: Callable[[np.ndarray, np.ndarray], np.ndarray]
         Search limit, grid step and root precision of each search [its axis units], as
         :func:`bracket_roots`.
     stride, batch : int
-        Grid steps per coarse sample; coarse samples per direction and call.
+        Grid steps per coarse sample; coarse samples per direction and call (``None``: all of
+        them in the first call, e.g. when a call costs about the same for any number of
+        points).
 
     Returns
     -------
@@ -182,7 +184,7 @@ def bracket_roots_batched(f_many: Callable[[np.ndarray, np.ndarray], np.ndarray]
             for sign in (1.0, -1.0)]
     g = _Batched(f_many, len(dirs) // 2)
     while True:
-        todo = {d: d.coarse[d.next:d.next + batch] for d in dirs
+        todo = {d: d.coarse[d.next:None if batch is None else d.next + batch] for d in dirs
                 if d.end is None and d.next < d.coarse.size}
         if not todo:
             break

@@ -266,8 +266,7 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
     def f_many(_, ds: np.ndarray) -> np.ndarray:
         at = [along_axis(axis, design_velocity, design_altitude, d) for d in ds]
         vel, alt = (np.array(c, dtype=float) for c in zip(*at))
-        start = None if guess is None else np.tile(np.asarray(guess, dtype=float), (ds.size, 1))
-        sol = trim_sequence(model, vel, alt, bounds=bounds, guess=start)
+        sol = trim_sequence(model, vel, alt, bounds=bounds, guess=guess)
         ok = sol.ok
         out = np.full(ds.size, np.nan)  # no trim: not evaluable
         if ok.any():
@@ -277,9 +276,8 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
             out[ok] = np.where(flights.diverged, -1.0, 1.0)
         return out
 
-    n_grid = int(np.floor(max_deviation / step + 1e-9))
     br, = bracket_roots_batched(f_many, [(max_deviation, step, precision)], stride=1,
-                                batch=max(n_grid, 1))
+                                batch=None)
     return AxisBoundary(Criterion.NONLINEAR, axis, br.decrease, br.increase,
                         float(max_deviation), float(precision), br.limited, br.evaluations)
 

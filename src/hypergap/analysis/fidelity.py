@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from hypergap.dynamics import FlightModel, StateSet, TrimBounds, TrimStatus
+from hypergap.dynamics import FlightModel, StateSet, TrimBounds
 from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
 from hypergap.robust import nu_gap, scale_plant
@@ -41,6 +41,7 @@ from hypergap.surrogate.refinement import (
     sub_box,
     subbox_samples,
 )
+from hypergap.units import G0
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import COEFFICIENT_NAMES
 
@@ -73,17 +74,13 @@ def loop_plants(model: FlightModel, velocity, altitude, gamma=0.0, *, bounds: Tr
     (CONTROL states, the loop plant of :meth:`hypergap.flightcontrol.LQIController.loop_plant`),
     scaled by D_u, D_y (:func:`hypergap.robust.scale_plant`)."""
     sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
-    ok = np.array([st is TrimStatus.OK for st in sol.status], dtype=bool)
-    alpha, delta_e, phi = sol.z.T
-    x = np.stack([sol.altitude, sol.velocity, alpha, alpha + sol.gamma,
-                  np.zeros_like(alpha)], axis=-1)
-    u = np.stack([delta_e, phi], axis=-1)
-    a, b, _, _ = linearize_arrays(model, x, u, states=StateSet.CONTROL, outputs=("V", "h"))
+    ok = sol.ok
+    a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
+                                  outputs=("V", "h"))
     du, dy = np.asarray(input_scale, float), np.asarray(output_scale, float)
     plants = [scale_plant(control.ss(a[k], b[k], np.eye(5), np.zeros((5, 2))), du, dy)
               if ok[k] else None for k in range(ok.size)]
-    points = np.stack([alpha, delta_e, sol.mach, phi, sol.altitude], axis=-1)
-    return LoopPlants(plants, ok, points)
+    return LoopPlants(plants, ok, sol.variables)
 
 
 @dataclass(frozen=True, eq=False)
@@ -209,9 +206,7 @@ def corridor_trims(reference: FlightModel, velocity, altitude, gamma=0.0, *,
         [rad, rad, -, -, m].
     """
     sol = solve_trim(reference, velocity, altitude, gamma, bounds=bounds, guess=guess)
-    ok = np.array([st is TrimStatus.OK for st in sol.status], dtype=bool)
-    alpha, delta_e, phi = sol.z.T
-    return np.stack([alpha, delta_e, sol.mach, phi, sol.altitude], axis=-1)[ok]
+    return sol.variables[sol.ok]
 
 
 def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData]:
@@ -221,7 +216,8 @@ def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData
     ----------
     reference : FlightModel
         The original (full) model; its partials are central differences
-        (:meth:`hypergap.dynamics.FlightModel.coefficient_gradient`).
+        (:meth:`hypergap.dynamics.FlightModel.coefficients_and_gradient`: values and partials
+        from one stacked evaluation).
     points : array_like (m, 5)
         Database coordinates (alpha, delta_e, Mach, phi, h) [rad, rad, -, -, m].
 
@@ -233,9 +229,8 @@ def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData
     x = check_array("corridor", points, ndim=2)
     if x.shape[1] != 5 or not np.all(np.isfinite(x)):
         raise InputError("corridor", f"corridor must be finite, shape (m, 5); got {x.shape}")
-    c = reference.evaluate(*x.T)
-    grad = reference.coefficient_gradient(*x.T)          # (4, m, 5)
-    return {k: GradientData(x, np.asarray(getattr(c, k), dtype=float), grad[i])
+    values, grad = reference.coefficients_and_gradient(*x.T)  # (4, m), (4, m, 5): one call
+    return {k: GradientData(x, np.asarray(values[i], dtype=float), grad[i])
             for i, k in enumerate(COEFFICIENT_NAMES)}
 
 
@@ -243,7 +238,7 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
                      altitude, gamma=0.0, *, target: float, bounds: TrimBounds, input_scale,
                      output_scale, max_rounds: int, samples_per_round: int,
                      box_fraction: float = 0.25, seed: int = 0, guess=None,
-                     grid=None, g: float = 9.80665, earth=None, cache_dir=None,
+                     grid=None, g: float = G0, earth=None, cache_dir=None,
                      cache_key: object = "", corridor=None, gradient_weight: float = 0.0,
                      selection_vaf: float | None = None,
                      correction: CorrectionSettings | None = None,

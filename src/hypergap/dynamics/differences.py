@@ -19,7 +19,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from hypergap.vocabulary import AeroCoefficients
+from hypergap.vocabulary import COEFFICIENT_NAMES, AeroCoefficients
 
 __all__ = ["as_stack", "central_difference", "forward_difference"]
 
@@ -34,8 +34,8 @@ def as_stack(c, shape) -> np.ndarray:
     """(CL, CD, Cm, CT) of a coefficient result as one (4, *shape) array."""
     if not isinstance(c, AeroCoefficients):
         c = getattr(c, "coefficients", c)
-    return np.stack([np.broadcast_to(np.asarray(getattr(c, n)), shape) for n in
-                     ("CL", "CD", "Cm", "CT")])
+    return np.stack([np.broadcast_to(np.asarray(getattr(c, n)), shape)
+                     for n in COEFFICIENT_NAMES])
 
 
 def _evaluate_points(stacked: Callable, points: list) -> np.ndarray:

@@ -157,6 +157,12 @@ class TrimSolution:
         order)."""
         return input_vector(delta_e=self.delta_e, phi=self.phi)
 
+    @property
+    def variables(self) -> np.ndarray:
+        """(N, 5) the coefficient models' arguments (alpha, delta_e, Mach, phi, h) [rad, rad,
+        -, -, m] at the trims (:data:`hypergap.vocabulary.VARIABLES` order)."""
+        return np.stack([self.alpha, self.delta_e, self.mach, self.phi, self.altitude], axis=-1)
+
     def take(self, index) -> TrimSolution:
         """The sub-solution at the points ``index`` (indices or a mask)."""
         return dataclasses.replace(self, **{

@@ -87,10 +87,9 @@ class _HeldBatch:
         self.n = states.shape[0]
 
     def alive(self, y: np.ndarray) -> np.ndarray:
-        """(N,) flights still inside the abort limits."""
-        x = y[:, :5]
-        return (np.all(np.isfinite(y), axis=1) & (x[:, State.V] > _STALL_SPEED)
-                & (np.abs(x[:, State.H] - self.ref.states[:, State.H]) <= self.abort))
+        """(..., N) flights still inside the abort limits, for states (..., N, width)."""
+        return (np.all(np.isfinite(y), axis=-1) & (y[..., State.V] > _STALL_SPEED)
+                & (np.abs(y[..., State.H] - self.ref.states[:, State.H]) <= self.abort))
 
     def __call__(self, t, flat):
         y = flat.reshape(self.n, self.width)
@@ -159,8 +158,11 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
     if x_t.shape[1:] != (5,) or u_t.shape != (x_t.shape[0], 2) or x_t.shape[0] == 0:
         raise InputError("states", f"states must be (N, 5) and inputs (N, 2) with N >= 1, got "
                                    f"{x_t.shape} and {u_t.shape}")
-    if not (np.all(np.isfinite(x_t)) and np.all(np.isfinite(u_t))):
-        raise InputError("states", "trim states and inputs must be finite")
+    for name, arr in (("states", x_t), ("inputs", u_t)):
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            i, j = (int(v) for v in np.argwhere(bad)[0])
+            raise InputError(name, f"{name}[{i}, {j}] = {arr[i, j]!r} must be finite")
     hold = check_range("hold_time", hold_time, 0.0, 1e5, lo_open=True, unit="s")
     off = check_array("offset", offset, shape=(5,))
     if not np.any(off != 0.0):
@@ -177,7 +179,7 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
                     rtol=rtol * shrink, atol=np.tile(_ATOL[:batch.width], batch.n) * shrink,
                     max_step=max_step)
     y = sol.y.T.reshape(sol.t.size, batch.n, batch.width)
-    aborted = ~np.all([batch.alive(yk) for yk in y], axis=0) | (sol.status != 0)
+    aborted = ~np.all(batch.alive(y), axis=0) | (sol.status != 0)
     scale = np.where(np.abs(off) > 0, np.abs(off), np.inf)
     e = np.max(np.abs(y[:, :, :5] - x_t) / scale, axis=2)  # (times, N)
     tail = e[sol.t >= 0.75 * hold]

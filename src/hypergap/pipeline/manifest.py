@@ -25,8 +25,8 @@ from pathlib import Path, PurePosixPath
 from hypergap.fileio import atomic_write_text
 from hypergap.pipeline.store import to_json
 
-__all__ = ["MANIFEST_FORMAT", "MANIFEST_NAME", "OutputWarning", "finalize", "read_manifest",
-           "safe_output_file", "sha256_file"]
+__all__ = ["MANIFEST_FORMAT", "MANIFEST_NAME", "OutputWarning", "finalize", "load_manifest",
+           "read_manifest", "safe_output_file", "sha256_file"]
 
 MANIFEST_NAME = "manifest.json"
 #: Version of the manifest layout; a manifest of another format is not used for cleanup.
@@ -53,14 +53,23 @@ def read_manifest(out: Path) -> dict[str, str]:
     Empty when there is none; empty with an :class:`OutputWarning` when there is one that is
     unreadable, not JSON, not hypergap's, of another format, or with a malformed ``files``.
     """
+    manifest = load_manifest(out)
+    return {} if manifest is None else dict(manifest["files"])
+
+
+def load_manifest(out: Path, *, warn: bool = True) -> dict | None:
+    """hypergap's whole manifest in ``out`` (its ``files`` validated), or None when there is
+    none or it is not a valid one of this format (with an :class:`OutputWarning` if ``warn``;
+    see :func:`read_manifest`)."""
     path = Path(out) / MANIFEST_NAME
     if not path.exists():
-        return {}
+        return None
 
-    def ignored(why: str) -> dict[str, str]:
-        warnings.warn(f"{path}: {why}; no earlier outputs are removed", OutputWarning,
-                      stacklevel=3)
-        return {}
+    def ignored(why: str) -> None:
+        if warn:
+            warnings.warn(f"{path}: {why}; no earlier outputs are removed", OutputWarning,
+                          stacklevel=4)
+        return None
 
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -74,7 +83,7 @@ def read_manifest(out: Path) -> dict[str, str]:
     if not isinstance(files, dict) or not all(
             isinstance(k, str) and isinstance(v, str) for k, v in files.items()):
         return ignored("'files' is not a mapping of paths to SHA-256 digests")
-    return dict(files)
+    return data
 
 
 def safe_output_file(out: Path, rel: str) -> Path | None:

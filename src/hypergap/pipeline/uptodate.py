@@ -31,9 +31,9 @@ import hypergap
 from hypergap import __version__
 from hypergap.config import RunConfig
 from hypergap.hashing import content_hash
-from hypergap.pipeline.manifest import MANIFEST_NAME, read_manifest, safe_output_file, sha256_file
+from hypergap.pipeline.manifest import load_manifest, safe_output_file, sha256_file
 
-__all__ = ["StoredRun", "run_key", "source_digest", "stored_run"]
+__all__ = ["StoredRun", "run_key", "source_digest", "stored_run", "tree_digest"]
 
 #: Suffixes of the package files whose content goes into :func:`source_digest`.
 SOURCE_SUFFIXES = (".py", ".toml", ".json", ".css", ".js", ".html")
@@ -46,7 +46,13 @@ def source_digest() -> str:
     Every ``*.py`` module and packaged data file (:data:`SOURCE_SUFFIXES`) under the installed
     package, in sorted order; compiled caches excluded.  Computed once per process.
     """
-    root = Path(hypergap.__file__).resolve().parent
+    return tree_digest(Path(hypergap.__file__).resolve().parent)
+
+
+def tree_digest(root: Path) -> str:
+    """SHA-256 (hex) of the :data:`SOURCE_SUFFIXES` files under ``root`` (relative paths and
+    bytes, sorted; ``__pycache__`` excluded)."""
+    root = Path(root)
     h = hashlib.sha256()
     for path in sorted(p for p in root.rglob("*")
                        if p.suffix in SOURCE_SUFFIXES and "__pycache__" not in p.parts
@@ -97,16 +103,10 @@ def stored_run(out: Path, key: str) -> StoredRun | None:
         among them.
     """
     out = Path(out)
-    path = out / MANIFEST_NAME
-    if not path.is_file():
+    manifest = load_manifest(out)
+    if manifest is None or manifest.get("run_key") != key:
         return None
-    try:
-        manifest = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError, RecursionError):
-        return None
-    if not isinstance(manifest, dict) or manifest.get("run_key") != key:
-        return None
-    files = read_manifest(out)  # the validated {relative path: sha256}
+    files = manifest["files"]
     if "results.json" not in files:
         return None
     for rel, digest in files.items():

@@ -18,6 +18,7 @@ from hypergap.fileio import atomic_write_bytes
 from hypergap.model import ModelCurves
 from hypergap.report.figures import ImageFormat, figure_bytes, legend_below, styled
 from hypergap.units import rad2deg
+from hypergap.vocabulary import COEFFICIENT_NAMES
 
 __all__ = ["plot_model_curves"]
 
@@ -45,8 +46,7 @@ def plot_model_curves(curves: ModelCurves, *, fitted: ModelCurves | None = None,
     """
     fig = Figure(figsize=(9.0, 7.0), layout="constrained")
     a = rad2deg(curves.alphas)
-    names = ("CL", "CD", "Cm", "CT")
-    for k, name in enumerate(names):
+    for k, name in enumerate(COEFFICIENT_NAMES):
         ax = fig.add_subplot(2, 2, k + 1)
         for j, de in enumerate(curves.delta_es):
             col = f"C{j % 10}"

@@ -31,7 +31,12 @@ from types import MappingProxyType
 import numpy as np
 
 from hypergap.records import Record
-from hypergap.surrogate.polynomial import Polynomial, monomial_gradient_matrix, monomial_matrix
+from hypergap.surrogate.polynomial import (
+    Polynomial,
+    coefficient_polynomials,
+    monomial_gradient_matrix,
+    monomial_matrix,
+)
 from hypergap.surrogate.polynomial_set import PolynomialSet
 from hypergap.validation import InputError, check_array
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
@@ -123,16 +128,7 @@ class LocalCorrection(Record):
         object.__setattr__(self, "half_width", _vector("half_width", self.half_width,
                                                        positive=True))
         object.__setattr__(self, "ramp", _vector("ramp", self.ramp, positive=True))
-        coefs = dict(self.coefficients)
-        for k, p in coefs.items():
-            if k not in COEFFICIENT_NAMES:
-                raise InputError("correction", f"correction coefficient {k!r} is not one of "
-                                               f"{', '.join(COEFFICIENT_NAMES)}")
-            if not isinstance(p, Polynomial):
-                raise InputError(f"correction.{k}", f"correction.{k} must be a Polynomial")
-            if p.has_negative_mach_powers:
-                raise InputError(f"correction.{k}", f"correction.{k}: powers must be >= 0 (a "
-                                                    f"polynomial of the centred variables)")
+        coefs = coefficient_polynomials("correction", self.coefficients, negative_mach=False)
         object.__setattr__(self, "coefficients", MappingProxyType(
             {k: coefs[k] for k in COEFFICIENT_NAMES if k in coefs}))
         # the four Q evaluated in one call (not a field: eq and records see the mapping)

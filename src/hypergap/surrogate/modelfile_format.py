@@ -27,7 +27,7 @@ import numpy as np
 from hypergap.atmosphere import MAX_ALTITUDE
 from hypergap.records import Record
 from hypergap.surrogate.correction import LocalCorrection
-from hypergap.surrogate.polynomial import Polynomial
+from hypergap.surrogate.polynomial import Polynomial, coefficient_polynomials
 from hypergap.surrogate.polynomial_set import PolynomialSet
 from hypergap.validation import InputError
 from hypergap.vocabulary import (
@@ -135,9 +135,7 @@ class ModelFile(Record):
             raise InputError("coefficients", f"coefficients must have exactly the keys "
                                              f"{', '.join(COEFFICIENT_NAMES)}; got "
                                              f"{', '.join(sorted(coefs))}")
-        for k, p in coefs.items():
-            if not isinstance(p, Polynomial):
-                raise InputError(f"coefficients.{k}", f"coefficients.{k} must be a Polynomial")
+        coefs = coefficient_polynomials("coefficients", coefs)
         dom = {}
         for k, v in dict(self.domain).items():
             if k not in VARIABLES:
@@ -148,14 +146,7 @@ class ModelFile(Record):
             if problem:
                 raise InputError(f"domain.{k}", problem)
             dom[k] = (lo, hi)
-        rates = dict(self.rate_coefficients)
-        for k, p in rates.items():
-            if k not in COEFFICIENT_NAMES:
-                raise InputError("rate_coefficients", f"rate_coefficients key {k!r} is not one "
-                                                      f"of {', '.join(COEFFICIENT_NAMES)}")
-            if not isinstance(p, Polynomial):
-                raise InputError(f"rate_coefficients.{k}",
-                                 f"rate_coefficients.{k} must be a Polynomial")
+        rates = coefficient_polynomials("rate_coefficients", self.rate_coefficients)
         object.__setattr__(self, "coefficients",
                            MappingProxyType({k: coefs[k] for k in COEFFICIENT_NAMES}))
         object.__setattr__(self, "rate_coefficients", MappingProxyType(

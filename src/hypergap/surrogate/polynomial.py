@@ -27,10 +27,11 @@ from hypergap.surrogate.candidates import (  # noqa: F401  (candidate sets live 
     CandidateSet,
 )
 from hypergap.validation import InputError
-from hypergap.vocabulary import VARIABLES
+from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 
 __all__ = ["CandidateSet", "DEFAULT_CANDIDATES", "MACH_INDEX", "PAPER_EQ20",
-           "PAPER_EQ20_ADDITIVE_H", "Polynomial", "Term", "monomial_matrix"]
+           "PAPER_EQ20_ADDITIVE_H", "Polynomial", "Term", "coefficient_polynomials",
+           "monomial_matrix"]
 
 #: Column of Mach in :data:`VARIABLES` (the only variable that may carry negative powers).
 MACH_INDEX: int = VARIABLES.index("mach")
@@ -257,6 +258,24 @@ class Polynomial(Record):
         f = np.asarray(factors, dtype=float).reshape(_N_VAR)
         scale = np.prod(f[None, :] ** self.powers.astype(float), axis=1)
         return Polynomial(self.coefficients * scale, self.powers)
+
+
+def coefficient_polynomials(field: str, mapping, *, negative_mach: bool = True
+                            ) -> dict[str, Polynomial]:
+    """A mapping of coefficient names (a subset of CL, CD, Cm, CT) to polynomials, checked:
+    unknown names, non-polynomials and (``negative_mach=False``) negative Mach powers are
+    refused naming ``field.<name>``."""
+    out = dict(mapping)
+    for k, p in out.items():
+        if k not in COEFFICIENT_NAMES:
+            raise InputError(field, f"{field} key {k!r} is not one of "
+                                    f"{', '.join(COEFFICIENT_NAMES)}")
+        if not isinstance(p, Polynomial):
+            raise InputError(f"{field}.{k}", f"{field}.{k} must be a Polynomial")
+        if not negative_mach and p.has_negative_mach_powers:
+            raise InputError(f"{field}.{k}", f"{field}.{k}: powers must be >= 0 (a "
+                                             f"polynomial of the centred variables)")
+    return out
 
 
 def stack_variables(values, negative_mach: bool) -> list[np.ndarray]:
