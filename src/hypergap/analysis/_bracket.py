@@ -27,7 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-__all__ = ["Bracketed", "bracket_roots", "bracket_roots_batched"]
+from hypergap.validation import check_range
+
+__all__ = ["Bracketed", "bracket_roots", "bracket_roots_batched", "check_search"]
 
 #: Grid steps per coarse sample and coarse samples per direction and call (batched search).
 STRIDE = 4
@@ -96,6 +98,14 @@ def bracket_roots(f: Callable[[float], float], *, max_deviation: float, step: fl
         roots.append(float(root))
         limited.append(hit_nan)
     return Bracketed(roots[0], roots[1], (limited[0], limited[1]), count[0])
+
+
+def check_search(max_deviation, step, precision) -> None:
+    """A search's range, grid step and precision: 0 < precision <= step <= max_deviation,
+    each refused naming its field and value (NaN and infinity included)."""
+    check_range("max_deviation", max_deviation, 0.0, None, lo_open=True)
+    check_range("step", step, 0.0, max_deviation, lo_open=True)
+    check_range("precision", precision, 0.0, step, lo_open=True)
 
 
 def _grid(max_deviation: float, step: float) -> np.ndarray:

@@ -33,7 +33,7 @@ from enum import Enum
 
 import numpy as np
 
-from hypergap.analysis._bracket import bracket_roots_batched
+from hypergap.analysis._bracket import bracket_roots_batched, check_search
 from hypergap.analysis.closed_loop import closed_loop_poles
 from hypergap.analysis.robustness import (
     Axis,
@@ -116,12 +116,6 @@ def stability_abscissa(plant, controller, sign: int = -1) -> float:
     return float(np.max(closed_loop_poles(plant, controller, sign).real))
 
 
-def _check_search(max_deviation, step, precision):
-    check_range("max_deviation", max_deviation, 0.0, None, lo_open=True)
-    check_range("step", step, 0.0, max_deviation, lo_open=True)
-    check_range("precision", precision, 0.0, step, lo_open=True)
-
-
 def linear_stability_boundary(plant_at: Callable, controller, design_velocity: float,
                               design_altitude: float, axis: Axis, *, max_deviation: float,
                               step: float, precision: float, sign: int = -1) -> AxisBoundary:
@@ -142,7 +136,7 @@ def linear_stability_boundary(plant_at: Callable, controller, design_velocity: f
     sign : {-1, +1}
     """
     axis = as_enum("axis", axis, Axis)
-    _check_search(max_deviation, step, precision)
+    check_search(max_deviation, step, precision)
     design = plant_at(float(design_velocity), float(design_altitude))
     if design is None or stability_abscissa(design, controller, sign) >= 0.0:
         raise TrimInfeasible("the design point has no trim or its closed loop is not stable",
@@ -257,7 +251,7 @@ def nonlinear_boundary(model, controller, design_velocity: float, design_altitud
         Trim warm start.
     """
     axis = as_enum("axis", axis, Axis)
-    _check_search(max_deviation, step, precision)
+    check_search(max_deviation, step, precision)
     check_range("hold_time", hold_time, 0.0, 1e5, lo_open=True, unit="s")
     off = check_array("offset", offset, shape=(5,))
     if not np.any(off != 0.0):

@@ -24,7 +24,7 @@ from enum import Enum
 import numpy as np
 
 from hypergap._blas import single_blas_threaded
-from hypergap.analysis._bracket import bracket_roots_batched
+from hypergap.analysis._bracket import bracket_roots_batched, check_search
 from hypergap.analysis.closed_loop import is_internally_stable
 from hypergap.dynamics.trim_types import TrimStatus
 from hypergap.records import Record
@@ -459,10 +459,8 @@ def margin_boundaries_along(plant_at: PlantFamily, controller, design_velocity: 
         In the order of ``searches``.
     """
     axes = [as_enum("axis", a, Axis) for a in searches]
-    for max_deviation, step, precision in searches.values():
-        check_range("max_deviation", max_deviation, 0.0, None, lo_open=True)
-        check_range("step", step, 0.0, max_deviation, lo_open=True)
-        check_range("precision", precision, 0.0, step, lo_open=True)
+    for search in searches.values():
+        check_search(*search)
     if margin not in ("paper", "certified"):
         raise InputError("margin", f"margin = {margin!r} is not one of ['paper', 'certified']")
     design = plant_at(float(design_velocity), float(design_altitude))

@@ -29,7 +29,7 @@ import numpy as np
 from hypergap.hashing import content_hash
 from hypergap.surrogate.build import SurrogateResult, bounds_array, fit_all
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, CandidateSet
-from hypergap.surrogate.correction import fit_correction
+from hypergap.surrogate.correction import LocalCorrection, fit_correction
 from hypergap.surrogate.database import SampleDatabase, build_database
 from hypergap.surrogate.fitting import GradientData
 from hypergap.surrogate.sampling import latin_hypercube
@@ -226,7 +226,7 @@ def corridor_correction(result: SurrogateResult, data: Mapping[str, GradientData
         poly = result.fits[k].polynomial
         resid = (g.values - poly.evaluate(*g.points.T), g.gradients - poly.gradient(*g.points.T))
         polys[k] = fit_correction(g.points, {k: resid}, **shape).coefficients[k]
-    corr = dataclasses.replace(fit_correction(x[:1], {}, **shape), coefficients=polys)
+    corr = LocalCorrection(shape["center"], shape["half_width"], shape["ramp"], polys)
     return dataclasses.replace(result, correction=corr, cache_key=content_hash(
         "hypergap-surrogate-corrected/1", result.cache_key, dataclasses.asdict(s),
         *[(k, g.points, g.values, g.gradients) for k, g in sorted(data.items())]))
