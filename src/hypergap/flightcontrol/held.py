@@ -85,6 +85,7 @@ class _HeldBatch:
         self.abort = abort_altitude_error
         self.width = 8 if self.loop.rate_limited else 7
         self.n = states.shape[0]
+        self.rows = self._trim_rows()  # (N, width) each flight's trim: the frozen stand-in
 
     def alive(self, y: np.ndarray) -> np.ndarray:
         """(..., N) flights still inside the abort limits, for states (..., N, width)."""
@@ -95,7 +96,7 @@ class _HeldBatch:
         y = flat.reshape(self.n, self.width)
         live = self.alive(y)
         # a frozen flight is evaluated at its trim (finite, valid) and its derivative zeroed
-        y = np.where(live[:, None], y, self._trim_rows())
+        y = np.where(live[:, None], y, self.rows)
         x, xe = y[:, :5], y[:, 5:7]
         uc, xp, r, _ = _law(self.ref, self.controller, None, t, x, xe)
         de_c, u = self.loop.applied(y, uc)
@@ -171,7 +172,7 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
         raise InputError("actuator", "actuator must be an ActuatorLimits")
     check_range("abort_altitude_error", abort_altitude_error, 0.0, None, lo_open=True, unit="m")
     batch = _HeldBatch(model, controller, x_t, u_t, actuator, float(abort_altitude_error))
-    y0 = batch._trim_rows()
+    y0 = batch.rows.copy()
     y0[:, :5] += off
     shrink = 1.0 / np.sqrt(batch.n)
     t_eval = np.linspace(0.0, hold, int(samples) + 1)
