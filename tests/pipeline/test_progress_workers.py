@@ -138,11 +138,11 @@ def _assert_counts_rise_to_total(counts):
 
 def test_closed_loop_ascent_and_scheduled_control_print_plain_progress(tmp_path, toy_ascent):
     from hypergap.pipeline.ascent_robustness import schedule_stage
-    from hypergap.pipeline.chain import _simulation_stage
+    from hypergap.pipeline.chain import _simulation_job
 
     model, cfg, plan, design = toy_ascent
     runner, buf = _runner(tmp_path)
-    _simulation_stage(runner, cfg, model, plan, design, "upstream")
+    runner.run_job(_simulation_job(cfg, model, plan, design, "upstream"))
     steps = _progress_lines(buf.getvalue(), "closed-loop ascent")
     assert list(steps) == ["closed-loop ascent: flight time [s]"]
     counts = steps["closed-loop ascent: flight time [s]"]
@@ -171,3 +171,89 @@ def test_dumb_terminal_gets_plain_lines(tmp_path, monkeypatch):
     _work(runner)
     lines = buf.getvalue().splitlines()
     assert "" not in lines and all(LINE.match(s) for s in lines[1:-1]), lines
+
+
+def _counted(k: int, progress) -> tuple[int, int]:
+    for i in range(k + 1):
+        progress(f"item {k}", i, k)
+    import os
+    return k * k, os.getpid()
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_reporting_map_forwards_each_items_counts_and_keeps_the_order(workers):
+    from hypergap.workers import map_forked_reporting
+
+    seen, finished = [], []
+    got = map_forked_reporting(_counted, [3, 1, 4], progress=lambda *c: seen.append(c),
+                               workers=workers, order=[2, 0, 1],
+                               on_result=lambda i, r: finished.append(i))
+    assert [v for v, _ in got] == [9, 1, 16]  # in the items' order, whatever the order given
+    assert sorted(finished) == [0, 1, 2]
+    for k in (3, 1, 4):  # every item's start and end arrive (throttling keeps both)
+        counts = [(d, t) for s, d, t in seen if s == f"item {k}"]
+        assert counts[0] == (0, k) and counts[-1] == (k, k)
+        assert [d for d, _ in counts] == sorted(d for d, _ in counts)
+    if workers == 2:
+        import os
+        assert all(pid != os.getpid() for _, pid in got)
+    with pytest.raises(ValueError, match="permutation"):
+        map_forked_reporting(_counted, [1, 2], progress=lambda *c: None, order=[0, 0])
+
+
+def _nested(k: int, progress):
+    import os
+    return os.getpid(), map_forked(lambda x: os.getpid(), [0, 1, 2], workers=2)
+
+
+def test_a_map_inside_a_worker_runs_in_that_worker():
+    # the workers already occupy the cores: a nested map does not fork grandchildren
+    from hypergap.workers import map_forked_reporting
+
+    for pid, inner in map_forked_reporting(_nested, [0, 1], progress=lambda *c: None,
+                                           workers=2):
+        assert inner == [pid] * 3
+
+
+def _job(name, value=None, fail=None, cost=1.0, slow=0.0):
+    from hypergap.pipeline.runner import StageJob
+    from hypergap.validation import StageFailure
+
+    def compute(progress):
+        progress(f"{name}: steps", 0, 2)
+        if fail == "stage":
+            raise StageFailure(f"{name} cannot complete")
+        if fail == "bug":
+            raise ZeroDivisionError(name)
+        import time
+        time.sleep(slow)
+        progress(f"{name}: steps", 2, 2)
+        return Value(value)
+
+    return StageJob(name, {"v": value}, ("up",), compute, Value, cost=cost)
+
+
+def test_side_by_side_jobs_store_record_and_carry_stage_failures(tmp_path):
+    from hypergap.validation import StageFailure
+
+    runner, buf = _runner(tmp_path)
+    jobs = [_job("a", 1.0), _job("b", 2.0, cost=5.0), _job("c", fail="stage")]
+    out = runner.run_jobs(jobs)
+    assert [o.x for o in out[:2]] == [1.0, 2.0] and isinstance(out[2], StageFailure)
+    assert {r.name for r in runner.records} == {"a", "b"}  # a failed stage has no record
+    assert all(not r.cached and r.seconds >= 0 for r in runner.records)
+    text = buf.getvalue()
+    assert "a: steps: 2/2" in text and "b: steps: 2/2" in text  # the workers' counts, here
+    again, _ = _runner(tmp_path)
+    out2 = again.run_jobs(jobs[:2])  # both stored: loaded, nothing computed
+    assert [o.x for o in out2] == [1.0, 2.0] and all(r.cached for r in again.records)
+
+
+def test_side_by_side_jobs_propagate_a_bug_and_keep_the_finished_ones(tmp_path):
+    runner, _ = _runner(tmp_path)
+    # the bug raises at once; "a" (started first, slower) still finishes and is stored
+    jobs = [_job("a", 1.0, cost=9.0, slow=0.5), _job("bug", fail="bug")]
+    with pytest.raises(ZeroDivisionError):
+        runner.run_jobs(jobs)
+    again, _ = _runner(tmp_path)
+    assert again.cached("a", {"v": 1.0}, ("up",), Value)

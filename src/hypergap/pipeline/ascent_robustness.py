@@ -2,7 +2,9 @@
 controllers over the whole ascent, and the boundaries checked three ways.
 
 Each ``*_stage`` function runs (or loads from the stage store) one cached stage and returns
-``(key, result)``, the result a typed record of :mod:`hypergap.pipeline.ascent_results`
+``(key, result)``; each ``*_job`` describes one (a :class:`~hypergap.pipeline.runner.StageJob`)
+for :meth:`~hypergap.pipeline.runner.Runner.run_jobs`, which runs independent stages side by
+side.  The result is a typed record of :mod:`hypergap.pipeline.ascent_results`
 (``FidelityResult``, ``ScheduleResult``, ``BoundaryValidationResult``); the numerics are
 library functions of :mod:`hypergap.analysis` (see docs/robustness.md).
 """
@@ -28,14 +30,19 @@ from hypergap.pipeline.ascent_results import (
     ScheduledDesign,
     ScheduleResult,
 )
+from hypergap.pipeline.runner import StageJob
 from hypergap.pipeline.surrogate_stage import database_function, fit_full_model, vehicle_hash
 from hypergap.robust import ncf_margin
 from hypergap.surrogate.refinement import CorrectionSettings
 from hypergap.vocabulary import OperatingPoint
 from hypergap.workers import map_forked
 
-__all__ = ["boundary_stage", "fidelity_stage", "schedule_stage"]
+__all__ = ["boundary_job", "boundary_stage", "fidelity_stage", "schedule_job", "schedule_stage"]
 
+#: Relative CPU costs of the scheduled-control and boundary-validation stages (the default
+#: run's seconds; they only order the side-by-side jobs, costliest first).
+SCHEDULE_COST = 10.0
+BOUNDARY_COST = 5.0
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
 FIDELITY_PATH_POINTS = 12
@@ -165,6 +172,11 @@ def fidelity_stage(runner, cfg, full, model, plan, design, cache, upstream: str)
 
 
 def schedule_stage(runner, cfg, model, plan, upstream: str):
+    """:func:`schedule_job` run by ``runner``: ``(key, ScheduleResult)``."""
+    return runner.run_job(schedule_job(cfg, model, plan, upstream))
+
+
+def schedule_job(cfg, model, plan, upstream: str) -> StageJob:
     """Gap-scheduled controllers along the ascent (greedy, safety ``control.schedule_safety``),
     flown nonlinearly with bumpless switching."""
     c = cfg.control
@@ -206,11 +218,16 @@ def schedule_stage(runner, cfg, model, plan, upstream: str):
             margin=cov.certified_margin, active=cov.active, sim_t=sim.t,
             altitude_error=sim.altitude_error, velocity_error=sim.velocity_error)
 
-    return runner.progress_stage("scheduled control", settings, (upstream,), compute,
-                                 ScheduleResult)
+    return StageJob("scheduled control", settings, (upstream,), compute, ScheduleResult,
+                    cost=SCHEDULE_COST)
 
 
 def boundary_stage(runner, cfg, model, design, upstream: str):
+    """:func:`boundary_job` run by ``runner``: ``(key, BoundaryValidationResult)``."""
+    return runner.run_job(boundary_job(cfg, model, design, upstream))
+
+
+def boundary_job(cfg, model, design, upstream: str) -> StageJob:
     """(a) gap margin, (b) linear stability, (c) held nonlinear flight, both axes, both
     directions, for the ascent-start controller."""
     rb = cfg.robustness
@@ -237,5 +254,5 @@ def boundary_stage(runner, cfg, model, design, upstream: str):
             "boundary validation: axes (gap margin, linear, nonlinear)", i, n))
         return BoundaryValidationResult(rb.nonlinear_hold_s, *done)
 
-    return runner.progress_stage("boundary validation", settings, (upstream,), compute,
-                                 BoundaryValidationResult)
+    return StageJob("boundary validation", settings, (upstream,), compute,
+                    BoundaryValidationResult, cost=BOUNDARY_COST)

@@ -43,15 +43,19 @@ from hypergap.pipeline.manifest import finalize
 from hypergap.pipeline.model_chain import surrogate_chain
 from hypergap.pipeline.outputs import Outputs, write_outputs
 from hypergap.pipeline.run import RunSummary, failure_record
-from hypergap.pipeline.runner import Runner, peak_memory_mib
+from hypergap.pipeline.runner import Runner, StageJob, peak_memory_mib
 from hypergap.pipeline.stages import RobustnessStudy, TrimRows
 from hypergap.pipeline.store import StageStore
 from hypergap.pipeline.surrogate_stage import vehicle_hash
 from hypergap.surrogate.modelfile import loads_model_file
 from hypergap.validation import InputError, StageFailure
-from hypergap.workers import map_forked
 
 __all__ = ["execute", "geometry_stage", "vehicle_and_full_model"]
+
+#: Relative CPU costs of the closed-loop ascent and of one robustness study (the default
+#: run's seconds; they only order the side-by-side jobs, costliest first).
+SIMULATION_COST = 10.0
+ROBUSTNESS_COST = 13.0
 
 
 def _attempt(failures: list, stage: str, compute):
@@ -83,15 +87,16 @@ def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel) -> TrimRow
     return runner.stage("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows)[1]
 
 
-def _simulation_stage(runner: Runner, cfg: RunConfig, model, plan, design,
-                      upstream: str) -> AscentSimulation:
+def _simulation_job(cfg: RunConfig, model, plan, design, upstream: str) -> StageJob:
+    """The closed-loop ascent of the ascent-start controller."""
     settings = {"ascent": cfg.section_settings("ascent"),
                 "control": cfg.section_settings("control"),
                 "envelope": cfg.section_settings("envelope")}
-    return runner.progress_stage(
+    return StageJob(
         "closed-loop ascent", settings, (upstream,),
         lambda progress: stages.simulate(model, plan, design, cfg, progress=lambda i, n: progress(
-            "closed-loop ascent: flight time [s]", i, n)), AscentSimulation)[1]
+            "closed-loop ascent: flight time [s]", i, n)), AscentSimulation,
+        cost=SIMULATION_COST)
 
 
 def _robustness_settings(cfg: RunConfig, design) -> dict:
@@ -101,42 +106,14 @@ def _robustness_settings(cfg: RunConfig, design) -> dict:
             "design": [design.trim.velocity, design.trim.altitude, design.trim.gamma]}
 
 
-def _robustness_stages(runner: Runner, cfg: RunConfig, model, designs, plan, upstream: str,
-                       failures: list) -> list[RobustnessStudy]:
-    """The robustness study of each design point, cached per design; the ones not in the cache
-    are computed side by side in worker processes (independent: one design each)."""
-
-    def compute(design):
-        try:
-            return stages.robustness_study(model, cfg, design, plan)
-        except StageFailure as exc:  # carried back as a value, raised in its own stage below
-            return exc
-
-    missing = [d for d in designs if not runner.cached(
-        f"robustness ({d.name})", _robustness_settings(cfg, d), (upstream,), RobustnessStudy)]
-    done = {}
-    if len(missing) > 1:
-        runner.log(f"[bold]robustness maps[/bold] ({len(missing)} design points, in parallel) "
-                   "...")
-        with runner.multi_progress() as progress:
-            done = dict(zip((d.name for d in missing), runner.timed(
-                "robustness maps (workers)", lambda: map_forked(
-                    compute, missing, progress=lambda i, n: progress(
-                        "robustness maps: design points", i, n)))))
-    out = []
-    for design in designs:
-        def stage_compute(d=design):
-            value = done[d.name] if d.name in done else compute(d)
-            if isinstance(value, StageFailure):
-                raise value
-            return value
-
-        study = _attempt(failures, f"robustness ({design.name})", lambda d=design, c=stage_compute:
-                         runner.stage(f"robustness ({d.name})", _robustness_settings(cfg, d),
-                                      (upstream,), c, RobustnessStudy)[1])
-        if study is not None:
-            out.append(study)
-    return out
+def _robustness_job(cfg: RunConfig, model, design, plan, upstream: str) -> StageJob:
+    """The robustness study (maps, boundaries, path margins) of one design point."""
+    name = f"robustness ({design.name})"
+    return StageJob(name, _robustness_settings(cfg, design), (upstream,),
+                    lambda progress: stages.robustness_study(
+                        model, cfg, design, plan, progress=lambda i, n: progress(
+                            f"{name}: map, boundaries, path", i, n)),
+                    RobustnessStudy, cost=ROBUSTNESS_COST)
 
 
 def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
@@ -175,7 +152,7 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
         model, lpv_env, cfg.lpv.eps_max, metric=cfg.lpv.metric,
         bounds=stages.trim_bounds(cfg))))
 
-    design_start = design_end = sim = schedule = boundaries = None
+    design_start = design_end = None
     plan = _attempt(failures, "ascent plan",
                     lambda: runner.timed("ascent plan", lambda: stages.make_plan(model, cfg)))
     heating = None
@@ -193,18 +170,24 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
         design_end = _attempt(failures, "controller (terminal point)",
                               lambda: design_at("terminal point", -1))
     upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
+    # the stages after the controllers only read what is computed above: side by side
+    jobs = []
     if design_start is not None:
-        sim = _attempt(failures, "closed-loop ascent", lambda: _simulation_stage(
-            runner, cfg, model, plan, design_start, upstream))
-        st = _attempt(failures, "scheduled control", lambda: ascent_robustness.schedule_stage(
-            runner, cfg, model, plan, upstream))
-        schedule = None if st is None else st[1]
-        st = _attempt(failures, "boundary validation", lambda: ascent_robustness.boundary_stage(
-            runner, cfg, model, design_start, upstream))
-        boundaries = None if st is None else st[1]
-    robust = _robustness_stages(runner, cfg, model,
-                                [d for d in (design_start, design_end) if d is not None], plan,
-                                upstream, failures)
+        jobs += [_simulation_job(cfg, model, plan, design_start, upstream),
+                 ascent_robustness.schedule_job(cfg, model, plan, upstream),
+                 ascent_robustness.boundary_job(cfg, model, design_start, upstream)]
+    robustness_jobs = [_robustness_job(cfg, model, d, plan, upstream)
+                       for d in (design_start, design_end) if d is not None]
+    jobs += robustness_jobs
+    done = {}
+    for job, value in zip(jobs, runner.run_jobs(jobs)):
+        if isinstance(value, StageFailure):
+            failures.append(failure_record(job.name, value))
+        else:
+            done[job.name] = value
+    sim, schedule = done.get("closed-loop ascent"), done.get("scheduled control")
+    boundaries = done.get("boundary validation")
+    robust = [done[j.name] for j in robustness_jobs if j.name in done]
 
     outputs = Outputs(
         cfg=cfg, vehicle=vehicle, full=full, surrogate=sur, model_file=model_file,

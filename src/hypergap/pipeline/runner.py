@@ -30,8 +30,10 @@ from rich.progress import (
 from hypergap.pipeline.store import StageStore
 from hypergap.progress import StageProgress, no_progress
 from hypergap.records import Record, StaleRecord
+from hypergap.validation import StageFailure
+from hypergap.workers import map_forked_reporting
 
-__all__ = ["Runner", "StageRecord", "Verbosity", "progress_display"]
+__all__ = ["Runner", "StageJob", "StageRecord", "Verbosity", "progress_display"]
 
 R = TypeVar("R", bound=Record)
 
@@ -64,6 +66,45 @@ class StageRecord:
     key: str
     seconds: float
     cached: bool
+
+
+@dataclass(frozen=True)
+class StageJob:
+    """One cached stage, described so that it can run beside others (:meth:`Runner.run_jobs`).
+
+    Attributes
+    ----------
+    name : str
+        Stage name (and step name of its messages).
+    settings : object
+        What its result depends on besides ``upstream`` (hashed into the cache key).
+    upstream : tuple of str
+        Cache keys of the stages it reads.
+    compute : callable
+        ``compute(progress)`` returns a ``result_type``; reports to a
+        :class:`~hypergap.progress.StageProgress`.
+    result_type : type
+        The :class:`~hypergap.records.Record` type of its result.
+    cost : float
+        Relative expected CPU time (the most expensive jobs are started first) [-].
+    """
+
+    name: str
+    settings: object
+    upstream: tuple[str, ...]
+    compute: Callable[[StageProgress], Record]
+    result_type: type
+    cost: float = 1.0
+
+
+def _timed_job(job: StageJob, progress: StageProgress):
+    """``(result or StageFailure, seconds)`` of one job (run in a worker or here)."""
+    t0 = time.perf_counter()
+    try:
+        value = job.compute(progress)
+    except StageFailure as exc:  # carried back as a value, raised in its own stage
+        value = exc
+    return value, time.perf_counter() - t0
 
 
 @dataclass
@@ -159,6 +200,54 @@ class Runner:
                 return compute(progress)
 
         return self.stage(name, settings, upstream, run, result_type, spinner=False)
+
+    def run_job(self, job: StageJob) -> tuple[str, Record]:
+        """:meth:`progress_stage` of one :class:`StageJob`."""
+        return self.progress_stage(job.name, job.settings, job.upstream, job.compute,
+                                   job.result_type)
+
+    def run_jobs(self, jobs: list[StageJob]) -> list[Record | StageFailure]:
+        """Independent stages side by side: the ones not in the cache are computed in forked
+        worker processes (:func:`hypergap.workers.map_forked_reporting`, the costliest
+        first), each with its own progress bar, then stored and recorded here in the order of
+        ``jobs`` (with the seconds they took in their worker).
+
+        Returns every job's result, or the :class:`~hypergap.validation.StageFailure` it
+        raised (for the caller to record); any other exception propagates.
+        """
+        missing = [j for j in jobs
+                   if not self.cached(j.name, j.settings, j.upstream, j.result_type)]
+        computed: dict[str, Record | StageFailure] = {}
+
+        def store(i: int, value_seconds: tuple) -> None:
+            # stored as soon as it is done: an interrupted block resumes from the finished jobs
+            job, (value, seconds) = missing[i], value_seconds
+            if not isinstance(value, StageFailure):
+                if not isinstance(value, job.result_type):
+                    raise TypeError(f"stage {job.name!r} returned a {type(value).__name__}, "
+                                    f"not a {job.result_type.__name__}")
+                key = self.store.key(job.name, job.settings, *job.upstream)
+                self.store.save(key, *value.to_record())
+                self.record(job.name, key, seconds, False)
+            computed[job.name] = value
+
+        if len(missing) > 1:
+            self.log("[bold]" + ", ".join(j.name for j in missing) + "[/bold] (side by side) "
+                     "...")
+            order = sorted(range(len(missing)), key=lambda i: -missing[i].cost)
+            with self.multi_progress() as progress:
+                map_forked_reporting(_timed_job, missing, progress=progress, order=order,
+                                     on_result=store)
+        out = []
+        for job in jobs:
+            if job.name in computed:
+                out.append(computed[job.name])
+                continue
+            try:
+                out.append(self.run_job(job)[1])
+            except StageFailure as exc:
+                out.append(exc)
+        return out
 
     def record(self, name: str, key: str, seconds: float, cached: bool) -> None:
         """Record a step's time and print it: ``  name: cached`` when verbose (a step taken

@@ -258,8 +258,12 @@ def design_plant_family(model: FlightModel, cfg: RunConfig, design: DesignPoint)
 
 
 def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
-                     plan=None) -> RobustnessStudy:
-    """Gap-margin map over the ascent region and the two boundaries where it vanishes."""
+                     plan=None, progress=None) -> RobustnessStudy:
+    """Gap-margin map over the ascent region and the two boundaries where it vanishes (and
+    the margins along ``plan``); ``progress(done, total)`` counts those parts."""
+    parts = 3 if plan is None else 4
+    tick = (lambda k: None) if progress is None else (lambda k: progress(k, parts))
+    tick(0)
     v0, h0 = design.trim.velocity, design.trim.altitude
     plant_at = design_plant_family(model, cfg, design)
     k = scaled_controller(design.controller, plant_scaling(cfg))
@@ -270,11 +274,15 @@ def robustness_study(model: FlightModel, cfg: RunConfig, design: DesignPoint,
     # (docs/dynamics.md) finds every trim there is inside the bounds
     plants, status = grid_plants(model, trim_bounds(cfg), plant_scaling(cfg), velocities,
                                  altitudes)
+    tick(1)
     rmap = robustness_map(plant_at, k, v0, h0, velocities, altitudes, plants=plants,
                           trim_status=status, name=design.name)
+    tick(2)
     alt_b, vel_b = margin_boundaries(model, cfg, design, plant_at=plant_at)
+    tick(3)
     path = None if plan is None else path_margins(
         model, trim_bounds(cfg), plant_scaling(cfg), design.trim, design.controller, plan)
+    tick(parts)
     return RobustnessStudy(rmap, alt_b, vel_b, path)
 
 
