@@ -199,8 +199,10 @@ def test_interrupted_run_leaves_no_outputs_and_resumes(tmp_path, monkeypatch):
     summary = run_pipeline(cfg, out, verbosity=Verbosity.QUIET)
     manifest = json.loads((out / "manifest.json").read_text())
     cached = {s["name"]: s["cached"] for s in manifest["stages"]}
-    # the stages completed before the interruption come from the cache
-    assert cached["surrogate"] and cached["full-model trim"] and cached["closed-loop ascent"]
+    # the stages completed before the interruption come from the cache (the robustness
+    # studies start first among the side-by-side stages, so the interruption cancels those
+    # not yet started: they are computed now)
+    assert cached["surrogate"] and cached["surrogate fidelity"]
     assert not cached["robustness (ascent start)"]
     assert (out / "report.html").is_file() and summary.results["schema"] == "hypergap-results/1"
 

@@ -52,10 +52,12 @@ from hypergap.validation import InputError, StageFailure
 
 __all__ = ["execute", "geometry_stage", "vehicle_and_full_model"]
 
-#: Relative CPU costs of the closed-loop ascent and of one robustness study (the default
+#: Relative CPU costs of the closed-loop ascent, one robustness study and the full-model
+#: trim (the default
 #: run's seconds; they only order the side-by-side jobs, costliest first).
 SIMULATION_COST = 10.0
 ROBUSTNESS_COST = 13.0
+FULL_TRIM_COST = 4.0
 
 
 def _attempt(failures: list, stage: str, compute):
@@ -76,15 +78,22 @@ def _required(stage: str, compute):
         raise
 
 
-def _full_trim_stage(runner: Runner, cfg: RunConfig, full: FullModel) -> TrimRows:
-    """Table 2 trimmed on the full (panel + scramjet) model itself: the surrogate's check."""
+def _full_trim_job(cfg: RunConfig, full: FullModel) -> StageJob:
+    """Table 2 trimmed on the full (panel + scramjet) model itself: the surrogate's check.
+
+    It reads only the full model, so it runs beside the stages after the controllers."""
     settings = {"envelope": cfg.section_settings("envelope"), "earth": cfg.run.earth}
+    step = "full-model trim: Table 2 points"
 
-    def compute() -> TrimRows:
-        return TrimRows(stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth),
+    def compute(progress) -> TrimRows:
+        progress(step, 0, 1)
+        rows = TrimRows(stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth),
                                       cfg, modes=False))
+        progress(step, 1, 1)
+        return rows
 
-    return runner.stage("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows)[1]
+    return StageJob("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows,
+                    cost=FULL_TRIM_COST)
 
 
 def _simulation_job(cfg: RunConfig, model, plan, design, upstream: str) -> StageJob:
@@ -125,7 +134,7 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
     runner = Runner(StageStore(cache / "stages"), verbosity=verbosity)
     failures: list[dict] = []
 
-    vehicle = full = sur = full_trim = fidelity = None
+    vehicle = full = sur = fidelity = None
     if cfg.model_path is not None:
         # a model-file run: no geometry, full model or surrogate; the model is the given file
         model_file = loads_model_file(cfg.model_text, source=str(cfg.model_path))
@@ -143,8 +152,6 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
 
     trim_rows = _required("trim table", lambda: runner.timed(
         "trim table", lambda: stages.table2(model, cfg)))
-    if full is not None:
-        full_trim = _required("full-model trim", lambda: _full_trim_stage(runner, cfg, full))
     envelope = _required("trim envelope", lambda: runner.timed(
         "trim envelope", lambda: stages.envelope_table(model, cfg)))
     lpv_env = Envelope.from_mach(cfg.envelope.mach, cfg.envelope.altitude)
@@ -171,7 +178,7 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
                               lambda: design_at("terminal point", -1))
     upstream = content_hash(key_s, cfg.section_settings("ascent"), cfg.run.earth)
     # the stages after the controllers only read what is computed above: side by side
-    jobs = []
+    jobs = [] if full is None else [_full_trim_job(cfg, full)]
     if design_start is not None:
         jobs += [_simulation_job(cfg, model, plan, design_start, upstream),
                  ascent_robustness.schedule_job(cfg, model, plan, upstream),
@@ -181,10 +188,14 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
     jobs += robustness_jobs
     done = {}
     for job, value in zip(jobs, runner.run_jobs(jobs)):
+        if isinstance(value, StageFailure) and job.name == "full-model trim":
+            value.stage = job.name  # every Table 2 row reads it: required, as the model is
+            raise value
         if isinstance(value, StageFailure):
             failures.append(failure_record(job.name, value))
         else:
             done[job.name] = value
+    full_trim = done.get("full-model trim")
     sim, schedule = done.get("closed-loop ascent"), done.get("scheduled control")
     boundaries = done.get("boundary validation")
     robust = [done[j.name] for j in robustness_jobs if j.name in done]
