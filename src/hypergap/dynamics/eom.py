@@ -68,7 +68,8 @@ from hypergap.vocabulary import (
     mach_number,
 )
 
-__all__ = ["Forces", "derivatives", "forces", "eom_jacobian", "STATE_NAMES", "INPUT_NAMES"]
+__all__ = ["Forces", "derivatives", "derivatives_point", "forces", "eom_jacobian", "STATE_NAMES",
+           "INPUT_NAMES"]
 
 #: Coefficient partials a trim iteration needs: alpha, delta_e, phi.
 _TRIM_VARIABLES = (0, 1, 3)
@@ -168,6 +169,55 @@ def derivatives(model, x, u) -> np.ndarray:
     x, u = _split(x, u)
     f = _forces(model, x, u)
     return _rates(model, x, f.lift, f.drag, f.thrust, f.pitching_moment)
+
+
+def derivatives_point(model, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """:func:`derivatives` at one state, without its checks and broadcasting: the right-hand
+    side of a simulation, which checks its state once per call (finite, V > 0).
+
+    The same equations in the same order of operations on Python floats (the trigonometric
+    functions are numpy's, as in :func:`derivatives`), and the coefficients of
+    :meth:`FlightModel.evaluate_point`: for a model file the result equals
+    :func:`derivatives` bit for bit (tests/dynamics/test_flight_eom_point.py).
+
+    Parameters
+    ----------
+    model : FlightModel
+    x : numpy.ndarray
+        (5,) float state [h m, V m/s, alpha rad, theta rad, q rad/s], finite, V > 0.
+    u : numpy.ndarray
+        (2,) float inputs [delta_e rad, phi -], finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        (5,) [h' m/s, V' m/s^2, alpha' rad/s, theta' rad/s, q' rad/s^2].
+    """
+    h, v, alpha, theta, q = x.tolist()
+    de, phi = u.tolist()
+    rho, a = model.atmosphere(h)
+    rho, a = float(rho), float(a)
+    veh = model.vehicle
+    qbar = 0.5 * rho * v * v
+    c_l, c_d, c_m, c_t = model.evaluate_point(np.array([alpha, de, v / a, phi, h]),
+                                              q * veh.reference_length / (2.0 * v)).tolist()
+    lift = qbar * veh.reference_area * c_l
+    drag = qbar * veh.reference_area * c_d
+    thrust = qbar * veh.capture_area * c_t
+    moment = qbar * veh.reference_area * veh.reference_length * c_m \
+        + veh.thrust_offset * thrust
+    m = veh.mass
+    if model.earth is EarthModel.FLAT:
+        g, inv_r = model.g, 0.0
+    else:
+        g = model.gravitational_parameter / (model.earth_radius + h) ** 2
+        inv_r = 1.0 / (model.earth_radius + h)
+    gam = theta - alpha
+    sg, cg = float(np.sin(gam)), float(np.cos(gam))
+    sa, ca = float(np.sin(alpha)), float(np.cos(alpha))
+    return np.array([v * sg, (thrust * ca - drag) / m - g * sg,
+                     -(thrust * sa + lift) / (m * v) + q + (g / v - v * inv_r) * cg,
+                     q, moment / veh.pitch_inertia])
 
 
 def _gravity_terms(model, h, v):

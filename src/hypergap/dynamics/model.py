@@ -265,6 +265,29 @@ class FlightModel:
             c = getattr(c, "coefficients", c)
         return c
 
+    def evaluate_point(self, x: np.ndarray, q_hat: float) -> np.ndarray:
+        """(CL, CD, Cm, CT) at one flight condition, shape (4,) [-]: :meth:`evaluate` without
+        its broadcasting, for the right-hand side of a simulation.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            (5,) float [alpha rad, delta_e rad, mach -, phi -, altitude m], finite.
+        q_hat : float
+            q c_bar / (2 V) [-] (ignored by a rate-independent coefficient object).
+
+        Returns
+        -------
+        numpy.ndarray
+            The coefficients' ``evaluate_point(x, q_hat)`` when they have one (a model file:
+            equal bit for bit to :meth:`evaluate`), else :meth:`evaluate` at the point.
+        """
+        point = getattr(self.coefficients, "evaluate_point", None)
+        if point is not None:
+            return point(x, q_hat) if self.rate_dependent else point(x)
+        c = self.evaluate(*x, q_hat=q_hat)
+        return np.array([float(c.CL), float(c.CD), float(c.Cm), float(c.CT)])
+
     def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """dC/dq_hat of (CL, CD, Cm, CT), shape (4, ...) [-]; zero for a rate-independent
         coefficient object."""

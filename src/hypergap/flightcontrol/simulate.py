@@ -22,6 +22,8 @@ controller and the plan keep the nominal ones).
 
 from __future__ import annotations
 
+import bisect
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
@@ -30,7 +32,7 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 from hypergap._blas import single_blas_threaded
-from hypergap.dynamics.eom import derivatives
+from hypergap.dynamics.eom import derivatives_point
 from hypergap.dynamics.model import FlightModel
 from hypergap.flightcontrol.metrics import TrackingMetrics, tracking_metrics
 from hypergap.records import Record
@@ -124,6 +126,12 @@ class _Perturbed:
                                 Cm=np.asarray(c.Cm) + self.p.Cm_offset,
                                 CT=self.p.CT * np.asarray(c.CT))
 
+    def evaluate_point(self, x: np.ndarray, q_hat: float) -> np.ndarray:
+        """:meth:`evaluate` at one point (the one-point path of the flight model), (4,)."""
+        c = self.model.evaluate_point(x, q_hat)
+        p = self.p
+        return np.array([p.CL * c[0], p.CD * c[1], c[2] + p.Cm_offset, p.CT * c[3]])
+
     def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """dC/dq_hat of the perturbed coefficients (the pitch damping is kept)."""
         rd = self.model.rate_derivatives(alpha, delta_e, mach, phi, altitude)
@@ -192,10 +200,26 @@ class _Reference:
     def __init__(self, plan) -> None:
         self.spline = CubicSpline(plan.t, np.hstack([plan.states, plan.inputs]), axis=0)
         self.t_end = float(plan.t[-1])
+        # the one-time path (:meth:`at`): breakpoints as floats, coefficients per interval
+        self._breaks = self.spline.x.tolist()
+        self._coef = np.ascontiguousarray(np.moveaxis(self.spline.c, 1, 0))  # (m, 4, 7)
 
     def __call__(self, t):
         y = self.spline(np.clip(t, 0.0, self.t_end))
         return y[..., :5], y[..., 5:]
+
+    def at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`__call__` at one time [s]: the spline's interval found by bisection and its
+        cubic summed as ``scipy.interpolate.PPoly`` does (c_3 + c_2 s + c_1 s^2 + c_0 s^3,
+        the powers by repeated multiplication), so the values are the same bit for bit
+        (tests/flightcontrol/test_control_simulate_point.py) at a tenth of the call cost."""
+        tc = min(max(t, 0.0), self.t_end)
+        i = min(max(bisect.bisect_right(self._breaks, tc) - 1, 0), len(self._breaks) - 2)
+        s = tc - self._breaks[i]
+        c = self._coef[i]
+        s2 = s * s
+        y = c[3] + c[2] * s + c[1] * s2 + c[0] * (s2 * s)
+        return y[:5], y[5:]
 
 
 def _law(ref, controller, offset, t, x, xe):
@@ -213,6 +237,25 @@ def _law(ref, controller, offset, t, x, xe):
     z = np.concatenate([xp, xe], axis=-1)
     du = -np.einsum("...ij,...j->...i", k_x, z) - np.einsum("...ij,...j->...i", k_z, r)
     return ur + du, xp, r, xr
+
+
+_NO_OFFSET = np.zeros(2)
+
+
+def _law_point(ref: _Reference, controller, offset, t: float, y: np.ndarray):
+    """:func:`_law` at one time and state ``y`` (finite): (u_c (2,), x_p (5,), r (2,)), the
+    same arithmetic on floats and the same gain products (bit-identical)."""
+    xr, ur = ref.at(t)
+    r = _NO_OFFSET if offset is None else np.asarray(offset(t), dtype=float) + _NO_OFFSET
+    h, v, alpha, theta, q = y[:5].tolist()
+    hr, vr, alpha_r, theta_r, q_r = xr.tolist()
+    # x_p in the ControlState order [V, gamma, h, alpha, q] of the design plant
+    xp = np.array([v - vr, (theta - alpha) - (theta_r - alpha_r), h - hr, alpha - alpha_r,
+                   q - q_r])
+    k_x, k_z = controller.gains_at(xr[State.V], xr[State.H])
+    z = np.concatenate([xp, y[5:7]])
+    du = -np.einsum("...ij,...j->...i", k_x, z) - np.einsum("...ij,...j->...i", k_z, r)
+    return ur + du, xp, r
 
 
 class _Loop:
@@ -236,30 +279,38 @@ class _Loop:
         return de_c, np.stack([de, np.clip(uc[..., 1], ph_lo, ph_hi)], axis=-1)
 
     def rhs(self, ctrl):
-        """dy/dt under the controller ``ctrl``."""
+        """dy/dt under the controller ``ctrl`` (one flight: the one-point paths
+        :meth:`_Reference.at`, :func:`_law_point` and
+        :func:`~hypergap.dynamics.eom.derivatives_point`, equal bit for bit to the
+        vectorized :func:`_law`, :meth:`applied` and :func:`derivatives` at one time)."""
         act = self.act
+        (de_lo, de_hi), (ph_lo, ph_hi) = act.delta_e, act.phi
+        flown, ref, offset, disturbances = self.flown, self.ref, self.offset, self.disturbances
 
         def rhs(t, y):
-            x, xe = y[:5], y[5:7]
-            if not (np.all(np.isfinite(y)) and x[State.V] > 1.0):
+            yl = y.tolist()
+            # the state is checked here, once per call (not again in the flight model)
+            if not (all(math.isfinite(v) for v in yl) and yl[State.V] > 1.0):
                 return np.zeros_like(y)  # a diverged trial stage: the stall event ends the run
-            uc, xp, r, _ = _law(self.ref, ctrl, self.offset, t, x, xe)
-            de_c, u = self.applied(y, uc)
-            dx = derivatives(self.flown, x, u)
-            if self.disturbances is not None:
-                dx = dx + np.asarray(self.disturbances(t), dtype=float)
-            dxe = r - xp[[ControlState.V, ControlState.H]]
-            out = [dx, dxe]
+            uc, xp, r = _law_point(ref, ctrl, offset, t, y)
+            ucl = uc.tolist()
+            de_c = min(max(ucl[0], de_lo), de_hi)  # np.clip of a finite float
+            de = min(max(yl[7], de_lo), de_hi) if self.rate_limited else de_c  # hard stops
+            dx = derivatives_point(flown, y[:5], np.array([de, min(max(ucl[1], ph_lo), ph_hi)]))
+            if disturbances is not None:
+                dx = dx + np.asarray(disturbances(t), dtype=float)
+            out = dx.tolist()
+            out += [r[0] - xp[ControlState.V], r[1] - xp[ControlState.H]]
             if self.rate_limited:
-                out.append([np.clip((de_c - y[7]) / act.time_constant, -act.delta_e_rate,
-                                    act.delta_e_rate)])
-            return np.concatenate(out)
+                out.append(min(max((de_c - yl[7]) / act.time_constant, -act.delta_e_rate),
+                               act.delta_e_rate))
+            return np.array(out)
         return rhs
 
     def events(self):
         """(altitude-error abort, stall below 50 m/s), both terminal."""
         def abort(t, y):
-            xr, _ = self.ref(t)
+            xr, _ = self.ref.at(t)
             r = 0.0 if self.offset is None else float(np.asarray(self.offset(t))[1])
             return self.abort_altitude_error - abs(y[State.H] - xr[State.H] - r)
 

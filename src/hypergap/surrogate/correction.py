@@ -134,6 +134,10 @@ class LocalCorrection(Record):
         # the four Q evaluated in one call (not a field: eq and records see the mapping)
         object.__setattr__(self, "_set", PolynomialSet.of(
             [coefs.get(k, Polynomial.zero()) for k in COEFFICIENT_NAMES]))
+        # (centre, half-width, ramp) per variable as floats, for values_point
+        object.__setattr__(self, "_plateaus", tuple(zip(self.center.tolist(),
+                                                        self.half_width.tolist(),
+                                                        self.ramp.tolist())))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, LocalCorrection):
@@ -148,17 +152,42 @@ class LocalCorrection(Record):
         return [(np.asarray(x, dtype=float) - c) / a
                 for x, c, a in zip(args, self.center, self.half_width)]
 
+    def _plateaus_of(self, args) -> tuple[np.ndarray, np.ndarray]:
+        """The five plateau factors and their derivatives, (..., 5) each, from one
+        :func:`smooth_plateau` call on the stacked variables (elementwise: the same values as
+        five calls)."""
+        return smooth_plateau(np.stack(args, axis=-1), self.center, self.half_width, self.ramp)
+
     def window(self, alpha, delta_e, mach, phi, altitude) -> tuple[np.ndarray, np.ndarray]:
         """w(x) and its gradient (..., 5) [1/unit of each variable] (broadcast)."""
         args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                      for v in (alpha, delta_e, mach, phi, altitude)))
-        parts = [smooth_plateau(x, c, a, r)
-                 for x, c, a, r in zip(args, self.center, self.half_width, self.ramp)]
-        w = np.prod([p[0] for p in parts], axis=0)
-        grad = np.stack([np.prod([parts[i][0] if i != j else parts[j][1]
-                                  for i in range(_N_VAR)], axis=0) for j in range(_N_VAR)],
-                        axis=-1)
-        return w, grad
+        w5, dw5 = self._plateaus_of(args)
+        grad = np.stack([_product([w5[..., i] if i != j else dw5[..., j]
+                                   for i in range(_N_VAR)]) for j in range(_N_VAR)], axis=-1)
+        return _product([w5[..., i] for i in range(_N_VAR)]), grad
+
+    def values_point(self, x: np.ndarray) -> np.ndarray:
+        """:meth:`values` at one finite point, shape (4,) (the one-point path of a
+        simulation's right-hand side).
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            (5,) float [rad, rad, -, -, m], finite (checked by the caller).
+
+        Returns
+        -------
+        numpy.ndarray
+            Equal, bit for bit, to ``values(*x)``: the same plateau arithmetic on Python
+            floats (``min``/``max`` are ``np.clip`` on a finite value), the window's product
+            in the same order and :meth:`PolynomialSet.evaluate_point` of u.
+        """
+        w = 1.0
+        for xj, (c, a, r) in zip(x.tolist(), self._plateaus):
+            t = min(max((abs(xj - c) - a) / r, 0.0), 1.0)
+            w *= 1.0 - t * t * (3.0 - 2.0 * t)  # left to right, as _product
+        return w * self._set.evaluate_point((x - self.center) / self.half_width)
 
     def evaluate(self, name: str, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """w(x) Q(u) of coefficient ``name`` (0 if it has no correction), broadcast."""
@@ -172,7 +201,8 @@ class LocalCorrection(Record):
         """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4) (one window, one polynomial-set call)."""
         args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                      for v in (alpha, delta_e, mach, phi, altitude)))
-        w, _ = self.window(*args)
+        w5, _ = self._plateaus_of(args)
+        w = _product([w5[..., i] for i in range(_N_VAR)])
         return w[..., None] * self._set.evaluate(*self._u(args))
 
     def gradients(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
@@ -184,6 +214,15 @@ class LocalCorrection(Record):
         g = (w[..., None, None] * self._set.gradient(*u) / self.half_width
              + self._set.evaluate(*u)[..., None] * dw[..., None, :])
         return np.moveaxis(g, -2, 0)
+
+
+def _product(factors: list[np.ndarray]) -> np.ndarray:
+    """f_0 f_1 ... f_4, multiplied left to right (the order of ``np.prod`` over a leading
+    axis, which :meth:`LocalCorrection.values_point` also uses)."""
+    out = factors[0]
+    for f in factors[1:]:
+        out = out * f
+    return out
 
 
 def _index(name: str) -> int:

@@ -186,6 +186,25 @@ class ModelFile(Record):
             values = values + self.correction.values(alpha, delta_e, mach, phi, altitude)
         return AeroCoefficients(*(values[..., i] for i in range(4)))
 
+    def evaluate_point(self, x: np.ndarray, q_hat: float = 0.0) -> np.ndarray:
+        """(CL, CD, Cm, CT) at one point, shape (4,): the one-point path of a simulation's
+        right-hand side, equal bit for bit to :meth:`evaluate` there (the same polynomial
+        sums, :meth:`PolynomialSet.evaluate_point`, and correction,
+        :meth:`LocalCorrection.values_point`).
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            (5,) float [alpha rad, delta_e rad, mach -, phi -, altitude m], finite.
+        q_hat : float
+            Non-dimensional pitch rate q c_bar / (2 V) [-].
+        """
+        both = self._polynomials.evaluate_point(x)  # (8,)
+        values = both[:4] + q_hat * both[4:]
+        if self.correction is not None:
+            values = values + self.correction.values_point(x)
+        return values
+
     def gradient(self, alpha, delta_e, mach, phi, altitude, q_hat=0.0) -> np.ndarray:
         """Exact partial derivatives w.r.t. the five flight variables at fixed q_hat, shape
         ``(4, ..., 5)`` (coefficient, points, variable)."""

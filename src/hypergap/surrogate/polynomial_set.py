@@ -5,6 +5,10 @@ trim or simulation loop; at one flight condition a :class:`~hypergap.surrogate.P
 call costs its per-call overhead (broadcasting, a few array operations per variable), eight
 times over.  :class:`PolynomialSet` computes the union of the polynomials' monomials once and
 multiplies it by the (n_monomials, k) coefficient matrix: the same sums, one call.
+
+:meth:`PolynomialSet.evaluate_point` is the one-point path of a simulation's right-hand side:
+the same monomials and sums (bit-identical to :meth:`~PolynomialSet.evaluate` at one point),
+from a single (n_monomials, 5) power table instead of per-variable broadcasting.
 """
 
 from __future__ import annotations
@@ -61,6 +65,11 @@ class PolynomialSet:
         out = cls(powers, coef)
         object.__setattr__(out, "_tables", _power_tables(powers))
         object.__setattr__(out, "_negative_mach", bool(np.any(powers[:, MACH_INDEX] < 0)))
+        # the one-point tables: |powers| as floats (a zero power gives 1, also for NaN) and
+        # the entries whose power is negative (taken as the reciprocal of the positive one)
+        object.__setattr__(out, "_abs_powers", np.abs(powers).astype(float))
+        object.__setattr__(out, "_negative", powers < 0)
+        object.__setattr__(out, "_any_negative", bool(np.any(powers < 0)))
         if gradient:
             derived = []
             for c, pw in columns:  # column order: polynomial, then variable
@@ -87,6 +96,31 @@ class PolynomialSet:
         """
         args = stack_variables((alpha, delta_e, mach, phi, altitude), self._negative_mach)
         return _evaluate(self.coefficients, self.powers, args, self._tables)
+
+    def evaluate_point(self, x: np.ndarray) -> np.ndarray:
+        """Values of the k polynomials at one point, shape (k,).
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            (5,) float [alpha rad, delta_e rad, mach -, phi -, altitude m], finite (the
+            caller's check: a simulation validates its state once per right-hand side); a
+            Mach <= 0 is refused when a monomial has a negative Mach power.
+
+        Returns
+        -------
+        numpy.ndarray
+            Equal, bit for bit, to ``evaluate(*x)``: each monomial is the product of the
+            same powers in variable order (a power 0 contributes an exact 1.0) and the sum is
+            the same (1, n_monomials) @ (n_monomials, k) product.
+        """
+        if self._negative_mach and not x[MACH_INDEX] > 0.0:
+            stack_variables(x, True)  # raises the InputError naming Mach
+        xp = x ** self._abs_powers  # (n_monomials, 5)
+        if self._any_negative:
+            np.divide(1.0, xp, out=xp, where=self._negative)
+        mono = xp[:, 0] * xp[:, 1] * xp[:, 2] * xp[:, 3] * xp[:, 4]
+        return (mono[None, :] @ self.coefficients)[0]
 
     def gradient(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """Exact partial derivatives of the k polynomials with respect to the five variables,
