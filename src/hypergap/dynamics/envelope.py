@@ -16,7 +16,14 @@ import numpy as np
 
 from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.linearize import StateSet, linearize_arrays, make_statespace
-from hypergap.dynamics.trim import TrimBounds, TrimPoint, TrimSolution, TrimStatus, solve_trim
+from hypergap.dynamics.trim import (
+    TOLERANCE,
+    TrimBounds,
+    TrimPoint,
+    TrimSolution,
+    TrimStatus,
+    solve_trim,
+)
 from hypergap.validation import InputError, check_array, check_range, readonly
 
 __all__ = ["EnvelopeLinearization", "TrimTable", "linearize_envelope", "trim_envelope",
@@ -187,7 +194,7 @@ def trim_envelope(model, machs, altitudes, *, bounds: TrimBounds | None = None,
 @single_blas_threaded
 def trim_sequence(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_rate=0.0,
                   phi=None, bounds: TrimBounds | None = None, guess=None, max_passes: int = 8,
-                  restart: bool = True) -> TrimSolution:
+                  restart: bool = True, progress=None) -> TrimSolution:
     """Trim a sequence of flight conditions (a trajectory, an ascent plan, Table 2's points).
 
     All points are solved in one vectorized :func:`hypergap.dynamics.trim.solve_trim` call;
@@ -211,6 +218,9 @@ def trim_sequence(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gam
         Continuation passes.
     restart : bool
         Lattice restarts for the points a guess and the continuation leave unsolved.
+    progress : callable, optional
+        ``progress(done, N)``: points trimmed so far, during the first solve (see
+        :func:`~hypergap.dynamics.trim.solve_trim`) and once at the end.
 
     Returns
     -------
@@ -218,7 +228,8 @@ def trim_sequence(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gam
         In the broadcast (flattened) order.
     """
     sol = solve_trim(model, velocity, altitude, gamma, acceleration=acceleration,
-                     gamma_rate=gamma_rate, phi=phi, bounds=bounds, guess=guess)
+                     gamma_rate=gamma_rate, phi=phi, bounds=bounds, guess=guess,
+                     progress=progress)
     sol = _retry_from_neighbours(model, sol, (sol.size, 1), bounds, max_passes)
     left = np.flatnonzero(np.isin(sol.status, (TrimStatus.NOT_CONVERGED,
                                                 TrimStatus.INFEASIBLE)))
@@ -226,14 +237,17 @@ def trim_sequence(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gam
         new = sol.resolve(model, left, bounds=bounds)
         keep = new.scaled_residual < sol.scaled_residual[left]
         sol = sol.updated(left[keep], new.take(keep))
+    if progress is not None:
+        progress(int(np.count_nonzero(sol.scaled_residual <= TOLERANCE)), sol.size)
     return sol
 
 
 def trim_points(model, velocity, altitude, gamma=0.0, *, bounds: TrimBounds | None = None,
-                guess=None, max_passes: int = 8) -> tuple[TrimPoint, ...]:
-    """:func:`trim_sequence` of steady flight as one :class:`TrimPoint` per condition."""
+                guess=None, max_passes: int = 8, progress=None) -> tuple[TrimPoint, ...]:
+    """:func:`trim_sequence` of steady flight as one :class:`TrimPoint` per condition
+    (``progress(done, N)``: points trimmed so far, as :func:`trim_sequence`)."""
     sol = trim_sequence(model, velocity, altitude, gamma, bounds=bounds, guess=guess,
-                        max_passes=max_passes)
+                        max_passes=max_passes, progress=progress)
     return tuple(sol.point(i) for i in range(sol.size))
 
 

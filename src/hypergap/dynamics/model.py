@@ -43,7 +43,8 @@ import numpy as np
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics.differences import as_stack as _as_stack
 from hypergap.dynamics.differences import central_difference, forward_difference
-from hypergap.model.full import INPUT_LIMITS, RateDerivatives
+from hypergap.model.full import INPUT_LIMITS, FullModel, RateDerivatives
+from hypergap.propulsion import scramjet_performance
 from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
 from hypergap.vocabulary import VARIABLES, AeroCoefficients, EarthModel, VehicleConstants
@@ -418,7 +419,48 @@ class _FullModelAdapter:
         self.hard_limits = _full_model_limits()
 
     def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
+        """The full model's coefficients; for :class:`hypergap.model.FullModel`, its panel
+        aerodynamics (CL, CD, Cm: 97 % of the cost, independent of phi) once per distinct
+        (alpha, delta_e, mach, altitude) and the scramjet's C_T (independent of delta_e) at
+        every point (:meth:`_separated`)."""
+        if isinstance(self.full_model, FullModel):
+            c = self._separated(alpha, delta_e, mach, phi, altitude)
+            if c is not None:
+                return c
         return self.full_model.evaluate(alpha, delta_e, mach, phi, altitude).coefficients
+
+    def _separated(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients | None:
+        """Coefficients from the distinct aerodynamic conditions, or None when none repeats.
+
+        A trim's start lattice (alpha x delta_e x phi) and its central-difference stencil
+        (the phi steps) repeat the aerodynamic condition at several phi: the panel loads are
+        computed once per distinct condition (the same :meth:`FullModel.evaluate`, on fewer
+        points; its values agree with the all-points call to rounding, ~1e-16, the panel sums
+        being chunked by the number of conditions) and C_T = 2 F_T / (rho V^2 S_cap) comes
+        from :func:`hypergap.propulsion.scramjet_performance` at every point, as in
+        ``FullModel.evaluate``.
+        """
+        try:
+            arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                         (alpha, delta_e, mach, phi, altitude)))
+        except ValueError:
+            return None  # FullModel.evaluate names the problem
+        shape = arrs[0].shape
+        a, d, m, p, h = (x.reshape(-1) for x in arrs)
+        key = np.stack([a, d, m, h], axis=-1)
+        if key.shape[0] < 2 or not np.all(np.isfinite(key)):
+            return None
+        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+        if first.size == key.shape[0]:
+            return None
+        check_range("phi", p, *INPUT_LIMITS["phi"])  # the other four: in the distinct rows
+        full = self.full_model
+        c = full.evaluate(a[first], d[first], m[first], p[first], h[first]).coefficients
+        inverse = inverse.reshape(-1)
+        ct = scramjet_performance(full.flowpath, m, a, p, h, full.combustion).thrust_coefficient
+        return AeroCoefficients(*(np.asarray(v, dtype=float)[inverse].reshape(shape)
+                                  for v in (c.CL, c.CD, c.Cm)),
+                                CT=np.asarray(ct, dtype=float).reshape(shape))
 
 
 class _DampedFullModelAdapter(_FullModelAdapter):

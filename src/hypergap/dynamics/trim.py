@@ -37,6 +37,7 @@ Every point gets a :class:`TrimStatus` and a message; nothing fails silently.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -240,7 +241,8 @@ def _start_guess(guess, n: int) -> np.ndarray:
 @single_blas_threaded
 def solve_trim(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_rate=0.0,
                phi=None, bounds: TrimBounds | None = None, guess=None, max_iter: int = 60,
-               tol: float = TOLERANCE, starts: int = LATTICE_STARTS) -> TrimSolution:
+               tol: float = TOLERANCE, starts: int = LATTICE_STARTS,
+               progress: Callable[[int, int], None] | None = None) -> TrimSolution:
     """Vectorized trim of N flight conditions (see the module docstring for the method).
 
     Parameters
@@ -268,6 +270,10 @@ def solve_trim(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_
         Without a guess: lattice starts tried per point. Points whose solve leaves a residual
         (INFEASIBLE or NOT_CONVERGED) are re-solved, vectorized over those points only, from
         their next lattice candidate; the result with the least residual is kept.
+    progress : callable, optional
+        ``progress(done, N)``: points trimmed so far (scaled residual <= ``tol``), once
+        before the start search and after each iteration of every start; it does not change
+        the solve.
 
     Returns
     -------
@@ -300,18 +306,25 @@ def solve_trim(model, velocity, altitude, gamma=0.0, *, acceleration=0.0, gamma_
                                                       veh.reference_length))], axis=-1)
     prob = TrimProblem(velocity=v, altitude=h, gamma=gam, acceleration=acc, gamma_rate=gdot,
                        scale=scale, lo=lo, hi=hi, phi_fixed=phi_v is not None)
+    if progress is not None:
+        progress(0, n)
     if z0 is None:
         cands = lattice_starts(model, prob, k=int(starts))
     else:
         cands = np.clip(z0, lo, hi)[:, None, :]
-    z, r, cost, iters = levenberg_marquardt(model, prob, cands[:, 0], max_iter, tol)
     w = prob.weight
+
+    def trimmed(others: int):  # progress of a solve of the points not among ``others``
+        return None if progress is None else (lambda k: progress(others + k, n))
+
+    z, r, cost, iters = levenberg_marquardt(model, prob, cands[:, 0], max_iter, tol,
+                                            trimmed(0))
     for t in range(1, cands.shape[1]):
         left = np.flatnonzero(~(np.max(np.abs(r * w), axis=-1) <= tol))
         if left.size == 0:
             break
         zt, rt, ct, it = levenberg_marquardt(model, prob.take(left), cands[left, t], max_iter,
-                                             tol)
+                                             tol, trimmed(n - left.size))
         iters[left] += it
         better = ct < cost[left]
         sel = left[better]

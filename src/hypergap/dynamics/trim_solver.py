@@ -210,8 +210,11 @@ def lattice_starts(model, p: TrimProblem, k: int = LATTICE_STARTS,
     return z[rows_n[:, None], picks]
 
 
-def levenberg_marquardt(model, p: TrimProblem, z, max_iter: int, tol: float):
+def levenberg_marquardt(model, p: TrimProblem, z, max_iter: int, tol: float, trimmed=None):
     """Projected Levenberg-Marquardt from ``z`` (N, 3).
+
+    ``trimmed(k)``, if given, is called after each iteration with the number k of points
+    trimmed so far (scaled residual <= ``tol``).
 
     Returns z, the scaled residuals of all three equations, the cost (over the imposed ones)
     and the iterations used per point. Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
@@ -268,7 +271,10 @@ def levenberg_marquardt(model, p: TrimProblem, z, max_iter: int, tol: float):
         if refresh.size:
             r[refresh], j[refresh] = residuals(model, p.take(refresh), z[refresh])
             fresh[refresh] = True
-        done = done | (np.max(np.abs(r * w), axis=-1) <= tol) | stalled
+        small = np.max(np.abs(r * w), axis=-1) <= tol
+        done = done | small | stalled
+        if trimmed is not None:
+            trimmed(int(np.count_nonzero(small)))
     return z, r, cost, iters
 
 

@@ -83,14 +83,12 @@ def _full_trim_job(cfg: RunConfig, full: FullModel) -> StageJob:
 
     It reads only the full model, so it runs beside the stages after the controllers."""
     settings = {"envelope": cfg.section_settings("envelope"), "earth": cfg.run.earth}
-    step = "full-model trim: Table 2 points"
+    step = "full-model trim: Table 2 points trimmed"
 
     def compute(progress) -> TrimRows:
-        progress(step, 0, 1)
-        rows = TrimRows(stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth),
-                                      cfg, modes=False))
-        progress(step, 1, 1)
-        return rows
+        return TrimRows(stages.table2(FlightModel.from_full_model(full, earth=cfg.run.earth),
+                                      cfg, modes=False, progress=lambda i, n: progress(
+                                          step, i, n)))
 
     return StageJob("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows,
                     cost=FULL_TRIM_COST)

@@ -132,13 +132,16 @@ def table_points(cfg: RunConfig) -> list[tuple[float, float, tuple[float, float,
     return out
 
 
-def table2(model: FlightModel, cfg: RunConfig, *, modes: bool = True) -> tuple[TrimRow, ...]:
+def table2(model: FlightModel, cfg: RunConfig, *, modes: bool = True,
+           progress=None) -> tuple[TrimRow, ...]:
     """Level trim (and modal analysis) at the :func:`table_points`, one
-    :func:`hypergap.dynamics.trim_points` sequence (vectorized, with continuation)."""
+    :func:`hypergap.dynamics.trim_points` sequence (vectorized, with continuation);
+    ``progress(done, total)``: points trimmed so far (:func:`hypergap.dynamics.solve_trim`)."""
     points = table_points(cfg)
     machs, alts, published = zip(*points)
     velocity = OperatingPoint.from_mach(np.array(machs), np.array(alts)).velocity
-    trims = trim_points(model, velocity, np.array(alts), bounds=trim_bounds(cfg))
+    trims = trim_points(model, velocity, np.array(alts), bounds=trim_bounds(cfg),
+                        progress=progress)
     return tuple(
         TrimRow(mach, h, tp, modal_analysis(linearize(model, tp, states=StateSet.FLIGHT))
                 if modes and tp.ok else None, paper_row)
