@@ -16,7 +16,18 @@ The law and the actuator model are those of :func:`~hypergap.flightcontrol.simul
   non-finite state) is frozen (its derivative is zero from then on) instead of ending the
   integration, and reported as diverged (ratio ``inf``);
 - the step-size control sees the RMS of all N flights' error estimates, so the tolerances are
-  divided by sqrt(N): the error of any one flight is held to what its own run would allow.
+  divided by sqrt(N): the error of any one flight is held to what its own run would allow;
+- the integrator is Radau IIA of order 5 (implicit, L-stable; Hairer & Wanner, *Solving
+  Ordinary Differential Equations II*, 2nd ed., 1996, section IV.8; ``solve_ivp`` "Radau")
+  with the block-diagonal Jacobian sparsity of independent flights (one 8 x 8 block each,
+  so a finite-difference Jacobian costs 8 right-hand sides whatever N).  The explicit RK45
+  of a single run is held by its stability limit, not its accuracy: the elevon's first-order
+  lag (tau = 0.05 s, eigenvalue -1/tau) bounds its step by about 3.3 tau = 0.165 s (the
+  measured mean step of a 120 s hold is 0.164 s), so it takes about 730 steps of six
+  right-hand sides per hold where Radau's steps follow the error estimate.  On the default
+  run's boundary validation the growth ratios of the two integrators agree to 6e-7
+  relative, with the same divergence decisions and the same boundaries, at 0.35 of the CPU
+  time (docs/robustness.md, benchmarks/bench_ascent_robustness.py).
 """
 
 from __future__ import annotations
@@ -25,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.sparse import block_diag
 
 from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.eom import derivatives
@@ -144,9 +156,9 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
     abort_altitude_error : float
         Altitude deviation from the trim at which a flight is stopped as diverged [m].
     rtol, max_step : float
-        Relative tolerance and largest step of one flight (``solve_ivp`` RK45, the defaults of
+        Relative tolerance and largest step of one flight (the defaults of
         :func:`~hypergap.flightcontrol.simulate_ascent`); the stacked system uses rtol and the
-        absolute tolerances divided by sqrt(N).
+        absolute tolerances divided by sqrt(N), integrated by Radau IIA (module docstring).
     samples : int
         Output samples over the hold (the ratio is taken on them).
 
@@ -176,9 +188,11 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
     y0[:, :5] += off
     shrink = 1.0 / np.sqrt(batch.n)
     t_eval = np.linspace(0.0, hold, int(samples) + 1)
-    sol = solve_ivp(batch, (0.0, hold), y0.ravel(), method="RK45", t_eval=t_eval,
+    # independent flights: the Jacobian is block diagonal, one (width x width) block each
+    sparsity = block_diag([np.ones((batch.width, batch.width))] * batch.n, format="csc")
+    sol = solve_ivp(batch, (0.0, hold), y0.ravel(), method="Radau", t_eval=t_eval,
                     rtol=rtol * shrink, atol=np.tile(_ATOL[:batch.width], batch.n) * shrink,
-                    max_step=max_step)
+                    max_step=max_step, jac_sparsity=sparsity)
     y = sol.y.T.reshape(sol.t.size, batch.n, batch.width)
     aborted = ~np.all(batch.alive(y), axis=0) | (sol.status != 0)
     scale = np.where(np.abs(off) > 0, np.abs(off), np.inf)
