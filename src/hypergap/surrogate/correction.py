@@ -64,9 +64,13 @@ def smooth_plateau(x, center: float, half_width: float, ramp: float
     """
     d = np.asarray(x, dtype=float) - center
     t = np.clip((np.abs(d) - half_width) / ramp, 0.0, 1.0)
-    w = 1.0 - t * t * (3.0 - 2.0 * t)
     dw = -6.0 * t * (1.0 - t) / ramp * np.sign(d)
-    return w, dw
+    return _smoothstep_down(t), dw
+
+
+def _smoothstep_down(t):
+    """1 - (3 t^2 - 2 t^3) of the ramp coordinate t in [0, 1] (the window's ramp)."""
+    return 1.0 - t * t * (3.0 - 2.0 * t)
 
 
 def total_degree_powers(degree: int, transverse_degree: int | None = None,
@@ -185,8 +189,7 @@ class LocalCorrection(Record):
         """
         w = 1.0
         for xj, (c, a, r) in zip(x.tolist(), self._plateaus):
-            t = min(max((abs(xj - c) - a) / r, 0.0), 1.0)
-            w *= 1.0 - t * t * (3.0 - 2.0 * t)  # left to right, as _product
+            w *= _smoothstep_down(min(max((abs(xj - c) - a) / r, 0.0), 1.0))  # as _product
         return w * self._set.evaluate_point((x - self.center) / self.half_width)
 
     def evaluate(self, name: str, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
@@ -198,12 +201,19 @@ class LocalCorrection(Record):
         return self.gradients(alpha, delta_e, mach, phi, altitude)[_index(name)]
 
     def values(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4) (one window, one polynomial-set call)."""
+        """w(x) Q(u) of (CL, CD, Cm, CT), shape (..., 4) (one window, one polynomial-set call).
+
+        The window's values only (not its gradient) and u = (x - c) / a from the same
+        differences x - c, on the stacked variables: the arithmetic of :meth:`window` and
+        :meth:`_u`, element by element, in fewer array operations.
+        """
         args = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                      for v in (alpha, delta_e, mach, phi, altitude)))
-        w5, _ = self._plateaus_of(args)
+        d = np.stack(args, axis=-1) - self.center
+        w5 = _smoothstep_down(np.clip((np.abs(d) - self.half_width) / self.ramp, 0.0, 1.0))
         w = _product([w5[..., i] for i in range(_N_VAR)])
-        return w[..., None] * self._set.evaluate(*self._u(args))
+        u = d / self.half_width
+        return w[..., None] * self._set.evaluate(*(u[..., j] for j in range(_N_VAR)))
 
     def gradients(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
         """Exact gradients of w(x) Q(u) of (CL, CD, Cm, CT), shape (4, ..., 5)."""
