@@ -14,8 +14,10 @@ import numpy as np
 
 from benchmarks._harness import Measurement, best_cpu_time, best_time, peak_traced_mib
 from hypergap.dynamics import load_model
+from hypergap.dynamics.eom import derivatives, derivatives_point
 from hypergap.dynamics.linearize import StateSet, linearize_arrays
 from hypergap.flightcontrol import ActuatorLimits, design_lqi, simulate_ascent
+from hypergap.flightcontrol.simulate import _Loop, _Reference
 from hypergap.guidance import (
     ConstantDynamicPressurePhase,
     ConstantMachPhase,
@@ -73,4 +75,19 @@ def run() -> list[Measurement]:
                                                     progress=lambda d, n: None), repeat=2)
     out.append(Measurement("simulate_ascent CPU time with / without progress", counted / plain,
                            "-", "< 1.1", counted / plain < 1.1))
+    # issue 14: the one-point right-hand side against the vectorized equations at one point
+    loop = _Loop(model, _Reference(plan), ActuatorLimits(), None, None, 2000.0)
+    rhs = loop.rhs(k)
+    y = np.concatenate([plan.states[5], [0.1, 1.0, plan.delta_e[5]]])
+    x, u = plan.states[5], plan.inputs[5]
+    n = 2000
+    per_call = {name: best_cpu_time(lambda f=f: [f() for _ in range(n)], repeat=3) / n * 1e6
+                for name, f in (("closed-loop right-hand side (one-point path)",
+                                 lambda: rhs(10.0, y)),
+                                ("derivatives_point, one state", lambda: derivatives_point(
+                                    model, x, u)),
+                                ("derivatives (vectorized) at one state", lambda: derivatives(
+                                    model, x, u)))}
+    for name, us in per_call.items():
+        out.append(Measurement(f"{name}, CPU per call", us, "us"))
     return out

@@ -107,7 +107,7 @@ def run() -> list[Measurement]:
         res["nl"] = nonlinear_boundary(
             model, lqi, tp.velocity, tp.altitude, Axis.ALTITUDE, bounds=bounds,
             actuator=ActuatorLimits(), max_deviation=3000.0, step=150.0, precision=10.0,
-            hold_time=120.0, hint=(lin.increase, lin.decrease), guess=guess[0])
+            hold_time=120.0, guess=guess[0])
 
     t = best_time(nonlinear, repeat=1)
     nl = res["nl"]

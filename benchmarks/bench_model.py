@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from benchmarks._harness import Measurement, best_time, peak_traced_mib
+from benchmarks._harness import Measurement, best_cpu_time, best_time, peak_traced_mib
 
 N_CONDITIONS = 2000
 
@@ -36,6 +36,19 @@ def run() -> list[Measurement]:
     t_eval = best_time(lambda: model.evaluate(a, d, m, p, h), repeat=3)
     t_eng = best_time(lambda: scramjet_performance(model.flowpath, m, a, p, h), repeat=3)
     mem = peak_traced_mib(lambda: model.evaluate(a, d, m, p, h))
+    # issue 14: a trim's start lattice (5 alpha x 5 delta_e x 5 phi at one Mach, altitude)
+    # through the flight model, whose adapter computes the panels once per distinct
+    # (alpha, delta_e, mach, altitude), against FullModel.evaluate on all 125 conditions
+    from hypergap.dynamics import FlightModel
+
+    deg = np.pi / 180.0
+    la, ld, lp = (g.ravel() for g in np.meshgrid(np.linspace(-2, 8, 5) * deg,
+                                                  np.linspace(-20, 20, 5) * deg,
+                                                  np.linspace(0.0, 1.0, 5), indexing="ij"))
+    lm, lh = np.full(la.size, 7.0), np.full(la.size, 27e3)
+    flight = FlightModel.from_full_model(model)
+    t_lat = best_cpu_time(lambda: flight.evaluate(la, ld, lm, lp, lh), repeat=2)
+    t_all = best_cpu_time(lambda: model.evaluate(la, ld, lm, lp, lh), repeat=2)
     panels = model.n_fixed_panels + model.n_moving_panels
     return [
         Measurement(f"FullModel.evaluate, {N_CONDITIONS} conditions, {panels} panels "
@@ -44,4 +57,8 @@ def run() -> list[Measurement]:
         Measurement("FullModel.from_config (default vehicle)", t_build, "s"),
         Measurement(f"FullModel.evaluate peak traced memory, {N_CONDITIONS} conditions", mem,
                     "MiB"),
+        Measurement("trim lattice (125 conditions, 25 distinct aerodynamic): FlightModel "
+                    "CPU", t_lat, "s", f"< {t_all / 3:.3g} s (1/3 of FullModel.evaluate)",
+                    t_lat < t_all / 3),
+        Measurement("trim lattice, FullModel.evaluate on all 125 conditions: CPU", t_all, "s"),
     ]
