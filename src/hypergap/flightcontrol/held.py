@@ -27,7 +27,7 @@ The law and the actuator model are those of :func:`~hypergap.flightcontrol.simul
   right-hand sides per hold where Radau's steps follow the error estimate.  On the default
   run's boundary validation the growth ratios of the two integrators agree to 6e-7
   relative, with the same divergence decisions and the same boundaries, at 0.35 of the CPU
-  time (docs/robustness.md, benchmarks/bench_ascent_robustness.py).
+  time (docs/control.md, benchmarks/bench_sim_stages.py).
 """
 
 from __future__ import annotations
