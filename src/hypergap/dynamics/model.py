@@ -33,18 +33,20 @@ spherical gravity is the one the atmosphere's geopotential altitude is built on.
 
 from __future__ import annotations
 
-import types
-from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol, runtime_checkable
+from typing import Any
 
 import numpy as np
 
 from hypergap.atmosphere import standard_atmosphere
 from hypergap.dynamics.differences import as_stack as _as_stack
 from hypergap.dynamics.differences import central_difference, forward_difference
-from hypergap.model.full import INPUT_LIMITS, FullModel, RateDerivatives
-from hypergap.propulsion import scramjet_performance
+from hypergap.dynamics.domain import normalize_domain
+from hypergap.dynamics.full_adapter import (
+    DampedFullModel,
+    _DampedFullModelAdapter,
+    _FullModelAdapter,
+)
 from hypergap.units import G0
 from hypergap.validation import InputError, as_enum, check_range
 from hypergap.vocabulary import VARIABLES, AeroCoefficients, EarthModel, VehicleConstants
@@ -70,55 +72,6 @@ class DerivativeMethod:
     ANALYTIC = "analytic"
     COMPLEX_STEP = "complex-step"
     CENTRAL_DIFFERENCE = "central-difference"
-
-
-def _pair(name: str, value) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
-    except (TypeError, ValueError) as exc:
-        raise InputError(name, f"{name} must be a (low, high) pair, got {value!r}") from exc
-    if not (np.isfinite(lo) and np.isfinite(hi)) or lo > hi:
-        raise InputError(name, f"{name} = ({lo}, {hi}) must be finite with low <= high")
-    return lo, hi
-
-
-def normalize_domain(domain) -> Mapping[str, tuple[float, float]]:
-    """Turn a domain description into a read-only mapping ``variable -> (low, high)``.
-
-    Accepted: ``None`` (empty), a mapping from variable names to pairs, an object with a
-    ``bounds`` mapping, an object with one attribute per variable (a pair, or an object with
-    ``low``/``high`` or ``lo``/``hi``), or an object with ``lower``/``upper`` sequences in the
-    order of :data:`hypergap.vocabulary.VARIABLES`.
-    """
-    if domain is None:
-        return types.MappingProxyType({})
-    if isinstance(domain, Mapping):
-        items = dict(domain)
-    elif isinstance(getattr(domain, "bounds", None), Mapping):
-        items = dict(domain.bounds)
-    elif hasattr(domain, "lower") and hasattr(domain, "upper"):
-        items = {v: (lo, hi) for v, lo, hi in zip(VARIABLES, domain.lower, domain.upper)}
-    else:
-        items = {}
-        for v in VARIABLES:
-            if not hasattr(domain, v):
-                continue
-            b = getattr(domain, v)
-            if b is None:
-                continue
-            for lo_n, hi_n in (("low", "high"), ("lo", "hi"), ("lower", "upper")):
-                if hasattr(b, lo_n) and hasattr(b, hi_n):
-                    b = (getattr(b, lo_n), getattr(b, hi_n))
-                    break
-            items[v] = b
-    out = {}
-    for key, val in items.items():
-        if key not in VARIABLES:
-            raise InputError("domain", f"domain variable {key!r} is not one of {list(VARIABLES)}")
-        if val is None:
-            continue
-        out[key] = _pair(f"domain.{key}", val)
-    return types.MappingProxyType(out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -390,130 +343,6 @@ class FlightModel:
                 v = np.asarray(val, dtype=float)
                 ok &= (v >= b[0] * (1 - 1e-12)) & (v <= b[1] * (1 + 1e-12))
         return ok
-
-
-@runtime_checkable
-class DampedFullModel(Protocol):
-    """What :meth:`FlightModel.from_full_model` needs for pitch damping: the
-    :meth:`hypergap.model.FullModel.rate_derivatives` method."""
-
-    def rate_derivatives(self, alpha, delta_e, mach) -> RateDerivatives:
-        """CL_q, Cm_q at (alpha, delta_e, mach)."""
-
-
-class _FullModelAdapter:
-    """Present :class:`hypergap.model.FullModel` (or a stand-in with ``evaluate`` returning a
-    result with ``.coefficients``) as a rate-independent coefficient object."""
-
-    def __init__(self, full_model) -> None:
-        self.full_model = full_model
-        vc = getattr(full_model, "vehicle_constants", None)
-        if vc is None:
-            # evaluate once at a representative point to read the constants
-            dom = normalize_domain(getattr(full_model, "domain", None))
-            mid = [0.5 * sum(dom[v]) if v in dom else d for v, d in
-                   zip(VARIABLES, (0.03, 0.0, 6.0, 0.5, 25000.0))]
-            vc = full_model.evaluate(*mid).vehicle_constants
-        self.vehicle = vc
-        self.domain = getattr(full_model, "domain", None)
-        self.hard_limits = _full_model_limits()
-
-    def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
-        """The full model's coefficients; for :class:`hypergap.model.FullModel`, its panel
-        aerodynamics (CL, CD, Cm: 97 % of the cost, independent of phi) once per distinct
-        (alpha, delta_e, mach, altitude) and the scramjet's C_T (independent of delta_e) at
-        every point (:meth:`_separated`)."""
-        if isinstance(self.full_model, FullModel):
-            c = self._separated(alpha, delta_e, mach, phi, altitude)
-            if c is not None:
-                return c
-        return self.full_model.evaluate(alpha, delta_e, mach, phi, altitude).coefficients
-
-    def _separated(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients | None:
-        """Coefficients from the distinct aerodynamic conditions, or None when none repeats.
-
-        A trim's start lattice (alpha x delta_e x phi) and its central-difference stencil
-        (the phi steps) repeat the aerodynamic condition at several phi: the panel loads are
-        computed once per distinct condition (the same :meth:`FullModel.evaluate`, on fewer
-        points; its values agree with the all-points call to rounding, ~1e-16, the panel sums
-        being chunked by the number of conditions) and C_T = 2 F_T / (rho V^2 S_cap) comes
-        from :func:`hypergap.propulsion.scramjet_performance` at every point, as in
-        ``FullModel.evaluate``.
-        """
-        try:
-            arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                         (alpha, delta_e, mach, phi, altitude)))
-        except ValueError:
-            return None  # FullModel.evaluate names the problem
-        shape = arrs[0].shape
-        a, d, m, p, h = (x.reshape(-1) for x in arrs)
-        key = np.stack([a, d, m, h], axis=-1)
-        if key.shape[0] < 2 or not np.all(np.isfinite(key)):
-            return None
-        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-        if first.size == key.shape[0]:
-            return None
-        check_range("phi", p, *INPUT_LIMITS["phi"])  # the other four: in the distinct rows
-        full = self.full_model
-        c = full.evaluate(a[first], d[first], m[first], p[first], h[first]).coefficients
-        inverse = inverse.reshape(-1)
-        ct = scramjet_performance(full.flowpath, m, a, p, h, full.combustion).thrust_coefficient
-        return AeroCoefficients(*(np.asarray(v, dtype=float)[inverse].reshape(shape)
-                                  for v in (c.CL, c.CD, c.Cm)),
-                                CT=np.asarray(ct, dtype=float).reshape(shape))
-
-
-class _DampedFullModelAdapter(_FullModelAdapter):
-    """The full model with its pitch damping: C(q_hat) = C + q_hat C_q for CL and Cm, the
-    quasi-steady first-order form of a format-2 model file (docs/pitch-damping.md).
-
-    The rate derivatives come from :meth:`hypergap.model.FullModel.rate_derivatives`; the
-    last :data:`_RATE_CACHE` conditions are kept (a linearization asks for the same
-    condition's rates after its coefficients).
-    """
-
-    def __init__(self, full_model: DampedFullModel) -> None:
-        super().__init__(full_model)
-        # ((key, (CL_q, Cm_q)), ...), newest first; replaced whole (an immutable tuple)
-        self._recent: tuple = ()
-
-    def _rates(self, alpha, delta_e, mach) -> tuple[np.ndarray, np.ndarray]:
-        arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                     (alpha, delta_e, mach)))
-        key = (arrs[0].shape, *(a.tobytes() for a in arrs))
-        for k, v in self._recent:
-            if k == key:
-                return v
-        r = self.full_model.rate_derivatives(*arrs)
-        v = (np.asarray(r.CL_q, dtype=float), np.asarray(r.Cm_q, dtype=float))
-        self._recent = ((key, v),) + self._recent[:_RATE_CACHE - 1]
-        return v
-
-    def evaluate(self, alpha, delta_e, mach, phi, altitude, q_hat=None) -> AeroCoefficients:
-        c = super().evaluate(alpha, delta_e, mach, phi, altitude)
-        if q_hat is None or not np.any(np.asarray(q_hat) != 0.0):
-            return c
-        cl_q, cm_q = self._rates(alpha, delta_e, mach)
-        qh = np.asarray(q_hat, dtype=float)
-        return AeroCoefficients(CL=np.asarray(c.CL) + qh * cl_q, CD=c.CD,
-                                Cm=np.asarray(c.Cm) + qh * cm_q, CT=c.CT)
-
-    def rate_derivatives(self, alpha, delta_e, mach, phi, altitude) -> np.ndarray:
-        """(CL_q, 0, Cm_q, 0) [-], shape (4, ...) over the broadcast of the five inputs."""
-        shape = np.broadcast_shapes(*(np.shape(v) for v in
-                                      (alpha, delta_e, mach, phi, altitude)))
-        cl_q, cm_q = self._rates(alpha, delta_e, mach)
-        z = np.zeros(shape)
-        return np.stack([np.broadcast_to(cl_q, shape), z, np.broadcast_to(cm_q, shape), z])
-
-
-#: Conditions whose rate derivatives a damped full-model adapter keeps.
-_RATE_CACHE = 8
-
-
-def _full_model_limits() -> dict:
-    """Input ranges accepted by :class:`hypergap.model.FullModel` (``model.full.INPUT_LIMITS``)."""
-    return {var: (float(lo), float(hi)) for var, (lo, hi) in INPUT_LIMITS.items()}
 
 
 def load_model(path, *, g: float = G0, earth=EarthModel.FLAT, **kw) -> FlightModel:
