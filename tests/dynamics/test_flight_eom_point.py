@@ -1,14 +1,15 @@
-"""``derivatives_point`` (the one-state right-hand side of a simulation) equals ``derivatives``
-bit for bit on a model file (flat and spherical Earth, hypothesis over states and inputs),
-matches it to rounding through the generic ``evaluate`` fallback, and keeps two exact limits of
-the equations of motion with no aerodynamic force."""
+"""``derivatives_point`` (the one-state right-hand side of a simulation) and
+``derivatives_rows`` (N stacked flights) equal ``derivatives`` bit for bit on a model file
+(flat and spherical Earth, hypothesis over states and inputs), ``derivatives_point`` matches it
+to rounding through the generic ``evaluate`` fallback, and keeps two exact limits of the
+equations of motion with no aerodynamic force."""
 
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hypergap.dynamics import FlightModel
-from hypergap.dynamics.eom import derivatives, derivatives_point
+from hypergap.dynamics.eom import derivatives, derivatives_point, derivatives_rows
 from hypergap.surrogate.modelfile import ModelFile
 from hypergap.surrogate.polynomial import Polynomial
 from hypergap.vocabulary import COEFFICIENT_NAMES, EarthModel, State
@@ -34,6 +35,16 @@ def test_point_derivatives_are_bit_identical(seed, earth):
         x, u = _state(rng)
         # the same operations in the same order on the same coefficients: exact
         np.testing.assert_array_equal(derivatives_point(model, x, u), derivatives(model, x, u))
+
+
+def test_row_derivatives_are_bit_identical():
+    # the stacked flights' path (checked rows, no broadcasting), on column views of a
+    # (N, 8) state as held_flights passes them
+    rng = np.random.default_rng(11)
+    y = np.array([np.concatenate([*_state(rng), [0.0]]) for _ in range(7)])
+    for model in _MODELS.values():
+        np.testing.assert_array_equal(derivatives_rows(model, y[:, :5], y[:, 5:7]),
+                                      derivatives(model, y[:, :5], y[:, 5:7]))
 
 
 def test_point_derivatives_of_a_coefficient_object_without_point_path(rich_model_fd):

@@ -68,8 +68,8 @@ from hypergap.vocabulary import (
     mach_number,
 )
 
-__all__ = ["Forces", "derivatives", "derivatives_point", "forces", "eom_jacobian", "STATE_NAMES",
-           "INPUT_NAMES"]
+__all__ = ["Forces", "derivatives", "derivatives_point", "derivatives_rows", "forces",
+           "eom_jacobian", "STATE_NAMES", "INPUT_NAMES"]
 
 #: Coefficient partials a trim iteration needs: alpha, delta_e, phi.
 _TRIM_VARIABLES = (0, 1, 3)
@@ -166,7 +166,14 @@ def derivatives(model, x, u) -> np.ndarray:
     numpy.ndarray
         [h', V', alpha', theta', q'] in [m/s, m/s^2, rad/s, rad/s, rad/s^2].
     """
-    x, u = _split(x, u)
+    return derivatives_rows(model, *_split(x, u))
+
+
+def derivatives_rows(model, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """:func:`derivatives` of states (N, 5) and inputs (N, 2) already checked by the caller
+    (float arrays of these shapes, finite, V > 0): the right-hand side of N stacked flights,
+    which checks its states once per call.  The same computation without the checks and
+    broadcasting of :func:`derivatives` (equal bit for bit)."""
     f = _forces(model, x, u)
     return _rates(model, x, f.lift, f.drag, f.thrust, f.pitching_moment)
 

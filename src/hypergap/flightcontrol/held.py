@@ -39,7 +39,7 @@ from scipy.integrate import solve_ivp
 from scipy.sparse import block_diag
 
 from hypergap._blas import single_blas_threaded
-from hypergap.dynamics.eom import derivatives
+from hypergap.dynamics.eom import derivatives_rows
 from hypergap.flightcontrol.simulate import ActuatorLimits, _law, _Loop
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import ControlState, State
@@ -113,7 +113,7 @@ class _HeldBatch:
         uc, xp, r, _ = _law(self.ref, self.controller, None, t, x, xe)
         de_c, u = self.loop.applied(y, uc)
         out = np.empty_like(y)
-        out[:, :5] = derivatives(self.model, x, u)
+        out[:, :5] = derivatives_rows(self.model, x, u)  # live or trim rows: checked
         out[:, 5:7] = r - xp[:, [ControlState.V, ControlState.H]]
         if self.loop.rate_limited:
             out[:, 7] = np.clip((de_c - y[:, 7]) / self.act.time_constant,
