@@ -48,8 +48,8 @@ class _FullModelAdapter:
     def evaluate(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients:
         """The full model's coefficients; for :class:`hypergap.model.FullModel`, its panel
         aerodynamics (CL, CD, Cm: 97 % of the cost, independent of phi) once per distinct
-        (alpha, delta_e, mach, altitude) and the scramjet's C_T (independent of delta_e) at
-        every point (:meth:`_separated`)."""
+        (alpha, delta_e, mach, altitude) and the scramjet's C_T (independent of delta_e) once
+        per distinct (alpha, mach, phi, altitude) (:meth:`_separated`)."""
         if isinstance(self.full_model, FullModel):
             c = self._separated(alpha, delta_e, mach, phi, altitude)
             if c is not None:
@@ -57,15 +57,17 @@ class _FullModelAdapter:
         return self.full_model.evaluate(alpha, delta_e, mach, phi, altitude).coefficients
 
     def _separated(self, alpha, delta_e, mach, phi, altitude) -> AeroCoefficients | None:
-        """Coefficients from the distinct aerodynamic conditions, or None when none repeats.
+        """Coefficients from the distinct aerodynamic and propulsive conditions, or None when
+        no aerodynamic condition repeats.
 
-        A trim's start lattice (alpha x delta_e x phi) and its central-difference stencil
-        (the phi steps) repeat the aerodynamic condition at several phi: the panel loads are
-        computed once per distinct condition (the same :meth:`FullModel.evaluate`, on fewer
-        points; its values agree with the all-points call to rounding, ~1e-16, the panel sums
-        being chunked by the number of conditions) and C_T = 2 F_T / (rho V^2 S_cap) comes
-        from :func:`hypergap.propulsion.scramjet_performance` at every point, as in
-        ``FullModel.evaluate``.
+        A trim's start lattice (alpha x delta_e x phi) and its difference stencils (the phi
+        steps; the delta_e steps for the engine) repeat conditions: the panel loads are
+        computed once per distinct (alpha, delta_e, mach, altitude) (the same
+        :meth:`FullModel.evaluate`, on fewer points; its values agree with the all-points
+        call to rounding, ~1e-16, the panel sums being chunked by the number of conditions)
+        and C_T = 2 F_T / (rho V^2 S_cap) once per distinct (alpha, mach, phi, altitude)
+        by :func:`hypergap.propulsion.scramjet_performance`, as ``FullModel.evaluate``
+        computes it (point by point: the same values).
         """
         try:
             arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
@@ -74,20 +76,29 @@ class _FullModelAdapter:
             return None  # FullModel.evaluate names the problem
         shape = arrs[0].shape
         a, d, m, p, h = (x.reshape(-1) for x in arrs)
-        key = np.stack([a, d, m, h], axis=-1)
-        if key.shape[0] < 2 or not np.all(np.isfinite(key)):
+        if a.size < 2 or not all(np.all(np.isfinite(x)) for x in (a, d, m, p, h)):
             return None
-        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-        if first.size == key.shape[0]:
+        first, inverse = _distinct(a, d, m, h)
+        if first.size == a.size:
             return None
         check_range("phi", p, *INPUT_LIMITS["phi"])  # the other four: in the distinct rows
         full = self.full_model
         c = full.evaluate(a[first], d[first], m[first], p[first], h[first]).coefficients
-        inverse = inverse.reshape(-1)
-        ct = scramjet_performance(full.flowpath, m, a, p, h, full.combustion).thrust_coefficient
+        e_first, e_inverse = _distinct(a, m, p, h)
+        ct = np.asarray(scramjet_performance(full.flowpath, m[e_first], a[e_first], p[e_first],
+                                             h[e_first], full.combustion).thrust_coefficient,
+                        dtype=float)
         return AeroCoefficients(*(np.asarray(v, dtype=float)[inverse].reshape(shape)
                                   for v in (c.CL, c.CD, c.Cm)),
-                                CT=np.asarray(ct, dtype=float).reshape(shape))
+                                CT=ct.reshape(-1)[e_inverse].reshape(shape))
+
+
+def _distinct(*columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(index of each distinct row's first occurrence, each row's index into them) of the
+    rows formed by ``columns`` (each (n,))."""
+    _, first, inverse = np.unique(np.stack(columns, axis=-1), axis=0, return_index=True,
+                                  return_inverse=True)
+    return first, inverse.reshape(-1)
 
 
 class _DampedFullModelAdapter(_FullModelAdapter):
