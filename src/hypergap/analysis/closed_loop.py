@@ -11,7 +11,8 @@ import numpy as np
 
 from hypergap.validation import InputError
 
-__all__ = ["closed_loop_matrix", "closed_loop_poles", "is_internally_stable"]
+__all__ = ["closed_loop_matrices", "closed_loop_matrix", "closed_loop_poles",
+           "is_internally_stable"]
 
 
 def _abcd(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -40,11 +41,32 @@ def closed_loop_matrix(plant, controller, sign: int = -1) -> np.ndarray:
     (I - s D_k D) u = s (C_k x_k + D_k C x), which must be invertible (a well-posed loop).
     Zhou, Doyle & Glover, *Robust and Optimal Control* (1996), section 5.3.
     """
+    a, b, c, d = _abcd(plant)
+    return closed_loop_matrices(a[None], b[None], c[None], d[None], controller, sign)[0]
+
+
+def closed_loop_matrices(a, b, c, d, controller, sign: int = -1) -> np.ndarray:
+    """:func:`closed_loop_matrix` of many plants of one size with one controller.
+
+    Parameters
+    ----------
+    a, b, c, d : numpy.ndarray
+        Stacked plant realizations, ``(N, n, n)``, ``(N, n, m)``, ``(N, p, n)``, ``(N, p, m)``.
+    controller : control.StateSpace or control.TransferFunction
+        K with p inputs and m outputs.
+    sign : {-1, +1}
+        Feedback sign, as in :func:`closed_loop_matrix`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(N, n + n_K, n + n_K)`` closed-loop state matrices (the formula of
+        :func:`closed_loop_matrix`, Zhou, Doyle & Glover 1996, section 5.3, on stacks).
+    """
     if sign not in (-1, 1):
         raise InputError("sign", f"sign = {sign!r} must be -1 or +1")
-    a, b, c, d = _abcd(plant)
     ak, bk, ck, dk = _abcd(controller)
-    m, p = b.shape[1], c.shape[0]
+    m, p = b.shape[-1], c.shape[-2]
     if ck.shape[0] != m or bk.shape[1] != p:
         raise InputError(
             "controller",
@@ -52,15 +74,15 @@ def closed_loop_matrix(plant, controller, sign: int = -1) -> np.ndarray:
             f"{p} inputs (its outputs) and {m} outputs (its inputs)",
         )
     lhs = np.eye(m) - sign * dk @ d
-    if np.linalg.cond(lhs) > 1e12:
+    if np.any(np.linalg.cond(lhs) > 1e12):
         raise InputError("controller", "the feedback loop is ill-posed: I - s Dk D is singular")
-    e = np.linalg.solve(lhs, np.eye(m))
+    e = np.linalg.inv(lhs)
     # u = Fx x + Fk xk
     fx = sign * e @ dk @ c
     fk = sign * e @ ck
-    top = np.hstack([a + b @ fx, b @ fk])
-    bottom = np.hstack([bk @ (c + d @ fx), ak + bk @ d @ fk])
-    return np.vstack([top, bottom])
+    top = np.concatenate([a + b @ fx, b @ fk], axis=-1)
+    bottom = np.concatenate([bk @ (c + d @ fx), ak + bk @ d @ fk], axis=-1)
+    return np.concatenate([top, bottom], axis=-2)
 
 
 def closed_loop_poles(plant, controller, sign: int = -1) -> np.ndarray:

@@ -1,10 +1,16 @@
 """Many plants at once: nu-gap to a reference, the pairwise nu-gap matrix, margins of a sweep.
 
-Each plant is reduced and factorized once (:class:`hypergap.robust._plant.PlantData`), the
-reference's factors are shared by all pairs, and python-control objects are never built in the
-loop.  A plant whose factorization is ill-posed is reported per point (``status``) instead of
-aborting the sweep.  The loop runs over plants (each evaluation is a small dense eigenvalue
-problem), never over frequencies.
+Each plant is reduced and factorized once, the reference's factors are shared by all pairs,
+and python-control objects are never built in the loop.  A plant whose factorization is
+ill-posed is reported per point (``status``) instead of aborting the sweep.
+
+Continuous-time plants of one state dimension are computed together as stacks
+(:mod:`hypergap.robust._stacked`, :mod:`hypergap.robust._stacked_norms`: the one-plant kernels'
+formulas with each LAPACK call made once on the stack); a plant the stacked kernels cannot
+decide the same way as the others (see there) and every other plant goes through the one-plant
+kernels (:class:`hypergap.robust._plant.PlantData`, :func:`hypergap.robust.gap._nu_core`,
+:func:`hypergap.robust.margins.ncf_margin_arrays`), which remain the reference.  Nothing loops
+over frequencies.
 """
 
 from __future__ import annotations
@@ -19,8 +25,16 @@ from hypergap._blas import single_blas_threaded
 from hypergap.validation import InputError, check_range
 
 from ._plant import PlantData, check_compatible, plant_data
-from ._ss import IllPosedError, as_realization, minimal, to_continuous
-from .gap import _nu_core
+from ._ss import IllPosedError, Realization, as_realization, minimal, to_continuous
+from ._stacked import (
+    closed_loop_many,
+    minimal_many,
+    right_graph_many,
+    series_many,
+    winding_many,
+)
+from ._stacked_norms import hinf_stable_many
+from .gap import _ATOL, _AXIS_RTOL, _nu_core, _winding
 from .margins import _prepare_pair, ncf_margin_arrays
 
 __all__ = [
@@ -128,13 +142,14 @@ class MarginSweep(_ArrayResult):
     stable: np.ndarray
 
 
-def _prepare(plants: Sequence, name: str):
+def _prepare(plants: Sequence, name: str, offset=None):
     if isinstance(plants, (str, bytes)) or not hasattr(plants, "__len__"):
         raise InputError(name, f"{name} must be a sequence of plants")
     data, msgs = [], []
     for i, P in enumerate(plants):
+        j = i if offset is None else int(offset[i])
         try:
-            d = plant_data(P, f"{name}[{i}]")
+            d = plant_data(P, f"{name}[{j}]")
             _ = d.right  # factorize now so failures are per point
             msgs.append("")
         except IllPosedError as exc:
@@ -142,6 +157,47 @@ def _prepare(plants: Sequence, name: str):
             msgs.append(str(exc))
         data.append(d)
     return data, msgs
+
+
+def _groups(plants: Sequence, shape, name: str = "plants"):
+    """``(indices, (A, B, C, D) stacks)`` of the continuous-time plants with output x input
+    dimensions ``shape`` and at least one state, one group per state dimension (the rest, and
+    :class:`PlantData` entries, are left to the one-plant kernels)."""
+    by_n: dict[int, list[int]] = {}
+    reals: dict[int, Realization] = {}
+    for i, P in enumerate(plants):
+        if isinstance(P, PlantData):
+            continue
+        r = as_realization(P, f"{name}[{i}]")
+        if r.dt or r.D.shape != tuple(shape) or r.A.shape[0] == 0:
+            continue
+        reals[i] = r
+        by_n.setdefault(r.A.shape[0], []).append(i)
+    for idx in by_n.values():
+        rs = [reals[i] for i in idx]
+        yield np.array(idx), tuple(np.array([getattr(r, f) for r in rs]) for f in "ABCD")
+
+
+def _stacked_nu(ref: PlantData, A, B, C, D, tol: float):
+    """nu-gaps of stacked plants to ``ref`` (as ``_nu_core(plant, ref)``): ``(ok, (winding_ok,
+    value, upper, peak_frequency))``, the second only for the plants where ``ok``."""
+    Ab, Bb, Cb, Db, ok = minimal_many(A, B, C, D)
+    if not ok.any():
+        return ok, ()
+    Ga, _, poles, ok_g = right_graph_many(*(x[ok] for x in (Ab, Bb, Cb, Db)))
+    ok[np.flatnonzero(ok)[~ok_g]] = False
+    if not ok.any():
+        return ok, ()
+    Ga = tuple(x[ok_g] for x in Ga)
+    poles = poles[ok_g]
+    wok, _wno, decided = winding_many(Ga, ref.right, _AXIS_RTOL)
+    for k in np.flatnonzero(~decided):  # a zero near the axis: the one-plant test decides
+        wok[k] = _winding(tuple(x[k] for x in Ga), ref.right)[0]
+    seed = np.concatenate([poles, np.broadcast_to(ref.left_poles, (poles.shape[0],)
+                                                  + ref.left_poles.shape)], axis=1)
+    lo, hi, w = hinf_stable_many(*series_many(ref.left, Ga), rtol=tol, atol=_ATOL, seed=seed)
+    return ok, (wok, np.where(wok, np.minimum(lo, 1.0), 1.0),
+                np.where(wok, np.minimum(hi, 1.0), 1.0), w)
 
 
 @single_blas_threaded
@@ -168,15 +224,27 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     tol = check_range("tol", tol, 0.0, 0.1, lo_open=True)
     ref = plant_data(reference, "reference")
     _ = ref.right, ref.left, ref.right_poles, ref.left_poles
-    data, msgs = _prepare(plants, "plants")
-    msgs = list(msgs)
-    n = len(data)
+    if isinstance(plants, (str, bytes)) or not hasattr(plants, "__len__"):
+        raise InputError("plants", "plants must be a sequence of plants")
+    n = len(plants)
     vals = np.full(n, np.nan)
     upper = np.full(n, np.nan)
     peaks = np.full(n, np.nan)
     wok = np.zeros(n, dtype=bool)
     status = np.zeros(n, dtype=int)
-    for i, d in enumerate(data):
+    done = np.zeros(n, dtype=bool)
+    if not ref.dt:
+        for idx, (A, B, C, D) in _groups(plants, (ref.p, ref.m)):
+            ok, res = _stacked_nu(ref, A, B, C, D, tol)
+            if ok.any():
+                k = idx[ok]
+                wok[k], vals[k], upper[k], peaks[k] = res
+                done[k] = True
+    rest = np.flatnonzero(~done)
+    data, msgs_rest = _prepare([plants[i] for i in rest], "plants", offset=rest)
+    msgs = [""] * n
+    for i, d, msg in zip(rest, data, msgs_rest):
+        msgs[i] = msg
         if d is None:
             status[i] = PointStatus.ILL_POSED
             continue
@@ -258,20 +326,51 @@ def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> Ma
     vals = np.zeros(n)
     peaks = np.full(n, np.nan)
     stable = np.zeros(n, dtype=bool)
-    rk = None
+    if n == 0:
+        return MarginSweep(vals, peaks, stable)
+    raw = []
     for i, P in enumerate(plants):
         if isinstance(P, PlantData):
             raise InputError("plants", "ncf_margins takes plants, not PlantData")
-        if rk is None:
+        if i == 0:
             rp, rk, dt = _prepare_pair(P, K, sign)
             shape = (rp.D.shape, dt)
-        else:
-            r0 = as_realization(P, f"plants[{i}]")
-            if (r0.D.shape, r0.dt) != shape:
-                raise InputError(
-                    f"plants[{i}]", f"plants[{i}] differs in dimensions or sampling time"
-                )
-            rp = to_continuous(minimal(r0), f"plants[{i}]")
+            raw.append(None)
+            continue
+        r0 = as_realization(P, f"plants[{i}]")
+        if (r0.D.shape, r0.dt) != shape:
+            raise InputError(f"plants[{i}]", f"plants[{i}] differs in dimensions or sampling time")
+        raw.append(r0)
+    done = np.zeros(n, dtype=bool)
+    if not dt:
+        for idx, stacks in _groups(raw[1:], shape[0]):
+            ok, res = _stacked_margins(stacks, rk, tol)
+            if ok.any():
+                k = idx[ok] + 1
+                vals[k], peaks[k], stable[k] = res
+                done[k] = True
+    for i in np.flatnonzero(~done):
+        if i:
+            rp = to_continuous(minimal(raw[i]), f"plants[{i}]")
         res = ncf_margin_arrays(rp, rk, dt, tol)
         vals[i], peaks[i], stable[i] = res.value, res.peak_frequency, res.stable
     return MarginSweep(vals, peaks, stable)
+
+
+def _stacked_margins(stacks, rk: Realization, tol: float):
+    """``b(P, K)`` of stacked plants (as ``ncf_margin_arrays``): ``(ok, (value,
+    peak_frequency, stable))``, the second only for the plants where ``ok``."""
+    Ab, Bb, Cb, Db, ok = minimal_many(*stacks)
+    if not ok.any():
+        return ok, ()
+    (A, B, C, D), posed = closed_loop_many(tuple(x[ok] for x in (Ab, Bb, Cb, Db)),
+                                          (rk.A, rk.B, rk.C, rk.D))
+    ev = np.linalg.eigvals(A)
+    lim = -1e-10 * np.maximum(1.0, np.abs(A).max(axis=(1, 2)))
+    good = posed & np.all(ev.real < lim[:, None], axis=1)
+    value = np.zeros(good.size)
+    peak = np.full(good.size, np.nan)
+    _, hi, w = hinf_stable_many(A[good], B[good], C[good], D[good], rtol=tol, seed=ev[good])
+    value[good] = np.minimum(1.0, 1.0 / hi)
+    peak[good] = w
+    return ok, (value, peak, good)
