@@ -26,8 +26,8 @@ import numpy as np
 from ._balance import system_scaling
 from ._stacked_norms import freqresp_pairs
 
-__all__ = ["closed_loop_many", "left_graph_many", "minimal_many", "right_graph_many",
-           "series_many", "winding_many"]
+__all__ = ["closed_loop_many", "minimal_many", "right_graph_many", "series_many",
+           "winding_many"]
 
 _INNER_TOL = 1e-9  # the one-plant kernel accepts 1e-7 (coprime._INNER_TOL)
 _AXIS_RTOL = 1e-12  # Hamiltonian eigenvalues this close to the axis: none stabilizing
@@ -173,20 +173,6 @@ def right_graph_many(A, B, C, D):
     idx = np.flatnonzero(ok)
     ok[idx] = _inner_errors(Ag[idx], Bg[idx], Cg[idx], Dg[idx], poles[idx]) <= _INNER_TOL
     return (Ag, Bg, Cg, Dg), F, poles, ok
-
-
-def left_graph_many(A, B, C, D):
-    """Left normalized graph symbols ``[-Mt, Nt]`` of a stack (``coprime._left_graph``,
-    by duality); ``((Ag, Bg, Cg, Dg), poles, ok)``."""
-    p = D.shape[-2]
-    _, Fd, poles, ok = right_graph_many(_t(A), _t(C), _t(B), _t(D))
-    L = _t(Fd)
-    Wt = _inv_sqrt_spd(np.eye(p) + D @ _t(D))
-    Ag = A + L @ C
-    Bg = np.concatenate([-L, B + L @ D], axis=2)
-    Cg = Wt @ C
-    Dg = Wt @ np.concatenate([np.broadcast_to(-np.eye(p), D.shape[:1] + (p, p)), D], axis=2)
-    return (Ag, Bg, Cg, Dg), poles, ok
 
 
 def series_many(outer, inner):

@@ -125,12 +125,13 @@ def hinf_stable_many(A, B, C, D, *, rtol=1e-6, atol=0.0, seed=None):
     if n == 0 or N == 0:
         return dmax.copy(), dmax.copy(), np.full(N, np.inf)
     seed = np.linalg.eigvals(A) if seed is None else np.asarray(seed)
-    # w = 0, the pole magnitudes and the positive imaginary parts (the ones that are not
-    # positive are replaced by 0, a repeat of the first seed, which never moves the argmax)
-    w0 = np.concatenate([np.zeros((N, 1)), np.abs(seed),
-                         np.where(seed.imag > 0, np.abs(seed.imag), 0.0)], axis=1)
+    # w = 0, the pole magnitudes and the positive imaginary parts (masked where not positive;
+    # hinf_stable leaves them out, and argmax takes the first of equal values either way)
+    pos = seed.imag > 0
+    w0 = np.concatenate([np.zeros((N, 1)), np.abs(seed), np.where(pos, seed.imag, 0.0)], axis=1)
     rows = np.arange(N)
-    s0 = _sigma_rows(A, B, C, D, rows, w0, np.ones(w0.shape, dtype=bool))
+    s0 = _sigma_rows(A, B, C, D, rows, w0,
+                     np.concatenate([np.ones((N, 1 + seed.shape[1]), dtype=bool), pos], axis=1))
     k = np.argmax(s0, axis=1)
     lb = s0[rows, k]
     wpk = w0[rows, k]
