@@ -1,7 +1,9 @@
 """Speed of hypergap.robust: nu-gap and b(P, K) for 6-state, 2-input, 2-output plants.
 
 Targets (issue 6): >= 500 nu-gap evaluations per second on one core, and a 1,681-plant
-(41 x 41) nu-gap-to-reference sweep plus b(P, K) for each plant in < 10 s.
+(41 x 41) nu-gap-to-reference sweep plus b(P, K) for each plant in < 10 s.  Issue 14: the
+sweeps (stacked kernels, ``hypergap.robust._stacked``) >= 4x less CPU than the same map by the
+one-plant kernels (``nu_gap`` and ``ncf_margin`` per plant, the reference), same values.
 
 The plants form a smooth two-parameter family ``A(dV, dh) = A0 + dV A1 + dh A2`` with an exact
 pole at s = 0 (the first state is an integrator, as the altitude state of a flight model), and
@@ -71,6 +73,14 @@ def run() -> list[Measurement]:
 
     c_sweep, w_sweep = cpu_and_wall(sweep, 1)
     c_nu, _ = cpu_and_wall(lambda: nu_gap_to(ref, plants, tol=1e-4), 1)
+
+    def one_by_one():
+        out["nu1"] = [nu_gap(P, ref, tol=1e-4).value for P in plants]
+        out["b1"] = [ncf_margin(P, K, tol=1e-4).value for P in plants]
+
+    c_one, _ = cpu_and_wall(one_by_one, 1)
+    dev = max(float(np.max(np.abs(np.asarray(out["nu"].values) - out["nu1"]))),
+              float(np.max(np.abs(out["b"].values - np.array(out["b1"])))))
     ok = int(np.count_nonzero(np.asarray(out["nu"].status) == 0))
     stable = int(np.count_nonzero(out["b"].stable))
     rate = len(pairs) / c_pair
@@ -99,6 +109,12 @@ def run() -> list[Measurement]:
             c_sweep < 10.0,
         ),
         Measurement("  same, wall clock (machine shared)", w_sweep, "s"),
+        Measurement("  same map by the one-plant kernels (nu_gap, ncf_margin per plant), CPU",
+                    c_one, "s"),
+        Measurement("  CPU ratio one-plant / stacked", c_one / c_sweep, "x", ">= 4",
+                    c_one / c_sweep >= 4.0),
+        Measurement("  largest |difference| of nu and b, stacked vs one-plant", dev, "-",
+                    "<= 2e-4 (2 tol)", dev <= 2e-4),
     ]
 
 

@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["freqresp_pairs", "hinf_stable_many", "sigma_max_pairs"]
+__all__ = ["freqresp_pairs", "hinf_stable_many"]
 
 _MAX_ITER = 30  # as hinf_stable
+_MODAL_COND = 1e4
 
 
 def _t(X):
@@ -65,22 +66,63 @@ def freqresp_pairs(A, B, C, D, which, omega):
     return out
 
 
-def sigma_max_pairs(A, B, C, D, which, omega):
-    """Largest singular value of ``G_k(j omega_k)`` for pairs (system, frequency)."""
-    G = freqresp_pairs(A, B, C, D, which, omega)
+def _gram_sigma(G):
+    """Largest singular values of a stack ``(K, p, m)`` of complex matrices.
+
+    From the largest eigenvalue of the smaller Gram matrix ``G* G`` or ``G G*`` (Hermitian
+    eigenvalues, backward stable: ``sigma_max`` to a relative few ``eps``, Golub & Van Loan,
+    *Matrix Computations*, 4th ed., 8.1 and 8.6), cheaper than a stacked SVD.
+    """
     if G.shape[0] == 0:
         return np.zeros(0)
     if G.shape[1] == 1 or G.shape[2] == 1:
         return np.sqrt(np.sum(np.abs(G) ** 2, axis=(1, 2)))
-    return np.linalg.svd(G, compute_uv=False)[:, 0]
+    fin = np.all(np.isfinite(G), axis=(1, 2))  # not finite: a pole hit exactly, infinite gain
+    G = np.where(fin[:, None, None], G, 0.0)
+    Gh = np.conj(_t(G))
+    gram = Gh @ G if G.shape[2] <= G.shape[1] else G @ Gh
+    return np.where(fin, np.sqrt(np.maximum(np.linalg.eigvalsh(gram)[:, -1], 0.0)), np.inf)
 
 
-def _sigma_rows(A, B, C, D, rows, W, valid):
-    """``sigma_max`` of system ``rows[i]`` at ``W[i, j]`` where ``valid[i, j]``; ``-inf`` else."""
-    out = np.full(W.shape, -np.inf)
-    ii, jj = np.nonzero(valid)
-    out[ii, jj] = sigma_max_pairs(A, B, C, D, rows[ii], W[ii, jj])
-    return out
+class _Responses:
+    """``sigma_max(G_i(j w))`` of a stack of stable systems at (system, frequency) pairs.
+
+    Where ``A_i = V diag(lam) V^-1`` with a well-conditioned ``V`` (``||V||_F ||V^-1||_F <=
+    _MODAL_COND``), ``G_i(j w) = D + (C V) diag(1 / (j w - lam)) (V^-1 B)``: each frequency then
+    costs ``O(n p m)`` instead of an ``n x n`` solve, with an error ``<= cond(V) eps`` relative
+    (Golub & Van Loan, 7.2.2; 1e4 keeps it below 1e-12).  Other systems are solved frequency
+    by frequency (:func:`freqresp_pairs`).
+    """
+
+    def __init__(self, A, B, C, D):
+        self.A, self.B, self.C, self.D = A, B, C, D
+        lam, V = np.linalg.eig(A)
+        modal = np.zeros(A.shape[0], dtype=bool)
+        try:
+            Vi = np.linalg.inv(V)
+            cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vi, axis=(1, 2))
+            modal = np.isfinite(cond) & (cond <= _MODAL_COND)
+        except np.linalg.LinAlgError:  # an exactly singular V somewhere: no modal form
+            Vi = V
+        self.poles, self.modal = lam, modal
+        self.CV, self.ViB = C @ V, Vi @ B
+
+    def sigma(self, which, omega):
+        G = np.empty((which.size,) + self.D.shape[1:], dtype=complex)
+        m = self.modal[which] & np.isfinite(omega)
+        i = which[m]
+        G[m] = self.D[i] + (self.CV[i] * (1.0 / (1j * omega[m][:, None] - self.poles[i]))[
+            :, None, :]) @ self.ViB[i]
+        G[~m] = freqresp_pairs(self.A, self.B, self.C, self.D, which[~m], omega[~m])
+        return _gram_sigma(G)
+
+    def rows(self, rows, W, valid):
+        """``sigma_max`` of system ``rows[i]`` at ``W[i, j]`` where ``valid[i, j]``; ``-inf``
+        elsewhere."""
+        out = np.full(W.shape, -np.inf)
+        ii, jj = np.nonzero(valid)
+        out[ii, jj] = self.sigma(rows[ii], W[ii, jj])
+        return out
 
 
 def _imag_frequencies(ev, hscale):
@@ -124,14 +166,15 @@ def hinf_stable_many(A, B, C, D, *, rtol=1e-6, atol=0.0, seed=None):
     dmax = np.linalg.svd(D, compute_uv=False)[:, 0] if p and m else np.zeros(N)
     if n == 0 or N == 0:
         return dmax.copy(), dmax.copy(), np.full(N, np.inf)
-    seed = np.linalg.eigvals(A) if seed is None else np.asarray(seed)
+    resp = _Responses(A, B, C, D)
+    seed = resp.poles if seed is None else np.asarray(seed)
     # w = 0, the pole magnitudes and the positive imaginary parts (masked where not positive;
     # hinf_stable leaves them out, and argmax takes the first of equal values either way)
     pos = seed.imag > 0
     w0 = np.concatenate([np.zeros((N, 1)), np.abs(seed), np.where(pos, seed.imag, 0.0)], axis=1)
     rows = np.arange(N)
-    s0 = _sigma_rows(A, B, C, D, rows, w0,
-                     np.concatenate([np.ones((N, 1 + seed.shape[1]), dtype=bool), pos], axis=1))
+    s0 = resp.rows(rows, w0, np.concatenate([np.ones((N, 1 + seed.shape[1]), dtype=bool), pos],
+                                            axis=1))
     k = np.argmax(s0, axis=1)
     lb = s0[rows, k]
     wpk = w0[rows, k]
@@ -167,7 +210,7 @@ def hinf_stable_many(A, B, C, D, *, rtol=1e-6, atol=0.0, seed=None):
         mids = np.where((cnt == 1)[:, None], W[:, :-1], 0.5 * (W[:, 1:] + W[:, :-1]))
         j = np.arange(mids.shape[1])[None, :]
         valid = ~done[:, None] & (j < np.maximum(cnt - 1, 1)[:, None])
-        sm = _sigma_rows(A, B, C, D, act, mids, valid)
+        sm = resp.rows(act, mids, valid)
         best = np.argmax(sm, axis=1)
         rr = np.arange(act.size)
         smj = sm[rr, best]

@@ -16,6 +16,8 @@ over frequencies.
 from __future__ import annotations
 
 import enum
+import hashlib
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -178,10 +180,29 @@ def _groups(plants: Sequence, shape, name: str = "plants"):
         yield np.array(idx), tuple(np.array([getattr(r, f) for r in rs]) for f in "ABCD")
 
 
+_MINIMAL: OrderedDict = OrderedDict()  # the last few minimal_many results, by content
+
+
+def _minimal(A, B, C, D):
+    """:func:`minimal_many`, remembered by the stacks' contents: a map's gaps and margins
+    (``nu_gap_to`` and ``ncf_margins`` on the same plants) reduce them once."""
+    h = hashlib.blake2b(digest_size=16)
+    for x in (A, B, C, D):
+        h.update(str(x.shape).encode())
+        h.update(np.ascontiguousarray(x).tobytes())
+    key = h.digest()
+    if key not in _MINIMAL:
+        _MINIMAL[key] = minimal_many(A, B, C, D)
+        if len(_MINIMAL) > 4:
+            _MINIMAL.popitem(last=False)
+    Ab, Bb, Cb, Db, ok = _MINIMAL[key]
+    return Ab, Bb, Cb, Db, ok.copy()
+
+
 def _stacked_nu(ref: PlantData, A, B, C, D, tol: float):
     """nu-gaps of stacked plants to ``ref`` (as ``_nu_core(plant, ref)``): ``(ok, (winding_ok,
     value, upper, peak_frequency))``, the second only for the plants where ``ok``."""
-    Ab, Bb, Cb, Db, ok = minimal_many(A, B, C, D)
+    Ab, Bb, Cb, Db, ok = _minimal(A, B, C, D)
     if not ok.any():
         return ok, ()
     Ga, _, poles, ok_g = right_graph_many(*(x[ok] for x in (Ab, Bb, Cb, Db)))
@@ -335,18 +356,16 @@ def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> Ma
         if i == 0:
             rp, rk, dt = _prepare_pair(P, K, sign)
             shape = (rp.D.shape, dt)
-            raw.append(None)
-            continue
         r0 = as_realization(P, f"plants[{i}]")
-        if (r0.D.shape, r0.dt) != shape:
+        if i and (r0.D.shape, r0.dt) != shape:
             raise InputError(f"plants[{i}]", f"plants[{i}] differs in dimensions or sampling time")
         raw.append(r0)
     done = np.zeros(n, dtype=bool)
     if not dt:
-        for idx, stacks in _groups(raw[1:], shape[0]):
+        for idx, stacks in _groups(raw, shape[0]):
             ok, res = _stacked_margins(stacks, rk, tol)
             if ok.any():
-                k = idx[ok] + 1
+                k = idx[ok]
                 vals[k], peaks[k], stable[k] = res
                 done[k] = True
     for i in np.flatnonzero(~done):
@@ -360,7 +379,7 @@ def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> Ma
 def _stacked_margins(stacks, rk: Realization, tol: float):
     """``b(P, K)`` of stacked plants (as ``ncf_margin_arrays``): ``(ok, (value,
     peak_frequency, stable))``, the second only for the plants where ``ok``."""
-    Ab, Bb, Cb, Db, ok = minimal_many(*stacks)
+    Ab, Bb, Cb, Db, ok = _minimal(*stacks)
     if not ok.any():
         return ok, ()
     (A, B, C, D), posed = closed_loop_many(tuple(x[ok] for x in (Ab, Bb, Cb, Db)),
