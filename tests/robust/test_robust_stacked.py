@@ -20,15 +20,17 @@ import hypergap.robust as R
 from hypergap.robust._ss import Realization, freqresp, minimal
 from hypergap.robust._stacked import (
     closed_loop_many,
+    left_graph_many,
     minimal_many,
     right_graph_many,
     winding_many,
 )
 from hypergap.robust._stacked_norms import hinf_stable_many
-from hypergap.robust.coprime import _right_graph
+from hypergap.robust.coprime import _left_graph, _right_graph
 from hypergap.robust.gap import _AXIS_RTOL, _winding
 from hypergap.robust.margins import _closed_loop
 from hypergap.robust.norms import hinf_stable
+from hypergap.validation import InputError
 
 seeds = st.integers(0, 10_000)
 REL = 1e-9  # reordered rounding only (module docstring)
@@ -65,7 +67,8 @@ def test_stacked_hinf_equals_one_system_kernel(seed, n, p, m, ft, rtol):
         grid = np.concatenate([[0.0], np.logspace(-3, 3, 400)])
         sig = np.linalg.svd(freqresp(A[k], B[k], C[k], D[k], grid), compute_uv=False)[:, 0]
         assert sig.max() <= hi[k] * (1 + 1e-12)
-        assert hi[k] <= (1 + 3 * rtol) * lo[k]
+        # the documented bracket: (1 + 2 rtol), one more rtol step at a tangent crossing
+        assert hi[k] <= (1 + 2 * rtol) * (1 + rtol) * lo[k] * (1 + 1e-14)
 
 
 def test_stacked_hinf_closed_form_first_order_lags():
@@ -118,6 +121,51 @@ def test_minimal_and_graph_symbols_equal_one_plant_kernels(seed, n, unstable):
         # and inner: G~G = I on the axis (Zhou, Doyle & Glover 1996, ch. 13)
         gh = np.conj(np.swapaxes(g1, 1, 2)) @ g1
         assert np.allclose(gh, np.eye(2), atol=1e-9)
+
+
+@settings(max_examples=15, deadline=None)
+@given(seeds, st.integers(2, 4), st.booleans())
+def test_left_graph_symbols_equal_one_plant_kernel(seed, n, unstable):
+    plants = [_mimo_plant(seed + k, n, unstable) for k in range(4)]
+    Ab, Bb, Cb, Db, _ = minimal_many(*_stack(plants))
+    G, poles, ok = left_graph_many(Ab, Bb, Cb, Db)
+    assert ok.all()
+    w = np.array([0.0, 0.3, 1.0, 7.0])
+    for k in range(len(plants)):
+        ref = _left_graph(Ab[k], Bb[k], Cb[k], Db[k])
+        g1 = freqresp(*(x[k] for x in G), w)
+        assert np.allclose(g1, freqresp(*ref[:4], w), rtol=1e-8, atol=1e-10)
+        # co-inner: Gt Gt~ = I on the axis (Zhou, Doyle & Glover 1996, ch. 13)
+        assert np.allclose(g1 @ np.conj(np.swapaxes(g1, 1, 2)), np.eye(3), atol=1e-9)
+
+
+@settings(max_examples=15, deadline=None)
+@given(seeds, seeds, st.integers(2, 4), st.integers(2, 4), st.booleans())
+def test_nu_gap_pairs_equal_pairwise_nu_gap(s1, s2, n1, n2, unstable):
+    # pairs with varying plants on both sides (the LPV grid's neighbours), also of two state
+    # dimensions; against the one-pair function to twice its bracket (it may take either
+    # order, delta_nu being symmetric, Vinnicombe 2001, Prop. 3.2), winding exactly
+    first = [_mimo_plant(s1 + k, n1, unstable) for k in range(4)]
+    second = [perturb(P, s2 + k, 0.2) for k, P in enumerate(first)]
+    second += [_mimo_plant(s2 + k, n2, not unstable) for k in range(2)]
+    first += first[:2]
+    sweep = R.nu_gap_pairs(first, second, tol=1e-6)
+    for k, (P1, P2) in enumerate(zip(first, second)):
+        one = R.nu_gap(P1, P2, tol=1e-6)
+        assert sweep.status[k] == R.PointStatus.OK
+        assert bool(sweep.winding_ok[k]) == one.winding_ok
+        assert sweep.values[k] == pytest.approx(one.value, rel=4e-6, abs=1e-12)
+        assert sweep.values[k] <= sweep.upper[k] <= (1 + 3e-6) * sweep.values[k] + 1e-12
+
+
+def test_nu_gap_pairs_reports_mismatched_pairs():
+    P = _mimo_plant(1, 3, False)
+    sweep = R.nu_gap_pairs([P, P], [P, control.ss(-1.0, 1.0, 1.0, 0.0)])
+    assert list(sweep.status) == [R.PointStatus.OK, R.PointStatus.INCOMPATIBLE]
+    assert sweep.values[0] == pytest.approx(0.0, abs=1e-6) and np.isnan(sweep.values[1])
+    assert "second[1]" in sweep.messages[1]
+    with pytest.raises(InputError, match="second"):  # lengths differ: bad input
+        R.nu_gap_pairs([P], [P, P])
 
 
 @settings(max_examples=20, deadline=None)

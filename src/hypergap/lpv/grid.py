@@ -28,10 +28,13 @@ from hypergap.dynamics.linearize import StateSet, linearize_arrays, make_statesp
 from hypergap.dynamics.trim import TrimBounds, TrimStatus, solve_trim
 from hypergap.lpv.interpolate import LPVModel
 from hypergap.lpv.scheduling import Envelope, physical_variables
+from hypergap.robust import PointStatus, nu_gap_pairs
 from hypergap.robust.gap import gap_metric, nu_gap
 from hypergap.validation import InputError, as_enum, check_range, readonly
 
 __all__ = ["GapKind", "LPVGrid", "build_lpv_grid", "plant_distance"]
+
+_NU_TOL = 1e-6  # relative tolerance of the nu-gaps' H-infinity norms (nu_gap's default)
 
 
 class GapKind(enum.Enum):
@@ -45,7 +48,9 @@ class GapKind(enum.Enum):
 def plant_distance(p1: control.StateSpace, p2: control.StateSpace, metric=GapKind.NU) -> float:
     """nu-gap or gap metric between two plants."""
     kind = as_enum("metric", metric, GapKind)
-    return float((nu_gap if kind is GapKind.NU else gap_metric)(p1, p2).value)
+    if kind is GapKind.NU:
+        return float(nu_gap(p1, p2, tol=_NU_TOL).value)
+    return float(gap_metric(p1, p2).value)
 
 
 @dataclass(frozen=True)
@@ -280,6 +285,22 @@ class _Distances:
             self.scaled[key] = _scale(a, b, c, d, self.su, self.sy)
         return self.scaled[key]
 
+    def prefetch(self, pairs) -> None:
+        """Compute the nu-gaps of the node pairs not memoized yet in one stacked sweep
+        (:func:`hypergap.robust.nu_gap_pairs`, the value of :func:`plant_distance` to the
+        norms' tolerance); the gap metric is left to :meth:`__call__`, pair by pair."""
+        if self.kind is not GapKind.NU:
+            return
+        data = self.cache.data
+        todo = list(dict.fromkeys(p for p in pairs if p not in self.gaps
+                                  and _good(data[p[0]][6]) and _good(data[p[1]][6])))
+        if todo:
+            sweep = nu_gap_pairs([self._scaled(a) for a, _ in todo],
+                                 [self._scaled(b) for _, b in todo], tol=_NU_TOL)
+            for pair, value, status in zip(todo, sweep.values, sweep.status):
+                if status == PointStatus.OK:
+                    self.gaps[pair] = float(value)
+
     def __call__(self, k1, k2) -> float:
         pair = (k1, k2)
         if pair not in self.gaps:
@@ -301,6 +322,10 @@ def _refine(cache: _NodeCache, dist: _Distances, initial_nodes: int, eps_max: fl
     limited = False
     while True:
         cache.ensure(nodes_v, nodes_h)
+        dist.prefetch([((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h
+                       for i in range(len(nodes_v) - 1)]
+                      + [((v, nodes_h[j]), (v, nodes_h[j + 1])) for v in nodes_v
+                         for j in range(len(nodes_h) - 1)])
         gv = np.array([[dist((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h]
                        for i in range(len(nodes_v) - 1)])
         gh = np.array([[dist((v, nodes_h[j]), (v, nodes_h[j + 1]))

@@ -12,6 +12,7 @@ from .batch import (
     PointStatus,
     gap_matrix,
     ncf_margins,
+    nu_gap_pairs,
     nu_gap_to,
 )
 from .coprime import CoprimeFactors, normalized_coprime_factors
@@ -40,6 +41,7 @@ __all__ = [
     "ncf_margins",
     "normalized_coprime_factors",
     "nu_gap",
+    "nu_gap_pairs",
     "nu_gap_to",
     "optimal_ncf_margin",
     "scale_controller",

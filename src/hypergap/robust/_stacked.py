@@ -26,8 +26,8 @@ import numpy as np
 from ._balance import system_scaling
 from ._stacked_norms import freqresp_pairs
 
-__all__ = ["closed_loop_many", "minimal_many", "right_graph_many", "series_many",
-           "winding_many"]
+__all__ = ["closed_loop_many", "left_graph_many", "minimal_many", "right_graph_many",
+           "series_many", "winding_many"]
 
 _INNER_TOL = 1e-9  # the one-plant kernel accepts 1e-7 (coprime._INNER_TOL)
 _AXIS_RTOL = 1e-12  # Hamiltonian eigenvalues this close to the axis: none stabilizing
@@ -175,6 +175,20 @@ def right_graph_many(A, B, C, D):
     return (Ag, Bg, Cg, Dg), F, poles, ok
 
 
+def left_graph_many(A, B, C, D):
+    """Left normalized graph symbols ``[-Mt, Nt]`` of a stack (``coprime._left_graph``, by
+    duality); ``((Ag, Bg, Cg, Dg), poles, ok)``."""
+    p = D.shape[-2]
+    _, Fd, poles, ok = right_graph_many(_t(A), _t(C), _t(B), _t(D))
+    L = _t(Fd)
+    Wt = _inv_sqrt_spd(np.eye(p) + D @ _t(D))
+    Ag = A + L @ C
+    Bg = np.concatenate([-L, B + L @ D], axis=2)
+    Cg = Wt @ C
+    Dg = Wt @ np.concatenate([np.broadcast_to(-np.eye(p), D.shape[:1] + (p, p)), D], axis=2)
+    return (Ag, Bg, Cg, Dg), poles, ok
+
+
 def series_many(outer, inner):
     """Realization of ``outer(s) @ inner(s)`` (``gap._series``), stacks broadcast."""
     a1, b1, c1, d1 = inner
@@ -189,7 +203,8 @@ def series_many(outer, inner):
 
 
 def winding_many(Ga, Gb, axis_rtol: float):
-    """Winding test of ``det(Gb~ Ga)`` (``gap._winding``) for stacked ``Ga``, one ``Gb``.
+    """Winding test of ``det(Gb~ Ga)`` (``gap._winding``) for stacked ``Ga`` and one or as
+    many ``Gb`` (2-D matrices broadcast).
 
     Returns
     -------
@@ -199,19 +214,17 @@ def winding_many(Ga, Gb, axis_rtol: float):
         there.
     """
     a1, b1, c1, d1 = Ga
-    a2, b2, c2, d2 = Gb
-    N, n1, n2 = a1.shape[0], a1.shape[-1], a2.shape[-1]
-    DH = d2.T @ d1
+    N, n1, n2 = a1.shape[0], a1.shape[-1], Gb[0].shape[-1]
+    a2, b2, c2, d2 = (np.broadcast_to(x, (N,) + x.shape[-2:]) for x in Gb)
+    DH = _t(d2) @ d1
     sv = np.linalg.svd(DH, compute_uv=False)
-    singular = sv[:, -1] <= 1e-10 * np.maximum(1.0, sv[:, 0]) if sv.shape[-1] else np.zeros(
-        N, dtype=bool)
+    singular = (sv[:, -1] <= 1e-10 * np.maximum(1.0, sv[:, 0]) if sv.shape[-1]
+                else np.zeros(N, dtype=bool))
     if n1 + n2 == 0:
         return ~singular, np.zeros(N, dtype=int), np.ones(N, dtype=bool)
-    A = np.block([[a1, np.zeros((N, n1, n2))],
-                  [np.broadcast_to(-c2.T, (N, n2, c2.shape[0])) @ c1,
-                   np.broadcast_to(-a2.T, (N, n2, n2))]])
-    Bm = np.concatenate([b1, -c2.T @ d1], axis=1)
-    Cm = np.concatenate([d2.T @ c1, np.broadcast_to(b2.T, (N,) + b2.T.shape)], axis=2)
+    A = np.block([[a1, np.zeros((N, n1, n2))], [-_t(c2) @ c1, -_t(a2)]])
+    Bm = np.concatenate([b1, -_t(c2) @ d1], axis=1)
+    Cm = np.concatenate([_t(d2) @ c1, _t(b2)], axis=2)
     DHs = np.where(singular[:, None, None], np.eye(DH.shape[-1]), DH)
     z = np.linalg.eigvals(A - Bm @ np.linalg.solve(DHs, Cm))
     near = np.any(np.abs(z.real) <= axis_rtol * np.maximum(1.0, np.abs(z)), axis=1)

@@ -27,9 +27,17 @@ from hypergap._blas import single_blas_threaded
 from hypergap.validation import InputError, check_range
 
 from ._plant import PlantData, check_compatible, plant_data
-from ._ss import IllPosedError, Realization, as_realization, minimal, to_continuous
+from ._ss import (
+    IllPosedError,
+    Realization,
+    as_realization,
+    minimal,
+    to_continuous,
+    warp_from_continuous,
+)
 from ._stacked import (
     closed_loop_many,
+    left_graph_many,
     minimal_many,
     right_graph_many,
     series_many,
@@ -46,6 +54,7 @@ __all__ = [
     "PointStatus",
     "gap_matrix",
     "ncf_margins",
+    "nu_gap_pairs",
     "nu_gap_to",
 ]
 
@@ -199,26 +208,36 @@ def _minimal(A, B, C, D):
     return Ab, Bb, Cb, Db, ok.copy()
 
 
+def _right_graphs(A, B, C, D):
+    """Minimal realizations and right graph symbols of stacks: ``(ok, symbol, poles)``."""
+    Ab, Bb, Cb, Db, ok = _minimal(A, B, C, D)
+    G, _, poles, ok_g = right_graph_many(Ab, Bb, Cb, Db)
+    return ok & ok_g, G, poles
+
+
+def _stacked_core(Ga, poles_a, right_b, left_b, left_poles_b, tol: float):
+    """``_nu_core(P_a, P_b)`` on stacks: ``(winding_ok, value, upper, peak_frequency)``; the
+    ``P_b`` pieces are stacks or one plant's (2-D, shared by all pairs)."""
+    wok, _wno, decided = winding_many(Ga, right_b, _AXIS_RTOL)
+    shared = right_b[0].ndim == 2
+    for k in np.flatnonzero(~decided):  # a zero near the axis: the one-plant test decides
+        gb = right_b if shared else tuple(x[k] for x in right_b)
+        wok[k] = _winding(tuple(x[k] for x in Ga), gb)[0]
+    seed = np.concatenate([poles_a, np.broadcast_to(left_poles_b, poles_a.shape[:1]
+                                                    + left_poles_b.shape[-1:])], axis=1)
+    lo, hi, w = hinf_stable_many(*series_many(left_b, Ga), rtol=tol, atol=_ATOL, seed=seed)
+    return (wok, np.where(wok, np.minimum(lo, 1.0), 1.0), np.where(wok, np.minimum(hi, 1.0), 1.0),
+            w)
+
+
 def _stacked_nu(ref: PlantData, A, B, C, D, tol: float):
     """nu-gaps of stacked plants to ``ref`` (as ``_nu_core(plant, ref)``): ``(ok, (winding_ok,
     value, upper, peak_frequency))``, the second only for the plants where ``ok``."""
-    Ab, Bb, Cb, Db, ok = _minimal(A, B, C, D)
+    ok, Ga, poles = _right_graphs(A, B, C, D)
     if not ok.any():
         return ok, ()
-    Ga, _, poles, ok_g = right_graph_many(*(x[ok] for x in (Ab, Bb, Cb, Db)))
-    ok[np.flatnonzero(ok)[~ok_g]] = False
-    if not ok.any():
-        return ok, ()
-    Ga = tuple(x[ok_g] for x in Ga)
-    poles = poles[ok_g]
-    wok, _wno, decided = winding_many(Ga, ref.right, _AXIS_RTOL)
-    for k in np.flatnonzero(~decided):  # a zero near the axis: the one-plant test decides
-        wok[k] = _winding(tuple(x[k] for x in Ga), ref.right)[0]
-    seed = np.concatenate([poles, np.broadcast_to(ref.left_poles, (poles.shape[0],)
-                                                  + ref.left_poles.shape)], axis=1)
-    lo, hi, w = hinf_stable_many(*series_many(ref.left, Ga), rtol=tol, atol=_ATOL, seed=seed)
-    return ok, (wok, np.where(wok, np.minimum(lo, 1.0), 1.0),
-                np.where(wok, np.minimum(hi, 1.0), 1.0), w)
+    return ok, _stacked_core(tuple(x[ok] for x in Ga), poles[ok], ref.right, ref.left,
+                             ref.left_poles, tol)
 
 
 @single_blas_threaded
@@ -283,6 +302,91 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     if ref.dt:
         peaks = 2.0 * np.arctan(peaks) / ref.dt
     return NuGapSweep(vals, peaks, wok, upper, status, tuple(msgs), tol)
+
+
+@single_blas_threaded
+def nu_gap_pairs(first: Sequence, second: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
+    """nu-gaps ``delta_nu(first[k], second[k])`` of many pairs of plants.
+
+    Parameters
+    ----------
+    first, second : sequence
+        Plants, pairwise of equal dimensions and sampling time.
+    tol : float
+        Relative tolerance of each H-infinity norm (default 1e-4).
+
+    Returns
+    -------
+    NuGapSweep
+        Array-like over the values, one per pair; a pair with an ill-posed plant or with
+        differing dimensions or sampling times is reported in ``status`` and ``messages`` as in
+        :func:`nu_gap_to`.
+
+    Notes
+    -----
+    The value of each pair is that of :func:`hypergap.robust.nu_gap` (Vinnicombe 2001, Def.
+    3.1) to the norms' tolerance: the continuous-time pairs of equal state dimensions are
+    computed as stacks, every other pair by the one-pair kernel.
+    """
+    tol = check_range("tol", tol, 0.0, 0.1, lo_open=True)
+    for name, seq in (("first", first), ("second", second)):
+        if isinstance(seq, (str, bytes)) or not hasattr(seq, "__len__"):
+            raise InputError(name, f"{name} must be a sequence of plants")
+    n = len(first)
+    if len(second) != n:
+        raise InputError("second", f"second has {len(second)} plants, first has {n}")
+    vals, upper, peaks = (np.full(n, np.nan) for _ in range(3))
+    wok = np.zeros(n, dtype=bool)
+    status = np.zeros(n, dtype=int)
+    msgs = [""] * n
+    done = np.zeros(n, dtype=bool)
+    for idx, (Sa, Sb) in _pair_groups(first, second):
+        ok_a, Ga, poles_a = _right_graphs(*Sa)
+        ok_b, Gb, _ = _right_graphs(*Sb)
+        Lb, lpoles, ok_l = left_graph_many(*_minimal(*Sb)[:4])
+        ok = ok_a & ok_b & ok_l
+        if ok.any():
+            k = idx[ok]
+            wok[k], vals[k], upper[k], peaks[k] = _stacked_core(
+                tuple(x[ok] for x in Ga), poles_a[ok],
+                tuple(x[ok] for x in Gb), tuple(x[ok] for x in Lb), lpoles[ok], tol)
+            done[k] = True
+    for i in np.flatnonzero(~done):
+        try:
+            a = plant_data(first[i], f"first[{i}]")
+            b = plant_data(second[i], f"second[{i}]")
+            _ = a.right, b.right, b.left
+        except IllPosedError as exc:
+            status[i], msgs[i] = PointStatus.ILL_POSED, str(exc)
+            continue
+        try:
+            check_compatible(a, b)
+        except (InputError, IllPosedError) as exc:
+            status[i], msgs[i] = PointStatus.INCOMPATIBLE, str(exc)
+            continue
+        ok, _wno, lo, hi, w = _nu_core(a, b, tol)
+        wok[i], vals[i], upper[i] = ok, (lo if ok else 1.0), (hi if ok else 1.0)
+        peaks[i] = warp_from_continuous(w, a.dt)
+    return NuGapSweep(vals, peaks, wok, upper, status, tuple(msgs), tol)
+
+
+def _pair_groups(first: Sequence, second: Sequence):
+    """``(indices, (stacks of first, stacks of second))`` of the continuous-time pairs with
+    states on both sides and equal dimensions, one group per (state dimensions, shape)."""
+    keys: dict[tuple, list[int]] = {}
+    reals = {}
+    for i, (P1, P2) in enumerate(zip(first, second)):
+        if isinstance(P1, PlantData) or isinstance(P2, PlantData):
+            continue
+        r = (as_realization(P1, f"first[{i}]"), as_realization(P2, f"second[{i}]"))
+        if r[0].dt or r[1].dt or r[0].D.shape != r[1].D.shape or 0 in (r[0].A.shape[0],
+                                                                       r[1].A.shape[0]):
+            continue
+        reals[i] = r
+        keys.setdefault((r[0].A.shape[0], r[1].A.shape[0], r[0].D.shape), []).append(i)
+    for idx in keys.values():
+        yield np.array(idx), tuple(tuple(np.array([getattr(reals[i][side], f) for i in idx])
+                                         for f in "ABCD") for side in (0, 1))
 
 
 @single_blas_threaded
