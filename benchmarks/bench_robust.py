@@ -19,7 +19,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from benchmarks._harness import Measurement, cpu_and_wall
-from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_to
+from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_pairs, nu_gap_to
+from hypergap.robust.batch import _MINIMAL
 
 
 def _family(n_side: int = 41, seed: int = 6):
@@ -68,11 +69,14 @@ def run() -> list[Measurement]:
     out: dict = {}
 
     def sweep():
+        _MINIMAL.clear()  # no minimal realizations remembered from an earlier round
         out["nu"] = nu_gap_to(ref, plants, tol=1e-4)
         out["b"] = ncf_margins(plants, K, tol=1e-4)
 
     c_sweep, w_sweep = cpu_and_wall(sweep, 1)
-    c_nu, _ = cpu_and_wall(lambda: nu_gap_to(ref, plants, tol=1e-4), 1)
+    c_nu, _ = cpu_and_wall(lambda: (_MINIMAL.clear(), nu_gap_to(ref, plants, tol=1e-4)), 1)
+    c_pairs, _ = cpu_and_wall(lambda: (_MINIMAL.clear(), nu_gap_pairs(plants[:-1], plants[1:],
+                                                                      tol=1e-4)), 1)
 
     def one_by_one():
         out["nu1"] = [nu_gap(P, ref, tol=1e-4).value for P in plants]
@@ -101,6 +105,8 @@ def run() -> list[Measurement]:
             ">= 500",
             n / c_nu >= 500,
         ),
+        Measurement(f"nu_gap_pairs {n - 1} neighbour pairs tol 1e-4, one-core CPU",
+                    (n - 1) / c_pairs, "1/s"),
         Measurement(
             f"41x41 sweep nu_gap_to + ncf_margins ({ok} ok, {stable} stable), CPU",
             c_sweep,
