@@ -4,8 +4,13 @@ import control
 import numpy as np
 import pytest
 
-from hypergap.analysis.closed_loop import closed_loop_poles, is_internally_stable
-from hypergap.analysis.robustness import Axis, margin_boundary, robustness_map
+from hypergap.analysis.closed_loop import (
+    closed_loop_matrices,
+    closed_loop_matrix,
+    closed_loop_poles,
+    is_internally_stable,
+)
+from hypergap.analysis.robustness import Axis, loops_stable, margin_boundary, robustness_map
 from hypergap.robust import ncf_margin, nu_gap
 
 
@@ -20,6 +25,34 @@ def test_closed_loop_poles_static_and_dynamic():
     assert not is_internally_stable(control.tf([1], [1, -1]), control.tf([1], [1, 3]))
     # positive feedback of a stable plant with a large gain destabilizes it
     assert not is_internally_stable(control.tf([1], [1, 1]), 2.0 * control.tf([1], [1]), sign=1)
+
+
+def test_stacked_loops_match_python_control_interconnection():
+    # closed_loop_matrices on a stack equals closed_loop_matrix plant by plant, and the
+    # stability of each loop agrees with the poles of python-control's own feedback
+    # interconnection (control.feedback, independent of hypergap); loops_stable takes a mixed
+    # list (state-space plants of two sizes and a static gain) in the input order
+    rng = np.random.default_rng(14)
+    plants = []
+    for k in range(8):
+        n = 3 if k < 6 else 2
+        a = rng.standard_normal((n, n)) - (0.5 if k % 2 else -0.6) * n * np.eye(n)
+        plants.append(control.ss(a, rng.standard_normal((n, 2)), rng.standard_normal((2, n)),
+                                 0.3 * rng.standard_normal((2, 2))))
+    K = control.ss(-1.0 * np.eye(2), np.eye(2), 0.4 * np.eye(2), 0.2 * np.eye(2))
+    stack = [np.array([np.asarray(getattr(P, f)) for P in plants[:6]]) for f in "ABCD"]
+    for sign in (-1, 1):
+        M = closed_loop_matrices(*stack, K, sign)
+        for k in range(6):
+            np.testing.assert_allclose(M[k], closed_loop_matrix(plants[k], K, sign),
+                                       rtol=1e-13, atol=1e-13)
+    mixed = plants + [control.ss([], [], [], [[0.5, 0.0], [0.0, -3.0]])]  # a static gain
+    got = loops_stable(mixed, K)
+    cl = [control.feedback(control.series(K, control.ss(P)), np.eye(2), sign=-1)
+          for P in mixed]
+    expected = [bool(np.all(np.linalg.eigvals(c.A).real < -1e-9)) for c in cl]
+    assert list(got) == expected == [is_internally_stable(P, K) for P in mixed]
+    assert any(expected) and not all(expected)  # both kinds of loop are in the test
 
 
 def family(v, h):
