@@ -104,3 +104,23 @@ def test_unitary_scaling_invariance_and_unit_dependence():
     g0 = np.diag([1.0, 10.0]) @ np.asarray(P1(0.3j)) @ np.asarray(K(0.3j)) @ np.diag([1.0, 0.1])
     assert np.allclose(g, g0)
     assert R.ncf_margin(T1, Ks).stable
+
+
+def test_scale_plants_equals_scale_plant_one_by_one():
+    # the stacked scaling does the arithmetic of scale_plant (Skogestad & Postlethwaite 2005,
+    # sec. 1.4: P_hat = Dy^-1 P Du) once on the stacks: the same matrices, bit for bit
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((4, 3, 3))
+    B = rng.standard_normal((4, 3, 2))
+    C = rng.standard_normal((2, 3))  # shared outputs
+    D = rng.standard_normal((2, 2))
+    Du, Dy = [0.1, 2.0], np.array([[3.0, 0.5], [0.0, 0.2]])
+    many = R.scale_plants(A, B, C, D, Du, Dy)
+    for k, P in enumerate(many):
+        one = R.scale_plant(control.ss(A[k], B[k], C, D), Du, Dy)
+        for f in "ABCD":
+            np.testing.assert_array_equal(getattr(P, f), getattr(one, f))
+    with pytest.raises(InputError, match="B"):
+        R.scale_plants(A, np.where(B > 1.0, np.nan, B), C, D, Du, Dy)
+    with pytest.raises(InputError, match="input_scaling"):
+        R.scale_plants(A, B, C, D, [0.1, 0.0], Dy)

@@ -24,7 +24,7 @@ from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
 from hypergap.flightcontrol import LQIController
 from hypergap.flightcontrol.lqi import loop_plant
-from hypergap.robust import scale_controller, scale_plant
+from hypergap.robust import scale_controller, scale_plant, scale_plants
 
 __all__ = ["PlantScaling", "grid_plants", "loop_plant_at", "plant_family", "scaled_controller",
            "scaled_plants"]
@@ -138,8 +138,21 @@ def _solution_plants(model: FlightModel, scaling: PlantScaling, sol) -> list:
     ok = sol.ok
     a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
                                   outputs=("V", "h"))
-    return [scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs) if ok[k]
-            else None for k in range(ok.size)]
+    out: list = [None] * ok.size
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return out
+    first = loop_plant(a[idx[0]], b[idx[0]])
+    if np.array_equal(first.A, a[idx[0]]) and np.array_equal(first.B, b[idx[0]]):
+        # the loop plant is (A, B) with the controller's measurements (C, D), the same for all
+        # points: scale the stack at once, one StateSpace per plant
+        for k, P in zip(idx, scale_plants(a[idx], b[idx], first.C, first.D, scaling.inputs,
+                                          scaling.outputs)):
+            out[k] = P
+        return out
+    for k in idx:
+        out[k] = scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs)
+    return out
 
 
 def scaled_plants(model: FlightModel, bounds: TrimBounds, scaling: PlantScaling, velocity,

@@ -19,7 +19,7 @@ from .coprime import CoprimeFactors, normalized_coprime_factors
 from .gap import GapMetricResult, NuGapResult, chordal_distance, gap_metric, nu_gap
 from .margins import NcfMargin, OptimalNcfMargin, ncf_margin, optimal_ncf_margin
 from .norms import HinfNorm, hinf_norm
-from .scaling import scale_controller, scale_plant
+from .scaling import scale_controller, scale_plant, scale_plants
 
 __all__ = [
     "CoprimeFactors",
@@ -46,4 +46,5 @@ __all__ = [
     "optimal_ncf_margin",
     "scale_controller",
     "scale_plant",
+    "scale_plants",
 ]

@@ -16,7 +16,7 @@ from hypergap.validation import InputError
 
 from ._ss import Realization, as_realization, to_statespace
 
-__all__ = ["scale_controller", "scale_plant"]
+__all__ = ["scale_controller", "scale_plant", "scale_plants"]
 
 
 def _scaling_matrix(name: str, S, k: int) -> np.ndarray:
@@ -63,6 +63,38 @@ def scale_plant(P, input_scaling, output_scaling):
     Du = _scaling_matrix("input_scaling", input_scaling, m)
     Dy = _scaling_matrix("output_scaling", output_scaling, p)
     return _apply(r, np.linalg.inv(Dy), Du)
+
+
+def scale_plants(A, B, C, D, input_scaling, output_scaling) -> list:
+    """:func:`scale_plant` of many continuous-time plants of one size, given as stacks.
+
+    Parameters
+    ----------
+    A, B : array_like
+        ``(N, n, n)`` and ``(N, n, m)``.
+    C, D : array_like
+        ``(N, p, n)`` and ``(N, p, m)``, or ``(p, n)`` and ``(p, m)`` shared by all plants.
+    input_scaling, output_scaling
+        ``Du`` and ``Dy`` as in :func:`scale_plant`.
+
+    Returns
+    -------
+    list of control.StateSpace
+        ``Dy^-1 P_k Du`` for each plant, the arithmetic of :func:`scale_plant` done once on
+        the stacks (one ``StateSpace`` built per plant instead of two).
+    """
+    arrs = {k: np.asarray(v, dtype=float) for k, v in zip("ABCD", (A, B, C, D))}
+    for k, v in arrs.items():
+        if not np.all(np.isfinite(v)):
+            raise InputError(k, f"{k} has non-finite entries")
+    p, m = arrs["D"].shape[-2:]
+    Du = _scaling_matrix("input_scaling", input_scaling, m)
+    Dy_inv = np.linalg.inv(_scaling_matrix("output_scaling", output_scaling, p))
+    N = arrs["A"].shape[0]
+    Bs = arrs["B"] @ Du
+    Cs = np.broadcast_to(Dy_inv @ arrs["C"], (N, p, arrs["A"].shape[-1]))
+    Ds = np.broadcast_to(Dy_inv @ arrs["D"] @ Du, (N, p, m))
+    return [to_statespace(Realization(arrs["A"][k], Bs[k], Cs[k], Ds[k])) for k in range(N)]
 
 
 def scale_controller(K, input_scaling, output_scaling):
