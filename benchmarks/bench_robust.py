@@ -20,7 +20,7 @@ import scipy.linalg as sla
 
 from benchmarks._harness import Measurement, cpu_and_wall
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_pairs, nu_gap_to
-from hypergap.robust.batch import _MINIMAL
+from hypergap.robust._sweeps import MINIMAL
 
 
 def _family(n_side: int = 41, seed: int = 6):
@@ -69,13 +69,13 @@ def run() -> list[Measurement]:
     out: dict = {}
 
     def sweep():
-        _MINIMAL.clear()  # no minimal realizations remembered from an earlier round
+        MINIMAL.clear()  # no minimal realizations remembered from an earlier round
         out["nu"] = nu_gap_to(ref, plants, tol=1e-4)
         out["b"] = ncf_margins(plants, K, tol=1e-4)
 
     c_sweep, w_sweep = cpu_and_wall(sweep, 1)
-    c_nu, _ = cpu_and_wall(lambda: (_MINIMAL.clear(), nu_gap_to(ref, plants, tol=1e-4)), 1)
-    c_pairs, _ = cpu_and_wall(lambda: (_MINIMAL.clear(), nu_gap_pairs(plants[:-1], plants[1:],
+    c_nu, _ = cpu_and_wall(lambda: (MINIMAL.clear(), nu_gap_to(ref, plants, tol=1e-4)), 1)
+    c_pairs, _ = cpu_and_wall(lambda: (MINIMAL.clear(), nu_gap_pairs(plants[:-1], plants[1:],
                                                                       tol=1e-4)), 1)
 
     def one_by_one():

@@ -9,8 +9,9 @@ from hypergap.analysis.closed_loop import (
     closed_loop_matrix,
     closed_loop_poles,
     is_internally_stable,
+    loops_stable,
 )
-from hypergap.analysis.robustness import Axis, loops_stable, margin_boundary, robustness_map
+from hypergap.analysis.robustness import Axis, margin_boundary, robustness_map
 from hypergap.robust import ncf_margin, nu_gap
 
 

@@ -12,7 +12,7 @@ import numpy as np
 from hypergap.validation import InputError
 
 __all__ = ["closed_loop_matrices", "closed_loop_matrix", "closed_loop_poles",
-           "is_internally_stable"]
+           "is_internally_stable", "loops_stable"]
 
 
 def _abcd(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -97,3 +97,33 @@ def is_internally_stable(plant, controller, sign: int = -1, tol: float = 1e-9) -
     equivalent to the closed-loop state matrix being Hurwitz (Zhou, Doyle & Glover, Lemma 5.2).
     """
     return bool(np.all(closed_loop_poles(plant, controller, sign).real < -tol))
+
+
+def loops_stable(plants, controller, *, sign: int = -1, tol: float = 1e-9) -> np.ndarray:
+    """:func:`is_internally_stable` of each plant with one controller.
+
+    The state-space plants of one size are checked in one stacked closed-loop matrix
+    (:func:`closed_loop_matrices`) and eigenvalue call, any other plant one by one.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        Per plant, in the order given.
+    """
+    out = np.zeros(len(plants), dtype=bool)
+    groups: dict[tuple, list[int]] = {}
+    for i, P in enumerate(plants):
+        if all(hasattr(P, f) for f in "ABCD"):
+            groups.setdefault(tuple(np.shape(getattr(P, f)) for f in "ABCD"), []).append(i)
+        else:
+            out[i] = is_internally_stable(P, controller, sign=sign, tol=tol)
+    for (shape_a, *_), idx in groups.items():
+        if len(shape_a) != 2 or shape_a[0] == 0:  # static gains: one by one
+            out[idx] = [is_internally_stable(plants[i], controller, sign=sign, tol=tol)
+                        for i in idx]
+            continue
+        a, b, c, d = (np.array([np.asarray(getattr(plants[i], f), dtype=float) for i in idx])
+                      for f in "ABCD")
+        ev = np.linalg.eigvals(closed_loop_matrices(a, b, c, d, controller, sign))
+        out[idx] = np.all(ev.real < -tol, axis=1)
+    return out

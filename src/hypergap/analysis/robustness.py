@@ -25,7 +25,7 @@ import numpy as np
 
 from hypergap._blas import single_blas_threaded
 from hypergap.analysis._bracket import bracket_roots_batched, check_search
-from hypergap.analysis.closed_loop import closed_loop_matrices, is_internally_stable
+from hypergap.analysis.closed_loop import loops_stable
 from hypergap.dynamics.trim_types import TrimStatus
 from hypergap.records import Record
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap_to
@@ -266,29 +266,6 @@ def plant_margins(design, controller, plants, *, sign: int = -1,
         ncsm[idx] = ncf_margins(present, controller, sign=sign, tol=tol).values
         stable[idx] = loops_stable(present, controller, sign=sign)
     return PlantMargins(have, ncsm, gaps, gaps_upper, stable)
-
-
-def loops_stable(plants, controller, *, sign: int = -1, tol: float = 1e-9) -> np.ndarray:
-    """:func:`~hypergap.analysis.closed_loop.is_internally_stable` of each plant with one
-    controller: the state-space plants of one size in one stacked closed-loop matrix and
-    eigenvalue call, any other plant one by one."""
-    out = np.zeros(len(plants), dtype=bool)
-    groups: dict[tuple, list[int]] = {}
-    for i, P in enumerate(plants):
-        if all(hasattr(P, f) for f in "ABCD"):
-            groups.setdefault(tuple(np.shape(getattr(P, f)) for f in "ABCD"), []).append(i)
-        else:
-            out[i] = is_internally_stable(P, controller, sign=sign, tol=tol)
-    for (shape_a, *_), idx in groups.items():
-        if len(shape_a) != 2 or shape_a[0] == 0:  # static gains: one by one
-            out[idx] = [is_internally_stable(plants[i], controller, sign=sign, tol=tol)
-                        for i in idx]
-            continue
-        a, b, c, d = (np.array([np.asarray(getattr(plants[i], f), dtype=float) for i in idx])
-                      for f in "ABCD")
-        ev = np.linalg.eigvals(closed_loop_matrices(a, b, c, d, controller, sign))
-        out[idx] = np.all(ev.real < -tol, axis=1)
-    return out
 
 
 @single_blas_threaded

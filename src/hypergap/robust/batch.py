@@ -16,8 +16,6 @@ over frequencies.
 from __future__ import annotations
 
 import enum
-import hashlib
-from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -29,22 +27,13 @@ from hypergap.validation import InputError, check_range
 from ._plant import PlantData, check_compatible, plant_data
 from ._ss import (
     IllPosedError,
-    Realization,
     as_realization,
     minimal,
     to_continuous,
     warp_from_continuous,
 )
-from ._stacked import (
-    closed_loop_many,
-    left_graph_many,
-    minimal_many,
-    right_graph_many,
-    series_many,
-    winding_many,
-)
-from ._stacked_norms import hinf_stable_many
-from .gap import _ATOL, _AXIS_RTOL, _nu_core, _winding
+from ._sweeps import groups, nu_to_reference, pair_groups, pairs_nu, stacked_margins
+from .gap import _nu_core
 from .margins import _prepare_pair, ncf_margin_arrays
 
 __all__ = [
@@ -170,76 +159,6 @@ def _prepare(plants: Sequence, name: str, offset=None):
     return data, msgs
 
 
-def _groups(plants: Sequence, shape, name: str = "plants"):
-    """``(indices, (A, B, C, D) stacks)`` of the continuous-time plants with output x input
-    dimensions ``shape`` and at least one state, one group per state dimension (the rest, and
-    :class:`PlantData` entries, are left to the one-plant kernels)."""
-    by_n: dict[int, list[int]] = {}
-    reals: dict[int, Realization] = {}
-    for i, P in enumerate(plants):
-        if isinstance(P, PlantData):
-            continue
-        r = as_realization(P, f"{name}[{i}]")
-        if r.dt or r.D.shape != tuple(shape) or r.A.shape[0] == 0:
-            continue
-        reals[i] = r
-        by_n.setdefault(r.A.shape[0], []).append(i)
-    for idx in by_n.values():
-        rs = [reals[i] for i in idx]
-        yield np.array(idx), tuple(np.array([getattr(r, f) for r in rs]) for f in "ABCD")
-
-
-_MINIMAL: OrderedDict = OrderedDict()  # the last few minimal_many results, by content
-
-
-def _minimal(A, B, C, D):
-    """:func:`minimal_many`, remembered by the stacks' contents: a map's gaps and margins
-    (``nu_gap_to`` and ``ncf_margins`` on the same plants) reduce them once."""
-    h = hashlib.blake2b(digest_size=16)
-    for x in (A, B, C, D):
-        h.update(str(x.shape).encode())
-        h.update(np.ascontiguousarray(x).tobytes())
-    key = h.digest()
-    if key not in _MINIMAL:
-        _MINIMAL[key] = minimal_many(A, B, C, D)
-        if len(_MINIMAL) > 4:
-            _MINIMAL.popitem(last=False)
-    Ab, Bb, Cb, Db, ok = _MINIMAL[key]
-    return Ab, Bb, Cb, Db, ok.copy()
-
-
-def _right_graphs(A, B, C, D):
-    """Minimal realizations and right graph symbols of stacks: ``(ok, symbol, poles)``."""
-    Ab, Bb, Cb, Db, ok = _minimal(A, B, C, D)
-    G, _, poles, ok_g = right_graph_many(Ab, Bb, Cb, Db)
-    return ok & ok_g, G, poles
-
-
-def _stacked_core(Ga, poles_a, right_b, left_b, left_poles_b, tol: float):
-    """``_nu_core(P_a, P_b)`` on stacks: ``(winding_ok, value, upper, peak_frequency)``; the
-    ``P_b`` pieces are stacks or one plant's (2-D, shared by all pairs)."""
-    wok, _wno, decided = winding_many(Ga, right_b, _AXIS_RTOL)
-    shared = right_b[0].ndim == 2
-    for k in np.flatnonzero(~decided):  # a zero near the axis: the one-plant test decides
-        gb = right_b if shared else tuple(x[k] for x in right_b)
-        wok[k] = _winding(tuple(x[k] for x in Ga), gb)[0]
-    seed = np.concatenate([poles_a, np.broadcast_to(left_poles_b, poles_a.shape[:1]
-                                                    + left_poles_b.shape[-1:])], axis=1)
-    lo, hi, w = hinf_stable_many(*series_many(left_b, Ga), rtol=tol, atol=_ATOL, seed=seed)
-    return (wok, np.where(wok, np.minimum(lo, 1.0), 1.0), np.where(wok, np.minimum(hi, 1.0), 1.0),
-            w)
-
-
-def _stacked_nu(ref: PlantData, A, B, C, D, tol: float):
-    """nu-gaps of stacked plants to ``ref`` (as ``_nu_core(plant, ref)``): ``(ok, (winding_ok,
-    value, upper, peak_frequency))``, the second only for the plants where ``ok``."""
-    ok, Ga, poles = _right_graphs(A, B, C, D)
-    if not ok.any():
-        return ok, ()
-    return ok, _stacked_core(tuple(x[ok] for x in Ga), poles[ok], ref.right, ref.left,
-                             ref.left_poles, tol)
-
-
 @single_blas_threaded
 def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     """nu-gap of every plant in ``plants`` to ``reference``, reference factors cached.
@@ -274,8 +193,8 @@ def nu_gap_to(reference, plants: Sequence, *, tol: float = 1e-4) -> NuGapSweep:
     status = np.zeros(n, dtype=int)
     done = np.zeros(n, dtype=bool)
     if not ref.dt:
-        for idx, (A, B, C, D) in _groups(plants, (ref.p, ref.m)):
-            ok, res = _stacked_nu(ref, A, B, C, D, tol)
+        for idx, (A, B, C, D) in groups(plants, (ref.p, ref.m)):
+            ok, res = nu_to_reference(ref, A, B, C, D, tol)
             if ok.any():
                 k = idx[ok]
                 wok[k], vals[k], upper[k], peaks[k] = res
@@ -340,16 +259,11 @@ def nu_gap_pairs(first: Sequence, second: Sequence, *, tol: float = 1e-4) -> NuG
     status = np.zeros(n, dtype=int)
     msgs = [""] * n
     done = np.zeros(n, dtype=bool)
-    for idx, (Sa, Sb) in _pair_groups(first, second):
-        ok_a, Ga, poles_a = _right_graphs(*Sa)
-        ok_b, Gb, _ = _right_graphs(*Sb)
-        Lb, lpoles, ok_l = left_graph_many(*_minimal(*Sb)[:4])
-        ok = ok_a & ok_b & ok_l
+    for idx, (Sa, Sb) in pair_groups(first, second):
+        ok, res = pairs_nu(Sa, Sb, tol)
         if ok.any():
             k = idx[ok]
-            wok[k], vals[k], upper[k], peaks[k] = _stacked_core(
-                tuple(x[ok] for x in Ga), poles_a[ok],
-                tuple(x[ok] for x in Gb), tuple(x[ok] for x in Lb), lpoles[ok], tol)
+            wok[k], vals[k], upper[k], peaks[k] = res
             done[k] = True
     for i in np.flatnonzero(~done):
         try:
@@ -368,25 +282,6 @@ def nu_gap_pairs(first: Sequence, second: Sequence, *, tol: float = 1e-4) -> NuG
         wok[i], vals[i], upper[i] = ok, (lo if ok else 1.0), (hi if ok else 1.0)
         peaks[i] = warp_from_continuous(w, a.dt)
     return NuGapSweep(vals, peaks, wok, upper, status, tuple(msgs), tol)
-
-
-def _pair_groups(first: Sequence, second: Sequence):
-    """``(indices, (stacks of first, stacks of second))`` of the continuous-time pairs with
-    states on both sides and equal dimensions, one group per (state dimensions, shape)."""
-    keys: dict[tuple, list[int]] = {}
-    reals = {}
-    for i, (P1, P2) in enumerate(zip(first, second)):
-        if isinstance(P1, PlantData) or isinstance(P2, PlantData):
-            continue
-        r = (as_realization(P1, f"first[{i}]"), as_realization(P2, f"second[{i}]"))
-        if r[0].dt or r[1].dt or r[0].D.shape != r[1].D.shape or 0 in (r[0].A.shape[0],
-                                                                       r[1].A.shape[0]):
-            continue
-        reals[i] = r
-        keys.setdefault((r[0].A.shape[0], r[1].A.shape[0], r[0].D.shape), []).append(i)
-    for idx in keys.values():
-        yield np.array(idx), tuple(tuple(np.array([getattr(reals[i][side], f) for i in idx])
-                                         for f in "ABCD") for side in (0, 1))
 
 
 @single_blas_threaded
@@ -466,8 +361,8 @@ def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> Ma
         raw.append(r0)
     done = np.zeros(n, dtype=bool)
     if not dt:
-        for idx, stacks in _groups(raw, shape[0]):
-            ok, res = _stacked_margins(stacks, rk, tol)
+        for idx, stacks in groups(raw, shape[0]):
+            ok, res = stacked_margins(stacks, rk, tol)
             if ok.any():
                 k = idx[ok]
                 vals[k], peaks[k], stable[k] = res
@@ -478,22 +373,3 @@ def ncf_margins(plants: Sequence, K, sign: int = -1, *, tol: float = 1e-4) -> Ma
         res = ncf_margin_arrays(rp, rk, dt, tol)
         vals[i], peaks[i], stable[i] = res.value, res.peak_frequency, res.stable
     return MarginSweep(vals, peaks, stable)
-
-
-def _stacked_margins(stacks, rk: Realization, tol: float):
-    """``b(P, K)`` of stacked plants (as ``ncf_margin_arrays``): ``(ok, (value,
-    peak_frequency, stable))``, the second only for the plants where ``ok``."""
-    Ab, Bb, Cb, Db, ok = _minimal(*stacks)
-    if not ok.any():
-        return ok, ()
-    (A, B, C, D), posed = closed_loop_many(tuple(x[ok] for x in (Ab, Bb, Cb, Db)),
-                                          (rk.A, rk.B, rk.C, rk.D))
-    ev = np.linalg.eigvals(A)
-    lim = -1e-10 * np.maximum(1.0, np.abs(A).max(axis=(1, 2)))
-    good = posed & np.all(ev.real < lim[:, None], axis=1)
-    value = np.zeros(good.size)
-    peak = np.full(good.size, np.nan)
-    _, hi, w = hinf_stable_many(A[good], B[good], C[good], D[good], rtol=tol, seed=ev[good])
-    value[good] = np.minimum(1.0, 1.0 / hi)
-    peak[good] = w
-    return ok, (value, peak, good)
