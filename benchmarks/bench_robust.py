@@ -3,7 +3,8 @@
 Targets (issue 6): >= 500 nu-gap evaluations per second on one core, and a 1,681-plant
 (41 x 41) nu-gap-to-reference sweep plus b(P, K) for each plant in < 10 s.  Issue 14: the
 sweeps (stacked kernels, ``hypergap.robust._stacked``) >= 4x less CPU than the same map by the
-one-plant kernels (``nu_gap`` and ``ncf_margin`` per plant, the reference), same values.
+one-plant kernels (``nu_gap`` and ``ncf_margin`` per plant, the reference), same values, on
+the synthetic family and on a 41 x 41 map of the winged-cone fit (examples/winged_cone.toml).
 
 The plants form a smooth two-parameter family ``A(dV, dh) = A0 + dV A1 + dh A2`` with an exact
 pole at s = 0 (the first state is an integrator, as the altitude state of a flight model), and
@@ -14,11 +15,18 @@ one-core figures: ``OMP_NUM_THREADS=1 python -m benchmarks robust``.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import control
 import numpy as np
 import scipy.linalg as sla
 
 from benchmarks._harness import Measurement, cpu_and_wall
+from hypergap.analysis import robustness_map
+from hypergap.analysis.plant_family import PlantScaling, grid_plants, scaled_controller
+from hypergap.dynamics import StateSet, TrimBounds, load_model, trim
+from hypergap.dynamics.linearize import linearize_arrays
+from hypergap.flightcontrol import design_lqi
 from hypergap.robust import ncf_margin, ncf_margins, nu_gap, nu_gap_pairs, nu_gap_to
 from hypergap.robust._sweeps import MINIMAL
 
@@ -51,6 +59,42 @@ def _lqg(P):
     Y = sla.solve_continuous_are(A.T, C.T, np.eye(n), np.eye(p))
     H = Y @ C.T
     return control.ss(A + B @ F - H @ C, H, -F, np.zeros((m, p)))
+
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "winged_cone.toml"
+
+
+def _flight_map():
+    """A 41 x 41 gap-margin map of the winged-cone fit (Wang & Stengel 2000) about Mach 15,
+    33.5 km: the scaled loop plants (5 states, 2 x 5) and the design LQI (2 states)."""
+    model = load_model(EXAMPLE)
+    bounds = TrimBounds()
+    tp = trim(model, 4590.0, 33_528.0, bounds=bounds)
+    a, b, c, _ = linearize_arrays(model, tp.state[None], tp.input[None],
+                                  states=StateSet.CONTROL)
+    lqi = design_lqi((a[0], b[0], c))
+    deg = np.pi / 180.0
+    scaling = PlantScaling(np.array([5 * deg, 0.2]), np.array([5.0, deg, 50.0, deg, deg]))
+    vel = np.linspace(4590.0 - 300.0, 4590.0 + 300.0, 41)
+    alt = np.linspace(33_528.0 - 1500.0, 33_528.0 + 1500.0, 41)
+    plants, status = grid_plants(model, bounds, scaling, vel, alt)
+    k = scaled_controller(lqi, scaling)
+    design = plants[20][20]
+    return dict(plant_at=lambda v, h: design, controller=k, design_velocity=4590.0,
+                design_altitude=33_528.0, velocities=vel, altitudes=alt, plants=plants,
+                trim_status=status)
+
+
+def _map_one_by_one(m) -> dict:
+    """The same map by the one-plant kernels (the reference): nu_gap and ncf_margin per
+    plant, stability from is_internally_stable."""
+    from hypergap.analysis.closed_loop import is_internally_stable
+
+    design, k = m["plant_at"](0, 0), m["controller"]
+    flat = [p for row in m["plants"] for p in row if p is not None]
+    return dict(nu=np.array([nu_gap(P, design).value for P in flat]),
+                b=np.array([ncf_margin(P, k).value for P in flat]),
+                stable=np.array([is_internally_stable(P, k) for P in flat]))
 
 
 def run() -> list[Measurement]:
@@ -88,7 +132,30 @@ def run() -> list[Measurement]:
     ok = int(np.count_nonzero(np.asarray(out["nu"].status) == 0))
     stable = int(np.count_nonzero(out["b"].stable))
     rate = len(pairs) / c_pair
+
+    fm = _flight_map()
+    got: dict = {}
+
+    def stacked_map():
+        MINIMAL.clear()
+        got["map"] = robustness_map(**fm)
+
+    c_map, w_map = cpu_and_wall(stacked_map, 1)
+    c_map1, _ = cpu_and_wall(lambda: got.setdefault("one", _map_one_by_one(fm)), 1)
+    rm, one = got["map"], got["one"]
+    have = np.isfinite(rm.nu_gap.ravel())
+    dev_map = max(float(np.max(np.abs(rm.nu_gap.ravel()[have] - one["nu"]))),
+                  float(np.max(np.abs(rm.ncsm.ravel()[have] - one["b"]))))
+    same_stable = bool(np.array_equal(rm.stable.ravel()[have], one["stable"]))
     return [
+        Measurement(f"winged-cone 41x41 map ({int(have.sum())} plants): robustness_map, CPU",
+                    c_map, "s"),
+        Measurement("  same, wall clock (machine shared)", w_map, "s"),
+        Measurement("  same map by the one-plant kernels, CPU", c_map1, "s"),
+        Measurement("  CPU ratio one-plant / stacked", c_map1 / c_map, "x", ">= 4",
+                    c_map1 / c_map >= 4.0),
+        Measurement("  largest |difference| of nu and b (tol 1e-6)", dev_map, "-",
+                    "<= 2e-6, same stability", dev_map <= 2e-6 and same_stable),
         Measurement(
             "nu_gap(P1, P2) 6 states 2x2 tol 1e-4, one-core CPU", rate, "1/s", ">= 500", rate >= 500
         ),
