@@ -8,9 +8,10 @@ imaginary-axis test, the same midpoints and the same stopping rules, so that eve
 the bracket the one-system kernel gives it.  What changes is the bookkeeping: the systems still
 iterating are kept as stacks ``A[k]``, ``B[k]``, ... and each round is one stacked Hamiltonian
 eigenvalue call (``numpy.linalg.eigvals`` loops over the stack inside LAPACK's ``geev``
-driver) and one stacked frequency-response solve over every (system, midpoint) pair, instead of
-a Python loop over systems with small LAPACK calls.  A system leaves the stack when its
-Hamiltonian has no imaginary eigenvalue (or at a numerically tangent crossing).
+driver) and one stacked frequency-response evaluation over every (system, midpoint) pair (in
+modal form where that is accurate, see :class:`_Responses`), instead of a Python loop over
+systems with small LAPACK calls.  A system leaves the stack when its Hamiltonian has no
+imaginary eigenvalue (or at a numerically tangent crossing).
 """
 
 from __future__ import annotations
