@@ -6,6 +6,7 @@ and the nu-gap and margin pipelines on them (the kernels are in :mod:`._stacked`
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from collections.abc import Sequence
 
@@ -48,21 +49,28 @@ def groups(plants: Sequence, shape, name: str = "plants"):
 
 
 MINIMAL: OrderedDict = OrderedDict()  # the last few minimal_many results, by content
+_MINIMAL_LOCK = threading.Lock()  # sweeps may run in threads (a Dask worker's tasks)
 
 
 def minimal_cached(A, B, C, D):
     """:func:`minimal_many`, remembered by the stacks' contents: a map's gaps and margins
-    (``nu_gap_to`` and ``ncf_margins`` on the same plants) reduce them once."""
+    (``nu_gap_to`` and ``ncf_margins`` on the same plants) reduce them once.  Safe in
+    threads: the memo is read and updated under a lock (the reduction itself runs outside
+    it)."""
     h = hashlib.blake2b(digest_size=16)
     for x in (A, B, C, D):
         h.update(str(x.shape).encode())
         h.update(np.ascontiguousarray(x).tobytes())
     key = h.digest()
-    if key not in MINIMAL:
-        MINIMAL[key] = minimal_many(A, B, C, D)
-        if len(MINIMAL) > 4:
-            MINIMAL.popitem(last=False)
-    Ab, Bb, Cb, Db, ok = MINIMAL[key]
+    with _MINIMAL_LOCK:
+        hit = MINIMAL.get(key)
+    if hit is None:
+        hit = minimal_many(A, B, C, D)
+        with _MINIMAL_LOCK:
+            MINIMAL[key] = hit
+            while len(MINIMAL) > 4:
+                MINIMAL.popitem(last=False)
+    Ab, Bb, Cb, Db, ok = hit
     return Ab, Bb, Cb, Db, ok.copy()
 
 
