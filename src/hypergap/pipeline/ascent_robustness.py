@@ -40,9 +40,9 @@ from hypergap.workers import map_forked
 __all__ = ["boundary_job", "boundary_stage", "fidelity_stage", "schedule_job", "schedule_stage"]
 
 #: Relative CPU costs of the scheduled-control and boundary-validation stages (the default
-#: run's seconds; they only order the side-by-side jobs, costliest first).
-SCHEDULE_COST = 10.0
-BOUNDARY_COST = 5.0
+#: run's CPU seconds, 2026-12-18; they only order the side-by-side jobs, costliest first).
+SCHEDULE_COST = 1.8
+BOUNDARY_COST = 2.3
 #: Ascent samples where the surrogate's nu-gap to the full model is evaluated (each needs a
 #: trim of the full model, central-difference partials).
 FIDELITY_PATH_POINTS = 12

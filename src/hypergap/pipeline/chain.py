@@ -54,10 +54,10 @@ __all__ = ["execute", "geometry_stage", "vehicle_and_full_model"]
 
 #: Relative CPU costs of the closed-loop ascent, one robustness study and the full-model
 #: trim (the default
-#: run's seconds; they only order the side-by-side jobs, costliest first).
-SIMULATION_COST = 10.0
-ROBUSTNESS_COST = 13.0
-FULL_TRIM_COST = 4.0
+#: run's CPU seconds, 2026-12-18; they only order the side-by-side jobs, costliest first).
+SIMULATION_COST = 1.7
+ROBUSTNESS_COST = 3.0
+FULL_TRIM_COST = 1.3
 
 
 def _attempt(failures: list, stage: str, compute):
