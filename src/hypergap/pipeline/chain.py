@@ -53,8 +53,8 @@ from hypergap.validation import InputError, StageFailure
 __all__ = ["execute", "geometry_stage", "vehicle_and_full_model"]
 
 #: Relative CPU costs of the closed-loop ascent, one robustness study and the full-model
-#: trim (the default
-#: run's CPU seconds, 2026-12-18; they only order the side-by-side jobs, costliest first).
+#: trim (the default run's CPU seconds, 2026-12-18; they only order the side-by-side jobs,
+#: costliest first).
 SIMULATION_COST = 1.7
 ROBUSTNESS_COST = 3.0
 FULL_TRIM_COST = 1.3
