@@ -4,6 +4,7 @@ of untrimmed map points."""
 
 import io
 import math
+import re
 
 import numpy as np
 import pytest
@@ -15,9 +16,11 @@ from hypergap.mesh import PanelMesh
 from hypergap.report.figures import (
     DPI,
     ImageFormat,
+    PlainScalarFormatter,
     figure_bytes,
     image_format,
     nice_levels,
+    plain_tick_labels,
     plt,
 )
 from hypergap.report.html import Figure, HtmlReport
@@ -195,6 +198,66 @@ def test_cm_parity_tick_labels_do_not_overlap():
         for i in range(len(boxes)):
             for j in range(i + 1, len(boxes)):
                 assert not _overlaps(boxes[i], boxes[j])
+    plt.close(fig)
+
+
+_SUPER = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
+
+
+_NUMBER = re.compile("([+-]?[0-9.]*?)(?:×?10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+))?")
+
+
+def _read_number(text: str) -> float:
+    """A tick label or offset term as a float: unicode minus, ``m×10ⁿ``, ``×10ⁿ``, ``10ⁿ``."""
+    m = _NUMBER.fullmatch(text.replace("\u2212", "-"))
+    assert m, text
+    mant, exp = m.groups()
+    if exp is None:
+        return float(mant)
+    sign = -1.0 if mant.startswith("-") else 1.0
+    return sign * float(mant.lstrip("+-") or 1.0) * 10.0 ** int(exp.translate(_SUPER))
+
+
+def _offset_terms(offset: str) -> tuple[float, float]:
+    """(factor, additive offset) of an offset text such as ``×10⁻³+2.5×10⁴``."""
+    factor, body = 1.0, offset.replace("\u2212", "-")
+    m = re.match("×10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)", body)
+    if m:
+        factor, body = 10.0 ** int(m.group(1).translate(_SUPER)), body[m.end():]
+    return factor, (_read_number(body) if body else 0.0)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(-8.0, 8.0), st.floats(-3.0, 3.0), st.floats(0.0, 1.0))
+def test_plain_tick_labels_read_back_to_the_tick_positions(log_scale, log_width, shift):
+    # invariant: label x factor + offset = tick location (matplotlib ScalarFormatter's
+    # documented offset / scientific notation), now written without mathtext
+    scale, width = 10.0 ** log_scale, 10.0 ** log_width
+    lo = shift * scale * 1e4
+    fig, ax = plt.subplots(figsize=(4.0, 3.0))
+    ax.plot([0.0, 1.0], [lo, lo + width * scale])
+    plain_tick_labels(fig)
+    fig.canvas.draw()
+    axis = ax.yaxis
+    assert type(axis.get_major_formatter()) is PlainScalarFormatter
+    factor, add = _offset_terms(axis.get_offset_text().get_text())
+    locs = axis.get_majorticklocs()
+    labels = [t.get_text() for t in axis.get_ticklabels()]
+    span = float(np.ptp(locs)) or 1.0
+    for loc, text in zip(locs, labels):
+        assert "$" not in text
+        # labels are rounded to the step's digits: within 1e-6 of the tick span
+        assert _read_number(text) * factor + add == pytest.approx(loc, abs=1e-6 * span)
+    plt.close(fig)
+
+
+def test_cm_parity_offset_factor_is_a_superscript_power_of_ten():
+    fig = fit_plot(**_fit_args())
+    fig.canvas.draw()
+    parity = fig.axes[0]
+    for axis in (parity.xaxis, parity.yaxis):
+        assert axis.get_offset_text().get_text() == "×10⁻³"
+        assert not any("$" in t.get_text() for t in axis.get_ticklabels())
     plt.close(fig)
 
 

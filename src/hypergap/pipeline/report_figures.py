@@ -6,7 +6,9 @@ docs/report-figures.md) and returns them by name for the page (:mod:`report_page
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -16,16 +18,18 @@ from hypergap.mesh import PanelMesh
 from hypergap.pipeline.surrogate_stage import fit_figure
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
 from hypergap.report.cp_field import cp_field_png
-from hypergap.report.figures import figure_bytes, image_format
+from hypergap.report.figures import ImageFormat, figure_bytes, image_format, png_bytes
 from hypergap.report.flight_plots import plot_neighbour_gap_field, plot_pole_zero_map
 from hypergap.report.html import Figure
 from hypergap.report.model_curves import plot_model_curves
 from hypergap.report.robustness_plots import gap_margin_figure, ncsm_nu_figure, path_margin_figure
-from hypergap.report.vehicle_views import plot_isometric, plot_three_view
+from hypergap.report.vehicle_views import isometric_png, three_view_plot
 from hypergap.units import DEG
 from hypergap.vocabulary import COEFFICIENT_NAMES
+from hypergap.workers import map_forked
 
-__all__ = ["Surface", "make_figures", "map_slug"]
+__all__ = ["FigureJob", "Surface", "figure_jobs", "make_figures", "map_slug",
+           "render_figures"]
 
 RAD2DEG = 1.0 / DEG  #: degree per radian (from hypergap.units.DEG)
 
@@ -45,14 +49,26 @@ class Surface:
     condition: tuple[float, float, float]
 
 
-def _save(figs: Path, name: str, data: bytes, caption: str, out: dict) -> None:
-    """Write ``figs/name.png`` or ``.svg`` (whichever format the figure came in)."""
-    atomic_write_bytes(figs / f"{name}{image_format(data).suffix}", data)
-    out[name] = Figure(caption, data)
+@dataclass(frozen=True)
+class FigureJob:
+    """One report figure to render: ``render()`` returns PNG/SVG bytes or a matplotlib figure
+    (saved as ``fmt``, by default the lighter of PNG and SVG).
 
+    ``cost`` is its rendering time relative to the others (CPU seconds of the default run,
+    measured by ``python -m benchmarks figures``): the costliest are started first, so that
+    the two workers finish together.
+    """
 
-def _figure_bytes(obj) -> bytes:
-    return obj if isinstance(obj, bytes) else figure_bytes(obj)
+    name: str
+    caption: str
+    render: Callable[[], object]
+    fmt: ImageFormat | None = None
+    cost: float = 0.5
+
+    def image(self) -> bytes:
+        """The figure's file (PNG or SVG bytes)."""
+        obj = self.render()
+        return obj if isinstance(obj, bytes) else figure_bytes(obj, self.fmt)
 
 
 def _ascent_path(o):
@@ -67,35 +83,47 @@ def _ascent_path(o):
     return out
 
 
-def make_figures(o, figs: Path, surface: Surface | None, progress=None) -> dict:
+def make_figures(o, figs: Path, surface: Surface | None, progress=None, *,
+                 workers: int | None = None) -> dict:
     """Render every figure to ``figs/*.png`` or ``*.svg``; return {name: Figure} for the page.
 
-    ``progress(done, total)`` counts the figures rendered (it does not change them).
+    The figures are independent: they are rendered in forked worker processes
+    (:func:`hypergap.workers.map_forked`, ``workers`` of them, default every available CPU),
+    costliest first; each returns its file's bytes, which this process writes in the page's
+    order.  The files do not depend on the number of workers.  ``progress(done, total)``
+    counts the figures rendered (it does not change them).
     """
+    return render_figures(figure_jobs(o, surface), figs, progress, workers=workers)
+
+
+def render_figures(jobs: list[FigureJob], figs: Path, progress=None, *,
+                   workers: int | None = None) -> dict:
+    """Render ``jobs`` (costliest first, in forked workers) and write each to
+    ``figs/<name>.png`` or ``.svg``; return ``{name: Figure}`` in the order of ``jobs``."""
+    order = sorted(range(len(jobs)), key=lambda i: -jobs[i].cost)  # stable: ties in page order
+    images = map_forked(FigureJob.image, [jobs[i] for i in order], workers=workers,
+                        progress=progress)
+    data = dict(zip(order, images))
     out: dict[str, Figure] = {}
-    jobs = _figure_jobs(o, figs, surface, out)
-    for done, job in enumerate(jobs):
-        if progress is not None:
-            progress(done, len(jobs))
-        job()
-    if progress is not None:
-        progress(len(jobs), len(jobs))
+    for i, job in enumerate(jobs):
+        atomic_write_bytes(figs / f"{job.name}{image_format(data[i]).suffix}", data[i])
+        out[job.name] = Figure(job.caption, data[i])
     return out
 
 
-def _figure_jobs(o, figs: Path, surface: Surface | None, out: dict) -> list:
-    """One callable per figure, in the page's order, each rendering its figure into ``out``."""
-    jobs = [] if surface is None else _vehicle_figures(o, figs, surface, out)
+def figure_jobs(o, surface: Surface | None) -> list[FigureJob]:
+    """The report's figures, in the page's order."""
+    jobs = [] if surface is None else _vehicle_figures(o, surface)
     if o.surrogate is not None:
-        for name in COEFFICIENT_NAMES:
-            jobs.append(_job(figs, f"fit_{name}", lambda name=name: fit_figure(
-                o.surrogate, name), f"{name}: surrogate against the full model (paper "
-                "Figures 2-3 analogue)", out))
+        jobs += [FigureJob(f"fit_{name}", f"{name}: surrogate against the full model (paper "
+                           "Figures 2-3 analogue)", partial(fit_figure, o.surrogate, name))
+                 for name in COEFFICIENT_NAMES]
     if o.full is not None:
-        jobs.append(_job(figs, "model_curves_mach4", lambda: _model_curves(o),
-                         "Full model at Mach 4, 25.9 km, the paper's Figures 2-3 condition "
-                         "(below this run's database, so no fit is drawn)", out))
-    return jobs + _flight_figures(o, figs, out)
+        jobs.append(FigureJob(
+            "model_curves_mach4", "Full model at Mach 4, 25.9 km, the paper's Figures 2-3 "
+            "condition (below this run's database, so no fit is drawn)",
+            partial(_model_curves, o), ImageFormat.SVG, cost=1.7))
+    return jobs + _flight_figures(o)
 
 
 def _model_curves(o):
@@ -106,54 +134,43 @@ def _model_curves(o):
                                                  "condition: Mach 4, 25.9 km")
 
 
-def _vehicle_figures(o, figs: Path, surface: Surface, out: dict) -> list:
+def _vehicle_figures(o, surface: Surface) -> list[FigureJob]:
     mesh = surface.mesh
-
-    def three_view():
-        three = plot_three_view(mesh, figs / "vehicle_three_view.png",
-                                title=o.vehicle.config.name
-                                if hasattr(o.vehicle.config, "name") else "")
-        out["vehicle_three_view"] = Figure("Vehicle three-view (tags coloured)",
-                                           three.read_bytes())
-
-    def isometric():
-        iso = plot_isometric(mesh, figs / "vehicle_isometric.png")
-        out["vehicle_isometric"] = Figure("Vehicle, isometric views", iso.read_bytes())
-
-    def cp_field():
-        mach, alpha, delta_e = surface.condition
-        return cp_field_png(mesh, surface.cp,
-                            title=f"Cp at Mach {mach:.2f}, alpha {alpha * RAD2DEG:.2f} deg, "
-                                  f"delta_e {delta_e * RAD2DEG:.2f} deg")
-
-    return [three_view, isometric, _job(
-        figs, "cp_field", cp_field, "Surface pressure coefficient (oblique shock windward, "
-        "Prandtl-Meyer leeward)", out)]
+    title = getattr(o.vehicle.config, "name", "")
+    mach, alpha, delta_e = surface.condition
+    cp_title = (f"Cp at Mach {mach:.2f}, alpha {alpha * RAD2DEG:.2f} deg, "
+                f"delta_e {delta_e * RAD2DEG:.2f} deg")
+    return [
+        FigureJob("vehicle_three_view", "Vehicle three-view (tags coloured)",
+                  lambda: png_bytes(three_view_plot(mesh, title)), cost=1.1),
+        FigureJob("vehicle_isometric", "Vehicle, isometric views",
+                  partial(isometric_png, mesh), cost=0.8),
+        FigureJob("cp_field", "Surface pressure coefficient (oblique shock windward, "
+                  "Prandtl-Meyer leeward)", partial(cp_field_png, mesh, surface.cp,
+                                                     title=cp_title), cost=0.8),
+    ]
 
 
-def _job(figs: Path, name: str, render, caption: str, out: dict):
-    """A figure job: ``render()`` (PNG/SVG bytes or a matplotlib figure) saved as ``name``."""
-    return lambda: _save(figs, name, _figure_bytes(render()), caption, out)
-
-
-def _flight_figures(o, figs: Path, out: dict) -> list:
+def _flight_figures(o) -> list[FigureJob]:
     jobs = []
     analyses = [r.modes for r in o.trim_rows if r.modes is not None]
     if analyses:
         labels = [f"Ma {r.mach:g}, {r.altitude / 1e3:g} km" for r in o.trim_rows
                   if r.modes is not None]
-        jobs.append(_job(figs, "pole_zero", lambda: plot_pole_zero_map(
-            analyses, labels, title="Poles and zeros at the Table 2 points"),
-            "Poles and transmission zeros (paper Figure 5)", out))
-    jobs.append(_job(figs, "lpv_gaps", lambda: plot_neighbour_gap_field(o.lpv),
-                     f"LPV grid chosen by the {o.cfg.lpv.metric}-gap "
-                     f"(eps_max = {o.cfg.lpv.eps_max:g}): neighbour gaps", out))
+        jobs.append(FigureJob("pole_zero", "Poles and transmission zeros (paper Figure 5)",
+                              lambda: plot_pole_zero_map(
+                                  analyses, labels, title="Poles and zeros at the Table 2 points"),
+                              ImageFormat.SVG))
+    jobs.append(FigureJob("lpv_gaps", f"LPV grid chosen by the {o.cfg.lpv.metric}-gap "
+                          f"(eps_max = {o.cfg.lpv.eps_max:g}): neighbour gaps",
+                          partial(plot_neighbour_gap_field, o.lpv), ImageFormat.PNG))
     if o.plan is not None:
-        jobs.append(_job(figs, "ascent_plan", lambda: ascent_plan_figure(o.plan),
-                         "Velocity-driven ascent plan", out))
+        jobs.append(FigureJob("ascent_plan", "Velocity-driven ascent plan",
+                              partial(ascent_plan_figure, o.plan), cost=1.0))
     if o.simulation is not None:
-        jobs.append(_job(figs, "ascent_tracking", lambda: ascent_figure(o.simulation, o.plan),
-                         "Closed-loop ascent tracking (paper Figure 6 analogue)", out))
+        jobs.append(FigureJob("ascent_tracking",
+                              "Closed-loop ascent tracking (paper Figure 6 analogue)",
+                              partial(ascent_figure, o.simulation, o.plan), cost=0.9))
     path = _ascent_path(o)
     terminal = start = None
     if o.designs:
@@ -162,16 +179,18 @@ def _flight_figures(o, figs: Path, out: dict) -> list:
         terminal = (o.designs[1].trim.velocity, o.designs[1].trim.altitude)
     maps = o.maps
     for m in maps:
-        jobs.append(_job(figs, f"ncsm_nu_{map_slug(m.name)}", lambda m=m: ncsm_nu_figure(
-            m, path=path, terminal=terminal, start=start),
-            f"NCSM and nu-gap, controller designed at the {m.name} (paper Figures 7-8)", out))
+        jobs.append(FigureJob(
+            f"ncsm_nu_{map_slug(m.name)}",
+            f"NCSM and nu-gap, controller designed at the {m.name} (paper Figures 7-8)",
+            partial(ncsm_nu_figure, m, path=path, terminal=terminal, start=start), cost=0.7))
     paths = [(s.name, s.path.t, s.path.margins.ncsm, s.path.margins.nu_gap)
              for s in o.robustness if s.path is not None]
     if paths:
-        jobs.append(_job(figs, "path_margins", lambda: path_margin_figure(paths),
-                         "NCSM, nu-gap and gap margin along the planned ascent", out))
+        jobs.append(FigureJob("path_margins",
+                              "NCSM, nu-gap and gap margin along the planned ascent",
+                              partial(path_margin_figure, paths)))
     if maps:
-        jobs.append(_job(figs, "gap_margin", lambda: gap_margin_figure(
-            list(maps), path=path, terminal=terminal, start=start),
-            "Gap margin mu - nu; black line: where it vanishes (paper Figure 9)", out))
+        jobs.append(FigureJob(
+            "gap_margin", "Gap margin mu - nu; black line: where it vanishes (paper Figure 9)",
+            partial(gap_margin_figure, list(maps), path=path, terminal=terminal, start=start)))
     return jobs

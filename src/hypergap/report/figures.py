@@ -9,13 +9,17 @@ Conventions of every report figure (issue 14):
   inch, so a p-pt font appears ~p * 1000 / (72 W) px high);
 * legends outside the axes (:func:`legend_below`) or at the best free spot;
 * colour levels and colour-bar ticks at "nice" values (:func:`nice_levels`, the 1-2-2.5-5
-  steps of :class:`matplotlib.ticker.MaxNLocator`).
+  steps of :class:`matplotlib.ticker.MaxNLocator`);
+* tick labels as plain text (:class:`PlainScalarFormatter`: unicode minus, the offset factor
+  as ``×10⁻³`` in superscript digits): mathtext tick labels looked the same but every one was
+  parsed by pyparsing on every draw, most of the report's rendering time (issue 14, "Speed").
 """
 
 from __future__ import annotations
 
 import functools
 import io
+import re
 from enum import Enum
 
 import matplotlib
@@ -24,10 +28,12 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.ticker import MaxNLocator, ScalarFormatter  # noqa: E402
 
-__all__ = ["DPI", "STYLE", "ImageFormat", "figure_bytes", "image_format", "legend_below",
-           "level_ticks", "nice_levels", "nice_ticks", "plt", "png_bytes", "styled"]
+__all__ = ["DPI", "STYLE", "ImageFormat", "PlainScalarFormatter", "figure_bytes",
+           "image_format", "legend_below", "level_ticks", "nice_levels", "nice_ticks",
+           "plain_tick_labels", "plt", "png_bytes", "styled"]
 
 DPI = 150
 """Raster resolution of every report figure [dots per inch]."""
@@ -43,9 +49,54 @@ STYLE = {
     "svg.fonttype": "path",  # glyphs as shared paths: identical in every browser
     "svg.hashsalt": "hypergap",  # deterministic ids: same inputs, same bytes
     "axes.formatter.limits": (-3, 4),  # 1e-3 .. 1e4 plain, outside an offset factor
-    "axes.formatter.use_mathtext": True,
+    "axes.formatter.use_mathtext": False,  # plain tick labels (PlainScalarFormatter)
 }
 """matplotlib rcParams applied while a report figure is drawn and saved."""
+
+_SUPERSCRIPT = str.maketrans("0123456789-\u2212", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁻")
+_ORDER = re.compile("^1e([-\u2212]?[0-9]+)")  # matplotlib's plain order of magnitude
+_E_NOTATION = re.compile("([0-9.]+)e\\+?([-\u2212]?[0-9]+)")  # an offset like 2.59e4
+
+
+def _power(exponent: str) -> str:
+    return "10" + exponent.translate(_SUPERSCRIPT)
+
+
+class PlainScalarFormatter(ScalarFormatter):
+    """:class:`matplotlib.ticker.ScalarFormatter` with plain-text labels and the offset factor
+    in unicode superscripts (``×10⁻³`` instead of ``1e−3``).
+
+    With ``axes.formatter.use_mathtext`` the labels look alike but are mathtext strings
+    (``$\\mathdefault{0.5}$``), each parsed by pyparsing whenever a figure is laid out (the
+    parse cache holds 50 strings); plain text is measured by FreeType directly.
+    """
+
+    def __init__(self, useOffset=None, useLocale=None) -> None:
+        super().__init__(useOffset=useOffset, useMathText=False, useLocale=useLocale)
+
+    def get_offset(self) -> str:
+        """The offset text: ``×10ⁿ`` for the order of magnitude, then any additive offset
+        (``+2.59×10⁴``)."""
+        s = _ORDER.sub(lambda m: "×" + _power(m.group(1)), super().get_offset())
+        return _E_NOTATION.sub(lambda m: ("" if m.group(1) == "1" else m.group(1) + "×")
+                               + _power(m.group(2)), s)
+
+
+def plain_tick_labels(fig):
+    """Give every axis of ``fig`` that has matplotlib's default ScalarFormatter a
+    :class:`PlainScalarFormatter` (its offset setting kept); returns ``fig``.
+
+    Applied by :func:`styled` to the figures it returns and before every save, so that the
+    file shows what the returned figure shows.
+    """
+    with matplotlib.rc_context(STYLE):
+        for ax in fig.axes:
+            for axis in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)):
+                f = None if axis is None else axis.get_major_formatter()
+                if type(f) is ScalarFormatter:
+                    axis.set_major_formatter(PlainScalarFormatter(
+                        useOffset=f.get_useOffset(), useLocale=f.get_useLocale()))
+    return fig
 
 
 class ImageFormat(Enum):
@@ -71,13 +122,15 @@ def styled(func):
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
         with matplotlib.rc_context(STYLE):
-            return func(*args, **kwargs)
+            out = func(*args, **kwargs)
+        return plain_tick_labels(out) if isinstance(out, Figure) else out
 
     return wrapper
 
 
 def _render(fig, fmt: ImageFormat, dpi: int, bbox="tight") -> bytes:
     buf = io.BytesIO()
+    plain_tick_labels(fig)
     with matplotlib.rc_context(STYLE):
         if fmt is ImageFormat.SVG:
             fig.savefig(buf, format="svg", bbox_inches=bbox, metadata={"Date": None})

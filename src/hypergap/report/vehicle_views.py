@@ -14,7 +14,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from hypergap.fileio import atomic_write_bytes
 from hypergap.report.figures import plt, png_bytes, styled
 
-__all__ = ["plot_isometric", "plot_three_view", "three_view_plot"]
+__all__ = ["isometric_png", "plot_isometric", "plot_three_view", "three_view_plot"]
 
 _COLORS = {
     "fuselage": "#b0b8c8",
@@ -157,16 +157,21 @@ def plot_three_view(mesh, path: str | Path, title: str = "") -> Path:
     return p
 
 
-@styled
 def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
-    """Shaded isometric views of a mesh from above and from below, coloured by tag (PNG).
+    """Write :func:`isometric_png` to ``path``; returns the path."""
+    p = Path(path)
+    atomic_write_bytes(p, isometric_png(mesh, title))
+    return p
+
+
+@styled
+def isometric_png(mesh, title: str = "") -> bytes:
+    """PNG of shaded isometric views of a mesh from above and from below, coloured by tag.
 
     Parameters
     ----------
     mesh : PanelMesh
         Vehicle mesh [m].
-    path : str or Path
-        Output PNG.
     title : str
         Figure title.
     """
@@ -191,6 +196,4 @@ def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
         ax.set_axis_off()
     if title:
         fig.suptitle(title)
-    p = Path(path)
-    atomic_write_bytes(p, png_bytes(fig, bbox=_ink_bbox(fig)))
-    return p
+    return png_bytes(fig, bbox=_ink_bbox(fig))
