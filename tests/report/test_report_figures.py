@@ -355,3 +355,50 @@ def test_three_view_file(tmp_path):
     data = p.read_bytes()
     assert image_format(data) is ImageFormat.PNG and len(data) > 10_000
     assert Image.open(p).info["dpi"][0] == pytest.approx(DPI, abs=0.02)
+
+
+def _closed_box():
+    """A closed box x 0..4, y -1..1, z -0.5..0.5 (outward faces): top faces tagged "wing"
+    (blue #8fb0e0), the port side (y = -1) "elevon" (dark blue #3060c0), the rest "cowl"
+    (grey #707070)."""
+    v = np.array([[x, y, z] for x in (0.0, 4.0) for y in (-1.0, 1.0) for z in (-0.5, 0.5)])
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    f = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    mesh = PanelMesh(v, f, tags=[0] * 12, tag_names=("cowl",), orient="outward")
+    tags = np.where(mesh.normals[:, 2] > 0.5, 1, np.where(mesh.normals[:, 1] < -0.5, 2, 0))
+    return PanelMesh(mesh.vertices, mesh.faces, tags=tags, tag_names=("cowl", "wing", "elevon"))
+
+
+def test_three_view_of_a_closed_mesh_shows_the_faces_towards_the_viewer():
+    # only the faces turned towards the viewer are drawn (back-face culling of a closed
+    # mesh): seen from above the top (blue), from port the port side (dark blue)
+    mesh = _closed_box()
+    assert mesh.is_closed
+    fig = three_view_plot(mesh)
+    top, side = fig.axes[:2]
+    up = _pixel(fig, top, 2.0, 0.0)
+    assert up[2] - up[0] > 0.15 and up[1] > 0.55  # #8fb0e0 (shaded), not #707070
+    port = _pixel(fig, side, 2.0, 0.0)
+    assert port[2] - port[0] > 0.3 and port[1] < 0.45  # #3060c0 (shaded)
+    # the faces drawn: the 2 top triangles in the top view, the 2 port ones in the side view
+    counts = [len(ax.collections[0].get_paths()) for ax in (top, side)]
+    assert counts == [2, 2]
+    plt.close(fig)
+
+
+def test_png_is_cropped_to_the_drawn_content_plus_the_pad():
+    # a 1 x 0.5 in black rectangle on a 6 x 4 in white figure: the PNG holds the rectangle
+    # and PAD on each side, at DPI (exact geometry, +-2 px for anti-aliased edges)
+    from hypergap.report.figures import PAD
+
+    fig = plt.figure(figsize=(6.0, 4.0))
+    fig.add_artist(plt.Rectangle((0.25, 0.5), 1.0 / 6.0, 0.5 / 4.0, color="k", lw=0,
+                                 transform=fig.transFigure))
+    img = Image.open(io.BytesIO(figure_bytes(fig, ImageFormat.PNG)))
+    assert img.mode == "RGB"  # opaque figures: no alpha channel
+    assert img.size[0] == pytest.approx((1.0 + 2 * PAD) * DPI, abs=2)
+    assert img.size[1] == pytest.approx((0.5 + 2 * PAD) * DPI, abs=2)
+    assert img.info["dpi"][0] == pytest.approx(DPI, abs=0.02)
+    px = np.asarray(img)
+    assert px[img.size[1] // 2, img.size[0] // 2].max() < 10  # the rectangle
+    assert px[2, 2].min() > 245  # the pad is background

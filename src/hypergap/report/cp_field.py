@@ -6,6 +6,7 @@ import numpy as np
 from matplotlib.collections import PolyCollection
 
 from hypergap.report.figures import nice_ticks, plt, png_bytes, styled
+from hypergap.report.vehicle_views import SEAM
 
 __all__ = ["cp_field_png"]
 
@@ -41,7 +42,7 @@ def cp_field_png(mesh, cp, *, title: str = "") -> bytes:
         colors = cmap(norm(np.where(finite, cp, lo)))[order]
         colors[~finite[order]] = (0.6, 0.6, 0.6, 1.0)
         ax.add_collection(PolyCollection(tri[order][:, :, [0, 1]], facecolors=colors,
-                                         edgecolors="none"))
+                                         edgecolors=colors, linewidths=SEAM), autolim=False)
         ax.set_xlim(tri[..., 0].min() - 0.5, tri[..., 0].max() + 0.5)
         ax.set_ylim(tri[..., 1].min() - 0.5, tri[..., 1].max() + 0.5)
         ax.set_aspect("equal")

@@ -28,10 +28,14 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
+from matplotlib.backends.backend_svg import FigureCanvasSVG  # noqa: E402
+from matplotlib.colors import to_rgb  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.ticker import MaxNLocator, ScalarFormatter  # noqa: E402
+from PIL import Image  # noqa: E402
 
-__all__ = ["DPI", "STYLE", "ImageFormat", "PlainScalarFormatter", "figure_bytes",
+__all__ = ["DPI", "PAD", "STYLE", "ImageFormat", "PlainScalarFormatter", "figure_bytes",
            "image_format", "legend_below", "level_ticks", "nice_levels", "nice_ticks",
            "plain_tick_labels", "plt", "png_bytes", "styled"]
 
@@ -128,19 +132,64 @@ def styled(func):
     return wrapper
 
 
-def _render(fig, fmt: ImageFormat, dpi: int, bbox="tight") -> bytes:
+PAD = 0.1
+"""White margin kept around a figure's drawn content [in] (matplotlib's ``savefig.pad_inches``)."""
+
+
+def _png(fig, dpi: int) -> bytes:
+    """One Agg draw at ``dpi`` (the layout engine runs inside it), cropped to the drawn pixels
+    plus :data:`PAD`, as an RGB PNG (the figures are opaque: no alpha channel to store).
+
+    ``savefig(bbox_inches="tight")`` drew every figure twice (once with drawing disabled, to
+    lay it out and measure it) and asked every artist for its extent; cropping the pixels that
+    differ from the figure's background gives the same picture from one draw.  3-D axes keep
+    a cube of empty space around a slender vehicle, which the crop removes as well.
+    """
+    old_dpi = fig.dpi
+    try:
+        fig.set_dpi(dpi)
+        canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+        canvas.draw()
+        rgb = np.asarray(canvas.buffer_rgba())[..., :3]
+    finally:
+        fig.set_dpi(old_dpi)
+    background = np.round(np.asarray(to_rgb(fig.get_facecolor())) * 255.0).astype(np.uint8)
+    ink = np.argwhere((rgb != background).any(axis=2))
+    if ink.size:
+        pad = int(round(PAD * dpi))
+        (r0, c0), (r1, c1) = ink.min(axis=0), ink.max(axis=0)
+        r0, c0 = max(r0 - pad, 0), max(c0 - pad, 0)
+        rgb = rgb[r0:r1 + pad + 1, c0:c1 + pad + 1]
     buf = io.BytesIO()
-    plain_tick_labels(fig)
-    with matplotlib.rc_context(STYLE):
-        if fmt is ImageFormat.SVG:
-            fig.savefig(buf, format="svg", bbox_inches=bbox, metadata={"Date": None})
-        else:
-            fig.savefig(buf, format="png", dpi=dpi, bbox_inches=bbox)
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="png", dpi=(dpi, dpi))
     return buf.getvalue()
 
 
+def _svg(fig) -> bytes:
+    """The figure as SVG from one draw (the layout engine runs inside it), at its own size.
+
+    ``savefig`` first draws the figure with drawing disabled to lay it out; the SVG canvas's
+    own draw lays it out as well.  No tight crop: the report's vector figures are line plots
+    whose constrained layout already fills the figure.
+    """
+    old_canvas, old_dpi = fig.canvas, fig.dpi
+    buf = io.BytesIO()
+    try:
+        FigureCanvasSVG(fig).print_svg(buf, metadata={"Date": None})
+    finally:
+        fig.set_canvas(old_canvas)
+        fig.set_dpi(old_dpi)
+    return buf.getvalue()
+
+
+def _render(fig, fmt: ImageFormat, dpi: int) -> bytes:
+    plain_tick_labels(fig)
+    with matplotlib.rc_context(STYLE):
+        return _svg(fig) if fmt is ImageFormat.SVG else _png(fig, dpi)
+
+
 def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI,
-                 bbox="tight", close: bool = True) -> bytes:
+                 close: bool = True) -> bytes:
     """Render a figure to PNG or SVG bytes and close it.
 
     Parameters
@@ -152,30 +201,29 @@ def figure_bytes(fig, fmt: ImageFormat | None = None, *, dpi: int = DPI,
         the vector file is lighter, as issue 14 asks).
     dpi : int
         Raster resolution [1/in].
-    bbox : "tight" or matplotlib.transforms.Bbox
-        Saved region (a Bbox in inches).
     close : bool
         Close the figure afterwards (keep it open to return it as well).
 
     Returns
     -------
     bytes
-        The file; :func:`image_format` tells which format it is.
+        The file; :func:`image_format` tells which format it is.  A PNG is cropped to the
+        drawn content plus :data:`PAD`; an SVG keeps the figure's size.
     """
     try:
         if fmt is not None:
-            return _render(fig, fmt, dpi, bbox)
-        png = _render(fig, ImageFormat.PNG, dpi, bbox)
-        svg = _render(fig, ImageFormat.SVG, dpi, bbox)
+            return _render(fig, fmt, dpi)
+        png = _render(fig, ImageFormat.PNG, dpi)
+        svg = _render(fig, ImageFormat.SVG, dpi)
         return svg if len(svg) < len(png) else png
     finally:
         if close:
             plt.close(fig)
 
 
-def png_bytes(fig, dpi: int = DPI, bbox="tight") -> bytes:
+def png_bytes(fig, dpi: int = DPI) -> bytes:
     """Render a figure to PNG bytes at ``dpi`` [1/in] and close it."""
-    return figure_bytes(fig, ImageFormat.PNG, dpi=dpi, bbox=bbox)
+    return figure_bytes(fig, ImageFormat.PNG, dpi=dpi)
 
 
 def image_format(data: bytes) -> ImageFormat:

@@ -8,13 +8,12 @@ import matplotlib
 import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.patches import Patch
-from matplotlib.transforms import Bbox
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from hypergap.fileio import atomic_write_bytes
 from hypergap.report.figures import plt, png_bytes, styled
 
-__all__ = ["isometric_png", "plot_isometric", "plot_three_view", "three_view_plot"]
+__all__ = ["SEAM", "isometric_png", "plot_isometric", "plot_three_view", "three_view_plot"]
 
 _COLORS = {
     "fuselage": "#b0b8c8",
@@ -28,6 +27,11 @@ _COLORS = {
     "wing": "#8fb0e0",
     "elevon": "#3060c0",
 }
+
+
+SEAM = 0.3
+"""Width of each face's outline, in its own colour [pt]: closes the anti-aliasing cracks
+between adjacent faces, which otherwise show as a light mesh pattern."""
 
 
 def _face_colors(mesh) -> np.ndarray:
@@ -45,39 +49,36 @@ def _shade(mesh, colors: np.ndarray, light) -> np.ndarray:
     return out
 
 
+def _facing(mesh, toward_viewer) -> np.ndarray:
+    """Faces that can be seen from direction ``toward_viewer`` (a parallel projection): on a
+    closed outward-oriented mesh a face turned away is always hidden behind one turned
+    towards the viewer (back-face culling, Foley et al., *Computer Graphics*, 2nd ed.,
+    sec. 15.2.4), so only about half the faces need drawing; an open mesh keeps all."""
+    if not mesh.is_closed:
+        return np.ones(mesh.n_faces, dtype=bool)
+    return mesh.normals @ np.asarray(toward_viewer, dtype=float) > 0.0
+
+
 def _view(ax, mesh, i: int, j: int, depth: int, sign: float, title: str) -> None:
     """Project the mesh on axes (i, j), painting far faces first along ``depth``.
 
     ``sign`` = +1 when the viewer looks along -depth (sits on the + side), -1 otherwise.
     """
     tri = mesh.vertices[mesh.faces]
-    order = np.argsort(sign * tri[:, :, depth].mean(axis=1))  # far faces first
     light = np.zeros(3)
     light[depth] = sign
+    seen = np.flatnonzero(_facing(mesh, light))
+    order = seen[np.argsort(sign * tri[seen, :, depth].mean(axis=1))]  # far faces first
     light += 0.3
     cols = _shade(mesh, _face_colors(mesh), light)[order]
-    pc = PolyCollection(tri[order][:, :, [i, j]], facecolors=cols, edgecolors="none")
-    ax.add_collection(pc)
+    pc = PolyCollection(tri[order][:, :, [i, j]], facecolors=cols, edgecolors=cols,
+                        linewidths=SEAM)
+    ax.add_collection(pc, autolim=False)  # the limits are set below
     pts = mesh.vertices[:, [i, j]]
     ax.set_xlim(pts[:, 0].min() - 0.5, pts[:, 0].max() + 0.5)
     ax.set_ylim(pts[:, 1].min() - 0.5, pts[:, 1].max() + 0.5)
     ax.set_aspect("equal")
     ax.set_title(title)
-
-
-def _ink_bbox(fig, pad: float = 0.1) -> Bbox:
-    """Bounding box [in] of the drawn (non-white) pixels: 3-D axes keep a cube of empty space
-    around a slender vehicle, which ``bbox_inches="tight"`` does not remove."""
-    fig.canvas.draw()
-    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
-    ink = np.argwhere((rgb < 250).any(axis=2))
-    dpi = fig.dpi
-    h = rgb.shape[0]
-    if ink.size == 0:
-        return Bbox.from_bounds(0.0, 0.0, *fig.get_size_inches())
-    (r0, c0), (r1, c1) = ink.min(axis=0), ink.max(axis=0)
-    return Bbox.from_extents(c0 / dpi - pad, (h - r1) / dpi - pad, c1 / dpi + pad,
-                             (h - r0) / dpi + pad)
 
 
 def _tag_legend(ax, mesh) -> None:
@@ -181,19 +182,22 @@ def isometric_png(mesh, title: str = "") -> bytes:
     for k, (elev, azim, name) in enumerate(((25.0, -125.0, "from above"),
                                             (-25.0, -125.0, "from below"))):
         # axes larger than their half of the figure: a 3-D box keeps empty corners around a
-        # slender vehicle; _ink_bbox crops the white margins afterwards
+        # slender vehicle; png_bytes crops the white margins afterwards
         ax = fig.add_axes((0.5 * k, -0.1, 0.5, 1.2), projection="3d")
         light = (-0.3, -0.5, 1.0) if elev > 0 else (-0.3, -0.5, -1.0)
-        cols = _shade(mesh, _face_colors(mesh), light)
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=cols, edgecolors="none",
-                                             clip_on=False))
+        e, a = np.radians(elev), np.radians(azim)
+        seen = _facing(mesh, (np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)))
+        cols = _shade(mesh, _face_colors(mesh), light)[seen]
+        ax.add_collection3d(Poly3DCollection(tri[seen], facecolors=cols, edgecolors=cols,
+                                             linewidths=SEAM, clip_on=False))
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
         ax.set_zlim(lo[2], hi[2])
         ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
         ax.view_init(elev=elev, azim=azim)
+        ax.set_proj_type("ortho")  # an isometric view is a parallel projection
         ax.text2D(0.5, 0.8, name, transform=ax.transAxes, ha="center")
         ax.set_axis_off()
     if title:
         fig.suptitle(title)
-    return png_bytes(fig, bbox=_ink_bbox(fig))
+    return png_bytes(fig)
