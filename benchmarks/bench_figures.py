@@ -127,7 +127,32 @@ def _default_run() -> list[Measurement]:
         c0 = _cpu()
         make_figures(o, serial, surface, **one)
         out.append(Measurement("default run: figures rendered serially, CPU", _cpu() - c0, "s"))
+        if one:
+            out += _per_figure(o, surface)
     out.append(Measurement("load average (1 min) after", os.getloadavg()[0], ""))
+    return out
+
+
+def _per_figure(o, surface) -> list[Measurement]:
+    """Each figure's CPU time (the ``cost`` of its FigureJob) and the wall time two idle
+    workers would take for them: the pool hands the next figure, costliest first, to whichever
+    worker is free (list scheduling), so the makespan follows from the measured times."""
+    from hypergap.pipeline.report_figures import figure_jobs
+
+    jobs = figure_jobs(o, surface)
+    times = {}
+    for job in jobs:
+        c0 = time.process_time()
+        job.image()
+        times[job.name] = time.process_time() - c0
+    out = [Measurement(f"  figure {name} (declared cost {job.cost:g}), CPU", times[name], "s")
+           for job, name in ((j, j.name) for j in jobs)]
+    free = [0.0, 0.0]
+    for job in sorted(jobs, key=lambda j: -j.cost):
+        k = free.index(min(free))
+        free[k] += times[job.name]
+    out.append(Measurement("  figures on 2 idle workers (makespan of the measured times)",
+                           max(free), "s", "<= 4 s", max(free) <= 4.0))
     return out
 
 

@@ -116,13 +116,14 @@ def figure_jobs(o, surface: Surface | None) -> list[FigureJob]:
     jobs = [] if surface is None else _vehicle_figures(o, surface)
     if o.surrogate is not None:
         jobs += [FigureJob(f"fit_{name}", f"{name}: surrogate against the full model (paper "
-                           "Figures 2-3 analogue)", partial(fit_figure, o.surrogate, name))
+                           "Figures 2-3 analogue)", partial(fit_figure, o.surrogate, name),
+                           cost=0.35)
                  for name in COEFFICIENT_NAMES]
     if o.full is not None:
         jobs.append(FigureJob(
             "model_curves_mach4", "Full model at Mach 4, 25.9 km, the paper's Figures 2-3 "
             "condition (below this run's database, so no fit is drawn)",
-            partial(_model_curves, o), ImageFormat.SVG, cost=1.7))
+            partial(_model_curves, o), ImageFormat.SVG, cost=1.0))
     return jobs + _flight_figures(o)
 
 
@@ -142,12 +143,12 @@ def _vehicle_figures(o, surface: Surface) -> list[FigureJob]:
                 f"delta_e {delta_e * RAD2DEG:.2f} deg")
     return [
         FigureJob("vehicle_three_view", "Vehicle three-view (tags coloured)",
-                  lambda: png_bytes(three_view_plot(mesh, title)), cost=1.1),
+                  lambda: png_bytes(three_view_plot(mesh, title)), cost=0.8),
         FigureJob("vehicle_isometric", "Vehicle, isometric views",
-                  partial(isometric_png, mesh), cost=0.8),
+                  partial(isometric_png, mesh), cost=0.3),
         FigureJob("cp_field", "Surface pressure coefficient (oblique shock windward, "
                   "Prandtl-Meyer leeward)", partial(cp_field_png, mesh, surface.cp,
-                                                     title=cp_title), cost=0.8),
+                                                     title=cp_title), cost=0.7),
     ]
 
 
@@ -160,17 +161,18 @@ def _flight_figures(o) -> list[FigureJob]:
         jobs.append(FigureJob("pole_zero", "Poles and transmission zeros (paper Figure 5)",
                               lambda: plot_pole_zero_map(
                                   analyses, labels, title="Poles and zeros at the Table 2 points"),
-                              ImageFormat.SVG))
+                              ImageFormat.SVG, cost=0.2))
     jobs.append(FigureJob("lpv_gaps", f"LPV grid chosen by the {o.cfg.lpv.metric}-gap "
                           f"(eps_max = {o.cfg.lpv.eps_max:g}): neighbour gaps",
-                          partial(plot_neighbour_gap_field, o.lpv), ImageFormat.PNG))
+                          partial(plot_neighbour_gap_field, o.lpv), ImageFormat.PNG,
+                          cost=0.45))
     if o.plan is not None:
         jobs.append(FigureJob("ascent_plan", "Velocity-driven ascent plan",
-                              partial(ascent_plan_figure, o.plan), cost=1.0))
+                              partial(ascent_plan_figure, o.plan), cost=0.75))
     if o.simulation is not None:
         jobs.append(FigureJob("ascent_tracking",
                               "Closed-loop ascent tracking (paper Figure 6 analogue)",
-                              partial(ascent_figure, o.simulation, o.plan), cost=0.9))
+                              partial(ascent_figure, o.simulation, o.plan), cost=0.85))
     path = _ascent_path(o)
     terminal = start = None
     if o.designs:
@@ -188,9 +190,10 @@ def _flight_figures(o) -> list[FigureJob]:
     if paths:
         jobs.append(FigureJob("path_margins",
                               "NCSM, nu-gap and gap margin along the planned ascent",
-                              partial(path_margin_figure, paths)))
+                              partial(path_margin_figure, paths), cost=0.3))
     if maps:
         jobs.append(FigureJob(
             "gap_margin", "Gap margin mu - nu; black line: where it vanishes (paper Figure 9)",
-            partial(gap_margin_figure, list(maps), path=path, terminal=terminal, start=start)))
+            partial(gap_margin_figure, list(maps), path=path, terminal=terminal, start=start),
+            cost=0.5))
     return jobs

@@ -150,18 +150,20 @@ def _png(fig, dpi: int) -> bytes:
         fig.set_dpi(dpi)
         canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
         canvas.draw()
-        rgb = np.asarray(canvas.buffer_rgba())[..., :3]
+        rgba = np.asarray(canvas.buffer_rgba())
     finally:
         fig.set_dpi(old_dpi)
-    background = np.round(np.asarray(to_rgb(fig.get_facecolor())) * 255.0).astype(np.uint8)
-    ink = np.argwhere((rgb != background).any(axis=2))
-    if ink.size:
+    background = np.append(np.round(np.asarray(to_rgb(fig.get_facecolor())) * 255.0), 255.0)
+    # one 32-bit comparison per pixel: RGBA differs from the opaque background
+    ink = rgba.view(np.uint32)[..., 0] != background.astype(np.uint8).view(np.uint32)[0]
+    rows, cols = np.flatnonzero(ink.any(axis=1)), np.flatnonzero(ink.any(axis=0))
+    if rows.size:
         pad = int(round(PAD * dpi))
-        (r0, c0), (r1, c1) = ink.min(axis=0), ink.max(axis=0)
-        r0, c0 = max(r0 - pad, 0), max(c0 - pad, 0)
-        rgb = rgb[r0:r1 + pad + 1, c0:c1 + pad + 1]
+        rgba = rgba[max(rows[0] - pad, 0):rows[-1] + pad + 1,
+                    max(cols[0] - pad, 0):cols[-1] + pad + 1]
+    rgb = np.ascontiguousarray(rgba[..., :3])
     buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="png", dpi=(dpi, dpi))
+    Image.fromarray(rgb).save(buf, format="png", dpi=(dpi, dpi))
     return buf.getvalue()
 
 
