@@ -402,3 +402,34 @@ def test_png_is_cropped_to_the_drawn_content_plus_the_pad():
     px = np.asarray(img)
     assert px[img.size[1] // 2, img.size[0] // 2].max() < 10  # the rectangle
     assert px[2, 2].min() > 245  # the pad is background
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.floats(-89.0, 89.0), st.floats(-180.0, 180.0))
+def test_parallel_projection_frame_is_orthonormal_and_right_handed(elev, azim):
+    # screen right, screen up and the direction towards the viewer form a right-handed
+    # orthonormal frame (the look-at frame, Foley et al., Computer Graphics, sec. 6.5), with
+    # z up the screen: projected lengths along the screen are true lengths
+    from hypergap.report.vehicle_views import _parallel_projection
+
+    basis = np.eye(3)[None]  # one "face" whose vertices are the unit vectors
+    screen, _, toward = _parallel_projection(basis, elev, azim)
+    right, up = screen[0, :, 0], screen[0, :, 1]  # components of x, y, z on each screen axis
+    np.testing.assert_allclose([right @ right, up @ up, toward @ toward], 1.0, atol=1e-12)
+    np.testing.assert_allclose([right @ up, right @ toward, up @ toward], 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.cross(right, up), toward, atol=1e-12)
+    assert up[2] >= 0.0  # z points up the screen
+
+
+def test_parallel_projection_matches_mplot3d_camera_angles():
+    # view_init(elev=0, azim=-90) looks from -y: x to the right, z up (matplotlib's mplot3d
+    # convention); elev=90 looks down from +z with x to the right for azim=-90
+    from hypergap.report.vehicle_views import _parallel_projection
+
+    p = np.array([[[1.0, 2.0, 3.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]]])
+    screen, depth, toward = _parallel_projection(p, 0.0, -90.0)
+    np.testing.assert_allclose(screen[0, 0], [1.0, 3.0], atol=1e-12)
+    np.testing.assert_allclose(toward, [0.0, -1.0, 0.0], atol=1e-12)
+    screen, _, toward = _parallel_projection(p, 90.0, -90.0)
+    np.testing.assert_allclose(screen[0, 0], [1.0, 2.0], atol=1e-12)
+    np.testing.assert_allclose(toward, [0.0, 0.0, 1.0], atol=1e-12)

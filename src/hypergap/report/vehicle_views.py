@@ -8,7 +8,6 @@ import matplotlib
 import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.patches import Patch
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from hypergap.fileio import atomic_write_bytes
 from hypergap.report.figures import plt, png_bytes, styled
@@ -165,6 +164,20 @@ def plot_isometric(mesh, path: str | Path, title: str = "") -> Path:
     return p
 
 
+def _parallel_projection(tri, elev: float, azim: float):
+    """Screen coordinates (n, 3, 2), depth (n,) of each face's centroid (larger: nearer) and
+    the unit vector towards the viewer, for a parallel projection seen from elevation ``elev``
+    and azimuth ``azim`` [deg] with z up the screen (the camera angles of
+    :meth:`mpl_toolkits.mplot3d.axes3d.Axes3D.view_init`; the look-at frame of Foley et al.,
+    *Computer Graphics*, 2nd ed., sec. 6.5: right = forward x up, up = right x forward)."""
+    e, a = np.radians(elev), np.radians(azim)
+    toward = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+    right = np.array([-np.sin(a), np.cos(a), 0.0])
+    up = np.cross(right, -toward)
+    screen = np.stack([tri @ right, tri @ up], axis=-1)
+    return screen, tri.mean(axis=1) @ toward, toward
+
+
 @styled
 def isometric_png(mesh, title: str = "") -> bytes:
     """PNG of shaded isometric views of a mesh from above and from below, coloured by tag.
@@ -178,25 +191,21 @@ def isometric_png(mesh, title: str = "") -> bytes:
     """
     fig = plt.figure(figsize=(10.0, 4.6))
     tri = mesh.vertices[mesh.faces]
-    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     for k, (elev, azim, name) in enumerate(((25.0, -125.0, "from above"),
                                             (-25.0, -125.0, "from below"))):
-        # axes larger than their half of the figure: a 3-D box keeps empty corners around a
-        # slender vehicle; png_bytes crops the white margins afterwards
-        ax = fig.add_axes((0.5 * k, -0.1, 0.5, 1.2), projection="3d")
+        ax = fig.add_axes((0.5 * k, 0.0, 0.5, 0.85))
         light = (-0.3, -0.5, 1.0) if elev > 0 else (-0.3, -0.5, -1.0)
-        e, a = np.radians(elev), np.radians(azim)
-        seen = _facing(mesh, (np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)))
-        cols = _shade(mesh, _face_colors(mesh), light)[seen]
-        ax.add_collection3d(Poly3DCollection(tri[seen], facecolors=cols, edgecolors=cols,
-                                             linewidths=SEAM, clip_on=False))
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_zlim(lo[2], hi[2])
-        ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
-        ax.view_init(elev=elev, azim=azim)
-        ax.set_proj_type("ortho")  # an isometric view is a parallel projection
-        ax.text2D(0.5, 0.8, name, transform=ax.transAxes, ha="center")
+        screen, depth, toward = _parallel_projection(tri, elev, azim)
+        seen = np.flatnonzero(_facing(mesh, toward))
+        order = seen[np.argsort(depth[seen])]  # far faces first (painter's algorithm)
+        cols = _shade(mesh, _face_colors(mesh), light)[order]
+        ax.add_collection(PolyCollection(screen[order], facecolors=cols, edgecolors=cols,
+                                         linewidths=SEAM), autolim=False)
+        pts = screen.reshape(-1, 2)
+        ax.set_xlim(pts[:, 0].min(), pts[:, 0].max())
+        ax.set_ylim(pts[:, 1].min(), pts[:, 1].max())
+        ax.set_aspect("equal")
+        ax.set_title(name)
         ax.set_axis_off()
     if title:
         fig.suptitle(title)
