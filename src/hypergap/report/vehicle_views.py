@@ -204,7 +204,7 @@ def isometric_png(mesh, title: str = "") -> bytes:
         pts = screen.reshape(-1, 2)
         ax.set_xlim(pts[:, 0].min(), pts[:, 0].max())
         ax.set_ylim(pts[:, 1].min(), pts[:, 1].max())
-        ax.set_aspect("equal")
+        ax.set_aspect("equal", anchor="N")  # both titles on one line
         ax.set_title(name)
         ax.set_axis_off()
     if title:
