@@ -25,6 +25,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hypergap import __version__
+from hypergap._blas import single_blas_threaded
 from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.records import Record
@@ -336,6 +337,7 @@ def build_surrogate(
         n_screening_failed=scr_db.n_failed, rate_fits=MappingProxyType(rate_fits))
 
 
+@single_blas_threaded
 def fit_all(train: SampleDatabase, val: SampleDatabase, screening: Mapping[str, ScreeningResult],
             s: SurrogateSettings, cands: Mapping[str, CandidateSet], b: np.ndarray, *,
             progress: StageProgress | None = None,

@@ -37,8 +37,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import solve_triangular
 from scipy.optimize import least_squares
 
+from hypergap._blas import single_blas_threaded
 from hypergap.surrogate.candidates import CandidateSet, monomial_name
 from hypergap.surrogate.fit_options import TARGET_VAF, FitMethod, Selection
 from hypergap.surrogate.metrics import FitMetrics, fit_metrics
@@ -244,10 +246,33 @@ def _variable_scale(Xt: np.ndarray, Xv: np.ndarray, bounds) -> np.ndarray:
 
 class _Selector:
     """The term selection of :func:`fit_polynomial` (module docstring, step 2): the chosen
-    columns of the scaled design matrices, the held-out squared error and the step log."""
+    columns of the scaled design matrices, the held-out squared error and the step log.
+
+    Every selection step compares the held-out squared error of many least-squares fits that
+    differ from the current one by one column.  They are evaluated together from one
+    Householder QR factorization of the current (column-equilibrated) training matrix
+    ``B_S = Q R`` (Golub & Van Loan, *Matrix Computations*, 4th ed., sections 5.2 and 6.5:
+    adding or deleting a column of a least-squares problem):
+
+    * adding a column ``b``: with ``e = b - Q Q^T b`` (projected twice, "twice is enough",
+      Giraud et al. 2005, *Numer. Math.* 101, 87-100) and ``g = R^-1 Q^T b``, the new
+      coefficient of ``b`` is ``gamma = e^T y / e^T e`` and the others change by
+      ``-gamma g``, so the held-out residual becomes ``r_v - gamma (b_v - B_vS g)``;
+    * deleting column ``j``: with ``M = (R^T R)^-1``, the coefficients change by
+      ``-c_j M[:, j] / M_jj`` and the held-out residual becomes
+      ``r_v + (c_j / M_jj) B_vS M[:, j]``.
+
+    A column that is numerically in the span of the chosen ones (``||e||`` below the
+    ``numpy.linalg.lstsq`` rank cut-off ``eps max(n, k) ||B||``) leaves the fit unchanged, as
+    the minimum-norm solution does.  :meth:`sse` is the reference: one fresh
+    :func:`solve_least_squares` per candidate (tests compare the two).
+    """
 
     def __init__(self, At, yt, Av, yv, powers, *, limit: int, target_vaf: float):
         self.At, self.yt, self.Av, self.yv, self.powers = At, yt, Av, yv, powers
+        norms = np.linalg.norm(At, axis=0)
+        norms[norms == 0.0] = 1.0
+        self.Bt, self.Bv = At / norms, Av / norms   # equilibrated, as solve_least_squares
         self.limit, self.target_vaf = limit, target_vaf
         self.yv_norm2 = float(yv @ yv)
         self.exact_floor = 1e-26 * max(self.yv_norm2, 1e-300)
@@ -256,10 +281,48 @@ class _Selector:
         self.history: list[FitStep] = []
 
     def sse(self, cols) -> float:
-        """Held-out sum of squared errors of the least-squares fit on ``cols``."""
+        """Held-out sum of squared errors of the least-squares fit on ``cols`` (reference)."""
         c = solve_least_squares(self.At[:, cols], self.yt, FitMethod.LSTSQ)
         r = self.yv - self.Av[:, cols] @ c
         return float(r @ r)
+
+    def _current_fit(self):
+        """QR of the chosen training columns, their coefficients and the held-out residual."""
+        S = self.chosen
+        Q, R = np.linalg.qr(self.Bt[:, S])
+        c = _solve_upper(R, Q.T @ self.yt)
+        rv = self.yv - self.Bv[:, S] @ c
+        return Q, R, c, rv
+
+    def sse_added(self, candidates) -> np.ndarray:
+        """Held-out squared error of the fit on ``chosen + [t]`` for every ``t`` in
+        ``candidates`` (class docstring), as one array operation."""
+        T = list(candidates)
+        Q, R, _, rv = self._current_fit()
+        Bc, Bvc = self.Bt[:, T], self.Bv[:, T]
+        W = Q.T @ Bc
+        E = Bc - Q @ W
+        W2 = Q.T @ E                 # second projection: orthogonal to working precision
+        E -= Q @ W2
+        W += W2
+        e2 = np.einsum("ij,ij->j", E, E)
+        k = len(self.chosen) + 1
+        cutoff = np.finfo(float).eps * max(self.Bt.shape[0], k) * np.sqrt(k)  # ||B||_2 bound
+        independent = np.sqrt(e2) > cutoff
+        gamma = np.where(independent, (E.T @ self.yt) / np.where(independent, e2, 1.0), 0.0)
+        G = _solve_upper(R, W)
+        F = Bvc - self.Bv[:, self.chosen] @ G
+        Rv = rv[:, None] - F * gamma[None, :]
+        return np.einsum("ij,ij->j", Rv, Rv)
+
+    def sse_dropped(self) -> np.ndarray:
+        """Held-out squared error of the fit without each chosen term (class docstring)."""
+        _, R, c, rv = self._current_fit()
+        Rinv = _solve_upper(R, np.eye(R.shape[0]))
+        M = Rinv @ Rinv.T
+        H = self.Bv[:, self.chosen] @ M
+        Rv = rv[:, None] + H * (c / np.diag(M))[None, :]
+        return np.einsum("ij,ij->j", Rv, Rv)
 
     def vaf_of(self, s: float) -> float:
         """Held-out VAF [%] of a model with squared error ``s``."""
@@ -282,13 +345,13 @@ class _Selector:
         for group in groups:
             remaining = list(group)
             while remaining and not self.done():
-                errs = [self.sse(self.chosen + [t]) for t in remaining]
+                errs = self.sse_added(remaining)
                 k = int(np.argmin(errs))
                 t = remaining.pop(k)
                 keep = errs[k] < self.current * (1.0 - min_improvement)
                 if keep:
                     self.chosen.append(t)
-                    self.current = errs[k]
+                    self.current = float(errs[k])
                 self.log(t, bool(keep))
                 if not keep:
                     break
@@ -302,26 +365,33 @@ class _Selector:
             pool = [int(t) for t in order if int(t) not in self.chosen]
             if not pool:
                 break
-            errs = [self.sse(self.chosen + [t]) for t in pool]
+            errs = self.sse_added(pool)
             k = int(np.argmin(errs))
             if not errs[k] < self.current * (1.0 - min_improvement):
                 break
             self.chosen.append(pool[k])
-            self.current = errs[k]
+            self.current = float(errs[k])
             self.log(pool[k], True)
             self.drop_unneeded(min_improvement)
 
     def drop_unneeded(self, min_improvement: float) -> None:
         """Remove terms whose removal costs less than a tenth of ``min_improvement``."""
         while len(self.chosen) > 1:
-            errs = [self.sse([u for u in self.chosen if u != t]) for t in self.chosen]
+            errs = self.sse_dropped()
             k = int(np.argmin(errs))
             if not (errs[k] <= self.current * (1.0 + 0.1 * min_improvement)
                     or errs[k] <= self.exact_floor):
                 break
             t = self.chosen.pop(k)
-            self.current = errs[k]
+            self.current = float(errs[k])
             self.log(t, False, "drop ")
+
+
+def _solve_upper(R: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``R^-1 B`` for an upper-triangular ``R`` (back substitution)."""
+    if R.shape[0] == 0:
+        return np.zeros((0,) + B.shape[1:])
+    return solve_triangular(R, B, lower=False)
 
 
 def fit_terms(A: np.ndarray, b: np.ndarray, powers: np.ndarray, scale: np.ndarray,
@@ -340,6 +410,7 @@ def fit_terms(A: np.ndarray, b: np.ndarray, powers: np.ndarray, scale: np.ndarra
     return Polynomial(c_scaled, powers).scaled(1.0 / scale), float(np.linalg.cond(A / norms))
 
 
+@single_blas_threaded
 def fit_polynomial(
     X,
     y,

@@ -11,6 +11,7 @@ import dataclasses
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.surrogate.fitting import GradientData, PolynomialFit, finite_rows, fit_terms
 from hypergap.surrogate.metrics import fit_metrics
 from hypergap.surrogate.polynomial import monomial_gradient_matrix, monomial_matrix
@@ -22,6 +23,7 @@ __all__ = ["gradient_enhanced_fit"]
 _N_VAR = len(VARIABLES)
 
 
+@single_blas_threaded
 def gradient_enhanced_fit(fit: PolynomialFit, X, y, data: GradientData, *, weight: float,
                           validation: tuple, target_vaf: float) -> PolynomialFit:
     """Refit the selected terms of ``fit`` to values and derivatives (Hermite least squares).

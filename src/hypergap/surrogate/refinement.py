@@ -26,6 +26,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.hashing import content_hash
 from hypergap.surrogate.build import SurrogateResult, bounds_array, fit_all
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, CandidateSet
@@ -187,6 +188,7 @@ def refit(result: SurrogateResult, func: Callable, new_points, *,
         correction=None)  # a correction belongs to the fits it was fitted on
 
 
+@single_blas_threaded
 def corridor_correction(result: SurrogateResult, data: Mapping[str, GradientData],
                         settings: CorrectionSettings | None = None) -> SurrogateResult:
     """``result`` with a local corridor correction fitted at the points of ``data``.

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap._blas import single_blas_threaded
 from hypergap.surrogate.sampling import _check_bounds
 from hypergap.validation import InputError, check_range
 
@@ -246,6 +247,7 @@ def _effects(w, sums, counts, d):
     return me, qe, ie
 
 
+@single_blas_threaded
 def iffd_analyze(design: IFFDDesign, y, *, n_bootstrap: int = 400, confidence: float = 0.95,
                  seed: int | None = 0) -> ScreeningResult:
     """Effects, bootstrap intervals and ranking from the responses ``y`` to ``design.points``.
