@@ -8,6 +8,7 @@ hash of the vehicle text), figure condition and writers.  The result is a
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -162,12 +163,32 @@ def surrogate_bounds(cfg: RunConfig) -> dict[str, tuple[float, float]]:
     return {v: tuple(float(x) for x in getattr(cfg.database, v)) for v in VARIABLES}
 
 
+#: The last :func:`fit_full_model` result of this process: (full model, key, result).  A run
+#: needs the same surrogate twice (the surrogate stage, then the fidelity stage refines it);
+#: the second call gets the first one's result instead of redoing the same Latin hypercubes,
+#: screening and fits (every step is deterministic: the same inputs give the same result).
+_LAST_FIT: tuple[weakref.ref, str, SurrogateResult] | None = None
+
+
 def fit_full_model(cfg: RunConfig, full: FullModel, *, progress=None,
                    cache_dir: Path | None = None) -> SurrogateResult:
     """Database, IFFD screening and polynomial fits of ``full`` with the run's settings and
-    bounds (paper section 2.3); databases cached in ``cache_dir`` by :func:`vehicle_hash`."""
-    return build_surrogate(database_function(full), surrogate_bounds(cfg), surrogate_settings(cfg),
-                           progress=progress, cache_dir=cache_dir, cache_key=vehicle_hash(cfg))
+    bounds (paper section 2.3); databases cached in ``cache_dir`` by :func:`vehicle_hash`.
+
+    A second call with the same ``full`` object, settings and bounds in the same process
+    returns the first call's result (:data:`_LAST_FIT`).
+    """
+    global _LAST_FIT
+    settings, bounds = surrogate_settings(cfg), surrogate_bounds(cfg)
+    key = content_hash("hypergap-fit-full-model/1", vehicle_hash(cfg), settings.as_dict(),
+                       sorted(bounds.items()))
+    last = _LAST_FIT
+    if last is not None and last[0]() is full and last[1] == key:
+        return last[2]
+    res = build_surrogate(database_function(full), bounds, settings, progress=progress,
+                          cache_dir=cache_dir, cache_key=vehicle_hash(cfg))
+    _LAST_FIT = (weakref.ref(full), key, res)
+    return res
 
 
 def _compute(cfg: RunConfig, full: FullModel, progress, cache: Path) -> SurrogateStage:
