@@ -106,6 +106,27 @@ def test_build_recovers_polynomial_model_and_reports_table():
                                atol=1e-10)
 
 
+def test_screening_func_samples_the_screening_points_only(tmp_path, monkeypatch):
+    """``screening_func`` (the same four coefficients, e.g. without rates) is evaluated at the
+    IFFD points and nowhere else; the screening and fits equal those of ``func`` alone."""
+    monkeypatch.setattr("hypergap.workers.available_workers", lambda: 1)  # calls seen here
+    seen = []
+
+    def screening(X):
+        seen.append(np.array(X))
+        return poly_model(X)
+
+    ref = build_surrogate(poly_model, BOUNDS, SMALL)
+    r = build_surrogate(poly_model, BOUNDS, SMALL, screening_func=screening, cache_dir=tmp_path,
+                        cache_key="k")
+    n_iffd = sum(x.shape[0] for x in seen)
+    assert n_iffd == SMALL.screening_iterations * 16   # the IFFD runs only (16 per iteration)
+    for k in ("CL", "CD", "Cm", "CT"):
+        np.testing.assert_array_equal(r.screening[k].ranking, ref.screening[k].ranking)
+        assert r.fits[k].terms == ref.fits[k].terms
+    assert len(list(tmp_path.glob("database-*.npz"))) == 3   # its own cache entry
+
+
 def test_bounds_validation():
     with pytest.raises(InputError, match="mach"):
         bounds_array({**BOUNDS, "mach": (0.0, 5.0)})

@@ -138,12 +138,13 @@ def vehicle_hash(cfg: RunConfig) -> str:
     return content_hash("vehicle", cfg.vehicle_text, __version__, FULL_MODEL_REVISION)
 
 
-def database_function(full: FullModel):
+def database_function(full: FullModel, *, rates: bool = True):
     """The function the databases sample: the full model's whole result at an (n, 5) array of
-    points, with the rate derivatives CL_q, Cm_q (the database reads them and the per-point
-    ``aero_valid`` flags)."""
+    points, with the rate derivatives CL_q, Cm_q unless ``rates`` is false (the database reads
+    them and the per-point ``aero_valid`` flags).  CL, CD, Cm, CT do not depend on ``rates``
+    (the rates come from extra evaluations of the rotated flow; tested)."""
     def func(x):
-        return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4], rates=True)
+        return full.evaluate(x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4], rates=rates)
 
     return func
 
@@ -185,8 +186,10 @@ def fit_full_model(cfg: RunConfig, full: FullModel, *, progress=None,
     last = _LAST_FIT
     if last is not None and last[0]() is full and last[1] == key:
         return last[2]
+    # the screening reads CL, CD, Cm, CT only: its points skip the rate derivatives
     res = build_surrogate(database_function(full), bounds, settings, progress=progress,
-                          cache_dir=cache_dir, cache_key=vehicle_hash(cfg))
+                          cache_dir=cache_dir, cache_key=vehicle_hash(cfg),
+                          screening_func=database_function(full, rates=False))
     _LAST_FIT = (weakref.ref(full), key, res)
     return res
 

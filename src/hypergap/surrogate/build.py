@@ -270,6 +270,7 @@ def build_surrogate(
     progress: StageProgress | None = None,
     cache_dir: str | os.PathLike | None = None,
     cache_key: object = "",
+    screening_func: Callable | None = None,
 ) -> SurrogateResult:
     """Build the polynomial surrogate of ``func`` over ``bounds``.
 
@@ -291,6 +292,11 @@ def build_surrogate(
         Database cache folder.
     cache_key : JSON-able
         Identifies ``func`` (e.g. the geometry config hash) for the cache.
+    screening_func : callable, optional
+        The function evaluated at the IFFD screening points, where only CL, CD, Cm and CT are
+        used: ``func`` without what the screening does not read (e.g. the full model without
+        its rate derivatives); it must give the same four coefficients as ``func``.  Default
+        ``func``.  Its database is cached under ``[cache_key, "screening"]``.
 
     Returns
     -------
@@ -324,7 +330,11 @@ def build_surrogate(
                                  f"held-out)")
     design = iffd_design(b, seed=s.seed + 2, n_iterations=s.screening_iterations,
                          null_fraction=s.null_fraction)
-    scr_db = build_database(func, design.points, progress=stage("screening"), **common)
+    if screening_func is None:
+        scr_db = build_database(func, design.points, progress=stage("screening"), **common)
+    else:
+        scr_db = build_database(screening_func, design.points, progress=stage("screening"),
+                                **{**common, "cache_key": [cache_key, "screening"]})
     screening = {k: iffd_analyze(design, scr_db.coefficient(k), n_bootstrap=s.n_bootstrap,
                                  seed=s.seed + 3) for k in COEFFICIENT_NAMES}
     fits, paper, rows, rate_fits = fit_all(train, val, screening, s, cands, b,
