@@ -44,6 +44,7 @@ from hypergap.surrogate.refinement import (
 from hypergap.units import G0
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import COEFFICIENT_NAMES
+from hypergap.workers import map_forked
 
 __all__ = ["FidelityRefinement", "LoopPlants", "ModelGap", "corridor_gradients", "corridor_trims",
            "loop_plants", "model_gap", "refine_surrogate"]
@@ -73,14 +74,27 @@ def loop_plants(model: FlightModel, velocity, altitude, gamma=0.0, *, bounds: Tr
     """One vectorized trim (warm-started from ``guess``) and one vectorized linearization
     (CONTROL states, the loop plant of :meth:`hypergap.flightcontrol.LQIController.loop_plant`),
     scaled by D_u, D_y (:func:`hypergap.robust.scale_plant`)."""
+    return _scaled_plants(_trim_and_linearize(model, velocity, altitude, gamma, bounds=bounds,
+                                              guess=guess), input_scale, output_scale)
+
+
+def _trim_and_linearize(model: FlightModel, velocity, altitude, gamma, *, bounds: TrimBounds,
+                        guess) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The arrays of :func:`loop_plants`: trimmed flags, trims in database coordinates and the
+    CONTROL-state A (N, 5, 5) and B (N, 5, 2) (plain arrays: they pickle across processes)."""
     sol = solve_trim(model, velocity, altitude, gamma, bounds=bounds, guess=guess)
-    ok = sol.ok
     a, b, _, _ = linearize_arrays(model, sol.states, sol.inputs, states=StateSet.CONTROL,
                                   outputs=("V", "h"))
+    return sol.ok, sol.variables, a, b
+
+
+def _scaled_plants(arrays, input_scale, output_scale) -> LoopPlants:
+    """:class:`LoopPlants` of :func:`_trim_and_linearize`'s arrays, scaled by D_u, D_y."""
+    ok, points, a, b = arrays
     du, dy = np.asarray(input_scale, float), np.asarray(output_scale, float)
     plants = [scale_plant(control.ss(a[k], b[k], np.eye(5), np.zeros((5, 2))), du, dy)
               if ok[k] else None for k in range(ok.size)]
-    return LoopPlants(plants, ok, sol.variables)
+    return LoopPlants(plants, ok, points)
 
 
 @dataclass(frozen=True, eq=False)
@@ -209,6 +223,14 @@ def corridor_trims(reference: FlightModel, velocity, altitude, gamma=0.0, *,
     return sol.variables[sol.ok]
 
 
+def _corridor_points(points) -> np.ndarray:
+    """Corridor points as a finite (m, 5) array (InputError otherwise)."""
+    x = check_array("corridor", points, ndim=2)
+    if x.shape[1] != 5 or not np.all(np.isfinite(x)):
+        raise InputError("corridor", f"corridor must be finite, shape (m, 5); got {x.shape}")
+    return x
+
+
 def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData]:
     """The reference model's coefficients and their partial derivatives at ``points``.
 
@@ -226,9 +248,7 @@ def corridor_gradients(reference: FlightModel, points) -> dict[str, GradientData
     dict of str to GradientData
         Per coefficient (``CL``, ``CD``, ``Cm``, ``CT``).
     """
-    x = check_array("corridor", points, ndim=2)
-    if x.shape[1] != 5 or not np.all(np.isfinite(x)):
-        raise InputError("corridor", f"corridor must be finite, shape (m, 5); got {x.shape}")
+    x = _corridor_points(points)
     values, grad = reference.coefficients_and_gradient(*x.T)  # (4, m), (4, m, 5): one call
     return {k: GradientData(x, np.asarray(values[i], dtype=float), grad[i])
             for i, k in enumerate(COEFFICIENT_NAMES)}
@@ -304,7 +324,7 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
     kw = dict(bounds=bounds, input_scale=input_scale, output_scale=output_scale)
     weight = check_range("gradient_weight", gradient_weight, 0.0, None)
     use = corridor is not None and (weight > 0.0 or correction is not None)
-    grads = corridor_gradients(reference, corridor) if use else {}
+    corridor = _corridor_points(corridor) if use else None
 
     def flight(res):
         kw_e = {} if earth is None else {"earth": earth}
@@ -312,14 +332,21 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
 
     steps = 2 + max_rounds + 2 * (grid is not None)
     report = progress if progress is not None else (lambda done, total: None)
-    report(0, steps)
-    ref_path = loop_plants(reference, velocity, altitude, gamma, guess=guess, **kw)
-    report(1, steps)
-    ref_grid = None
-    if grid is not None:
-        ref_grid = loop_plants(reference, *grid, **kw)
-        report(2, steps)
     first = 1 + (grid is not None)  # steps done before the nu-gap of the fitted surrogate
+    # the full model's work that does not depend on the surrogate: its loop plants along the
+    # ascent and on the grid, and its values and partials at the corridor points, side by
+    # side on the cores (independent; the same code in whichever process runs it)
+    jobs = [lambda: _trim_and_linearize(reference, velocity, altitude, gamma, bounds=bounds,
+                                        guess=guess)]
+    if grid is not None:
+        jobs.append(lambda: _trim_and_linearize(reference, *grid, bounds=bounds, guess=None))
+    if use:
+        jobs.append(lambda: corridor_gradients(reference, corridor))
+    done = map_forked(lambda job: job(), jobs,
+                      progress=lambda i, n: report(min(i, first), steps))
+    ref_path = _scaled_plants(done[0], input_scale, output_scale)
+    ref_grid = _scaled_plants(done[1], input_scale, output_scale) if grid is not None else None
+    grads = done[-1] if use else {}
     current = result
     before = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
                        reference_plants=ref_path, **kw)
