@@ -46,6 +46,7 @@ from hypergap.surrogate.sampling import latin_hypercube
 from hypergap.surrogate.screening import ScreeningResult, iffd_analyze, iffd_design
 from hypergap.validation import InputError, check_range
 from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES, VehicleConstants
+from hypergap.workers import map_forked
 
 __all__ = ["SurrogateResult", "SurrogateSettings", "TableRow", "build_surrogate",
            "bounds_array", "fit_all", "write_table_csv", "write_table_json"]
@@ -313,14 +314,10 @@ def build_surrogate(
     def stage(name):
         return (lambda done, total: progress(name, done, total)) if progress else None
 
-    if progress:
-        progress("sampling", 0, 2)
-    lhs = latin_hypercube(s.n_samples, b, seed=s.seed, n_outer=s.lhs_outer)
-    if progress:
-        progress("sampling", 1, 2)
-    lhs_v = latin_hypercube(s.n_validation, b, seed=s.seed + 1, n_outer=s.lhs_outer)
-    if progress:
-        progress("sampling", 2, 2)
+    # the training and held-out designs are independent: side by side on the cores
+    lhs, lhs_v = map_forked(
+        lambda job: latin_hypercube(job[0], b, seed=job[1], n_outer=s.lhs_outer),
+        [(s.n_samples, s.seed), (s.n_validation, s.seed + 1)], progress=stage("sampling"))
     common = dict(chunk_size=s.chunk_size, cache_dir=cache_dir, cache_key=cache_key)
     train = build_database(func, lhs.points, progress=stage("database"), **common)
     val = build_database(func, lhs_v.points, progress=stage("validation"), **common)
