@@ -16,7 +16,7 @@ import pytest
 
 from hypergap.cli.surrogate import register
 from hypergap.surrogate.build import SurrogateSettings, bounds_array, build_surrogate
-from hypergap.surrogate.database import build_database, evaluate_function
+from hypergap.surrogate.database import build_database, build_databases, evaluate_function
 from hypergap.surrogate.modelfile import read_model_file
 from hypergap.validation import InputError
 from hypergap.vocabulary import AeroCoefficients, VehicleConstants
@@ -87,6 +87,35 @@ def test_database_cache_round_trip(tmp_path):
     assert a.coefficient("CT").shape == (30,)
     (tmp_path / f"database-{a.key}.npz").write_bytes(b"garbage")   # unreadable: recompute
     assert not build_database(f, X, cache_dir=tmp_path, cache_key="k").from_cache
+
+
+def test_databases_built_together_equal_each_built_alone(tmp_path):
+    """build_databases evaluates the chunks of several databases in one pool; each database
+    must be what build_database gives alone: the same chunks (a response that depends on its
+    chunk shows it), values, flags, keys and cache files, and per-database progress."""
+    rng = np.random.default_rng(1)
+    Xs = [rng.uniform(size=(n, 5)) + [0, 0, 5, 0, 0] for n in (23, 9, 17)]
+
+    def chunky(P):  # depends on the whole chunk: any other chunking changes the values
+        out = poly_model(P).as_array().T + P[:, :1].mean()
+        out[P[:, 0] > 0.97] = np.nan
+        return out
+
+    alone = [build_database(chunky, X, chunk_size=4, cache_key=str(i)) for i, X in enumerate(Xs)]
+    seen = [[], [], []]
+    build_database(chunky, Xs[1], chunk_size=4, cache_key="1", cache_dir=tmp_path)  # cached
+    together = build_databases([(chunky, X, str(i)) for i, X in enumerate(Xs)], chunk_size=4,
+                               cache_dir=tmp_path,
+                               progress=[lambda d, n, i=i: seen[i].append((d, n))
+                                         for i in range(3)])
+    for a, b in zip(alone, together):
+        np.testing.assert_array_equal(a.values, b.values)
+        np.testing.assert_array_equal(a.valid, b.valid)
+        assert a.key == b.key
+    assert [db.from_cache for db in together] == [False, True, False]
+    assert seen[0] == [(4, 23), (8, 23), (12, 23), (16, 23), (20, 23), (23, 23)]
+    assert seen[1] == [(9, 9)] and seen[2][-1] == (17, 17)
+    assert len(list(tmp_path.glob("database-*.npz"))) == 3
 
 
 def test_build_recovers_polynomial_model_and_reports_table():

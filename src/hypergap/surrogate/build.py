@@ -31,7 +31,7 @@ from hypergap.hashing import content_hash
 from hypergap.records import Record
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES, PAPER_EQ20, CandidateSet
 from hypergap.surrogate.correction import LocalCorrection
-from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_database
+from hypergap.surrogate.database import RATE_NAMES, SampleDatabase, build_databases
 from hypergap.surrogate.fitting import (
     TARGET_VAF,
     FitMethod,
@@ -318,20 +318,19 @@ def build_surrogate(
     lhs, lhs_v = map_forked(
         lambda job: latin_hypercube(job[0], b, seed=job[1], n_outer=s.lhs_outer),
         [(s.n_samples, s.seed), (s.n_validation, s.seed + 1)], progress=stage("sampling"))
-    common = dict(chunk_size=s.chunk_size, cache_dir=cache_dir, cache_key=cache_key)
-    train = build_database(func, lhs.points, progress=stage("database"), **common)
-    val = build_database(func, lhs_v.points, progress=stage("validation"), **common)
+    design = iffd_design(b, seed=s.seed + 2, n_iterations=s.screening_iterations,
+                         null_fraction=s.null_fraction)
+    screening_request = ((func, design.points, cache_key) if screening_func is None else
+                         (screening_func, design.points, [cache_key, "screening"]))
+    # the three databases' chunks in one pool of workers (each database as if built alone)
+    train, val, scr_db = build_databases(
+        [(func, lhs.points, cache_key), (func, lhs_v.points, cache_key), screening_request],
+        chunk_size=s.chunk_size, cache_dir=cache_dir,
+        progress=[stage("database"), stage("validation"), stage("screening")])
     if train.valid.sum() < 10 or val.valid.sum() < 2:
         raise InputError("func", f"too few successful evaluations of the model "
                                  f"({int(train.valid.sum())} training, {int(val.valid.sum())} "
                                  f"held-out)")
-    design = iffd_design(b, seed=s.seed + 2, n_iterations=s.screening_iterations,
-                         null_fraction=s.null_fraction)
-    if screening_func is None:
-        scr_db = build_database(func, design.points, progress=stage("screening"), **common)
-    else:
-        scr_db = build_database(screening_func, design.points, progress=stage("screening"),
-                                **{**common, "cache_key": [cache_key, "screening"]})
     screening = {k: iffd_analyze(design, scr_db.coefficient(k), n_bootstrap=s.n_bootstrap,
                                  seed=s.seed + 3) for k in COEFFICIENT_NAMES}
     fits, paper, rows, rate_fits = fit_all(train, val, screening, s, cands, b,

@@ -30,7 +30,7 @@ from hypergap.vocabulary import COEFFICIENT_NAMES, VARIABLES
 from hypergap.workers import map_forked
 
 __all__ = ["RATE_NAMES", "SampleDatabase", "atomic_write_bytes", "build_database",
-           "evaluate_function"]
+           "build_databases", "evaluate_function"]
 
 #: Rate derivatives dC/dq_hat a function result may carry beside CL, CD, Cm, CT (the full
 #: model's ``FullModelResult.CL_q`` and ``.Cm_q``), in this order.
@@ -158,39 +158,64 @@ def evaluate_function(func: Callable, points, *, chunk_size: int = 256,
 
 
 def _evaluate(func, points, chunk_size, progress):
-    """:func:`evaluate_function` plus the (n, 2) rate derivatives (or None).
+    """:func:`evaluate_function` plus the (n, 2) rate derivatives (or None)."""
+    return _evaluate_many([(func, points)], chunk_size, [progress])[0]
 
-    The chunks are independent: they are evaluated side by side in forked worker processes
-    (:func:`hypergap.workers.map_forked`, results in order, the same code per chunk whatever
-    the worker count, so the database does not depend on it).
-    """
+
+def _check_points(points) -> np.ndarray:
     X = check_array("points", points, ndim=2)
     if X.shape[1] != len(VARIABLES):
         raise InputError("points", f"points must have {len(VARIABLES)} columns "
                                    f"({', '.join(VARIABLES)}), got {X.shape[1]}")
+    return X
+
+
+def _evaluate_many(requests, chunk_size, progresses):
+    """(values, valid, rates or None) of every ``(func, points)`` request.
+
+    Each request's points are cut into chunks of ``chunk_size`` (from its first point, as if
+    it were evaluated alone: the chunks, and so the values, do not depend on the other
+    requests).  The chunks of all requests are independent: they are evaluated side by side in
+    forked worker processes (:func:`hypergap.workers.map_forked`, results in order, the same
+    code per chunk whatever the worker count, so a database does not depend on it), in one pool,
+    so that the cores stay busy across the requests' last, partial chunks.
+    ``progresses[r](done, n_r)`` follows request r's points after each of its chunks.
+    """
     if chunk_size < 1:
         raise InputError("chunk_size", f"chunk_size = {chunk_size} must be >= 1")
-    n = X.shape[0]
-    values = np.full((n, 4), np.nan)
-    valid = np.zeros(n, dtype=bool)
-    rates = None  # allocated at the first result that carries CL_q, Cm_q
-    starts = list(range(0, n, chunk_size))
-    def chunk_progress(done: int, total: int) -> None:  # points done, after each chunk
-        if progress is not None and done:
-            progress(min(n, done * chunk_size), n)
+    Xs = [_check_points(X) for _, X in requests]
+    jobs = [(r, start) for r, X in enumerate(Xs) for start in range(0, X.shape[0], chunk_size)]
 
-    results = map_forked(lambda start: _evaluate_chunk(func, X[start:start + chunk_size]),
-                         starts, progress=chunk_progress)
-    for start, (vals, flags, rts) in zip(starts, results):
-        stop = min(n, start + chunk_size)
-        ok = flags & np.all(np.isfinite(vals), axis=1)
-        if rts is not None:
-            ok &= np.all(np.isfinite(rts), axis=1)
-            rates = np.full((n, 2), np.nan) if rates is None else rates
-            rates[start:stop][ok] = rts[ok]
-        values[start:stop][ok] = vals[ok]
-        valid[start:stop] = ok
-    return values, valid, rates
+    def chunk_progress(done: int, total: int) -> None:  # chunks done, in order
+        if not done:
+            return
+        r, start = jobs[done - 1]
+        if progresses[r] is not None:
+            n = Xs[r].shape[0]
+            progresses[r](min(n, start + chunk_size), n)
+
+    results = map_forked(lambda job: _evaluate_chunk(requests[job[0]][0],
+                                                     Xs[job[0]][job[1]:job[1] + chunk_size]),
+                         jobs, progress=chunk_progress)
+    out = []
+    for r, X in enumerate(Xs):
+        n = X.shape[0]
+        values = np.full((n, 4), np.nan)
+        valid = np.zeros(n, dtype=bool)
+        rates = None  # allocated at the first result that carries CL_q, Cm_q
+        for (rj, start), (vals, flags, rts) in zip(jobs, results):
+            if rj != r:
+                continue
+            stop = min(n, start + chunk_size)
+            ok = flags & np.all(np.isfinite(vals), axis=1)
+            if rts is not None:
+                ok &= np.all(np.isfinite(rts), axis=1)
+                rates = np.full((n, 2), np.nan) if rates is None else rates
+                rates[start:stop][ok] = rts[ok]
+            values[start:stop][ok] = vals[ok]
+            valid[start:stop] = ok
+        out.append((values, valid, rates))
+    return out
 
 
 def _evaluate_chunk(func, chunk: np.ndarray):
@@ -235,29 +260,73 @@ def build_database(func: Callable, points, *, chunk_size: int = 256,
     -------
     SampleDatabase
     """
-    X = check_array("points", points, ndim=2)
-    key = content_hash("hypergap-database/1", cache_key, X)
-    path = Path(cache_dir) / f"database-{key}.npz" if cache_dir is not None else None
-    if path is not None and path.is_file():
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                P, V, ok = data["points"], data["values"], data["valid"].astype(bool)
-                R = data["rates"] if "rates" in data.files else None
-            if P.shape == X.shape and np.array_equal(P, X) and V.shape == (X.shape[0], 4):
-                if progress is not None:
-                    progress(X.shape[0], X.shape[0])
-                return _frozen(X, V, ok, key, True, R)
-        except (OSError, ValueError, KeyError):
-            pass                                     # unreadable cache: recompute
-    V, ok, R = _evaluate(func, X, chunk_size, progress)
-    if path is not None:
-        buf = io.BytesIO()
-        arrays = {"points": X, "values": V, "valid": ok}
-        if R is not None:
-            arrays["rates"] = R
-        np.savez(buf, **arrays)
-        atomic_write_bytes(path, buf.getvalue())
-    return _frozen(X, V, ok, key, False, R)
+    return build_databases([(func, points, cache_key)], chunk_size=chunk_size,
+                           progress=[progress], cache_dir=cache_dir)[0]
+
+
+def build_databases(requests, *, chunk_size: int = 256, progress=None,
+                    cache_dir: str | os.PathLike | None = None) -> list[SampleDatabase]:
+    """:func:`build_database` of several ``(func, points, cache_key)`` requests, the chunks of
+    those not in the cache evaluated in one pool of workers (:func:`_evaluate_many`); each
+    database is the one :func:`build_database` gives alone.
+
+    Parameters
+    ----------
+    requests : sequence of (callable, array_like (n, 5), JSON-able)
+        Function, points and cache key of each database.
+    chunk_size : int
+        Points per call.
+    progress : sequence of callables or None, optional
+        ``progress[r](done, n_r)`` after each chunk of request r.
+    cache_dir : path, optional
+        Cache folder; ``None`` disables caching.
+
+    Returns
+    -------
+    list of SampleDatabase
+        In the order of ``requests``.
+    """
+    progresses = list(progress) if progress is not None else [None] * len(requests)
+    out: list[SampleDatabase | None] = []
+    todo = []
+    for r, (func, points, cache_key) in enumerate(requests):
+        X = check_array("points", points, ndim=2)
+        key = content_hash("hypergap-database/1", cache_key, X)
+        path = Path(cache_dir) / f"database-{key}.npz" if cache_dir is not None else None
+        db = _load(path, X, key) if path is not None else None
+        if db is not None and progresses[r] is not None:
+            progresses[r](X.shape[0], X.shape[0])
+        out.append(db)
+        if db is None:
+            todo.append((r, func, X, key, path))
+    evaluated = _evaluate_many([(func, X) for _, func, X, _, _ in todo], chunk_size,
+                               [progresses[r] for r, *_ in todo])
+    for (r, _, X, key, path), (V, ok, R) in zip(todo, evaluated):
+        if path is not None:
+            buf = io.BytesIO()
+            arrays = {"points": X, "values": V, "valid": ok}
+            if R is not None:
+                arrays["rates"] = R
+            np.savez(buf, **arrays)
+            atomic_write_bytes(path, buf.getvalue())
+        out[r] = _frozen(X, V, ok, key, False, R)
+    return out
+
+
+def _load(path: Path, X: np.ndarray, key: str) -> SampleDatabase | None:
+    """The cached database of ``X`` at ``path``, or None (missing, unreadable or not these
+    points: recomputed)."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            P, V, ok = data["points"], data["values"], data["valid"].astype(bool)
+            R = data["rates"] if "rates" in data.files else None
+    except (OSError, ValueError, KeyError):
+        return None
+    if P.shape == X.shape and np.array_equal(P, X) and V.shape == (X.shape[0], 4):
+        return _frozen(X, V, ok, key, True, R)
+    return None
 
 
 def _frozen(X, V, ok, key, from_cache, rates=None) -> SampleDatabase:
