@@ -113,45 +113,40 @@ def _van_driest_ii(mach, re_x, t_e, t_w, gamma, mu_e=None):
     return 0.455 / (ln * ln * f_c)
 
 
-def _van_driest_ii_fc(rm, sqrt_rm, ratio, ws=FRESH):
-    """F_c of van Driest II from r m, sqrt(r m) and T_e/T_w, with asin A + asin B as one atan.
+def _van_driest_ii_half_angle(sqrt_rm, ratio, ws=FRESH):
+    """Half the van Driest II angle, (asin A + asin B) / 2 = atan(sqrt(r m) s / (1 + s)),
+    s = sqrt(T_e/T_w), from sqrt(r m) and T_e/T_w (flat or broadcastable arrays; result from
+    ``ws``).
 
-    With s = sqrt(T_e/T_w) one has 1 + b - a^2 = s^2, sqrt(1 - B^2) = 2a/D and
-    sqrt(1 - A^2) = 2 a s / D (D = sqrt(b^2 + 4 a^2)), so
-    sin(asin A + asin B) = 2a (2a^2 - b + b s) / D^2 and
-    cos(asin A + asin B) = (4 a^2 s - (2a^2 - b) b) / D^2: the sum is the polar angle of the
-    two numerators (no clipping, one inverse trigonometric call: atan of their quotient, moved
-    by +-pi where the cosine is negative, as atan2 would).  a = sqrt(r m) s.
+    With a = sqrt(r m) s, b = T_aw/T_w - 1 = (1 + r m) s^2 - 1 and D^2 = b^2 + 4 a^2 one has
+    sqrt(1 - A^2) = 2 a s / D and sqrt(1 - B^2) = 2 a / D, so the sum phi = asin A + asin B
+    has sin phi = 2a (2a^2 - b + b s) / D^2 and cos phi = (4 a^2 s - (2a^2 - b) b) / D^2.
+    The half-angle identity tan(phi/2) = sin phi / (1 + cos phi) (valid for every phi in
+    (-pi, pi), no quadrant test) then factors: 2a^2 - b + b s = (1 + s) P and
+    D^2 + 4 a^2 s - (2a^2 - b) b = 2 (1 + s)^2 P with P = r m s^2 + (1 - s)^2 > 0, so
+    tan(phi/2) = a / (1 + s).  At the adiabatic wall (s^2 = 1/(1 + r m)) it is
+    atan(sqrt(r m)) / 2, the closed form of :func:`hypergap.aero.viscous._van_driest_ii_adiabatic`.
+    One atan, one sqrt, three arithmetic passes (the textbook form of White 2006, section
+    7-8.3, is the reference of ``tests/aero/test_aero_friction.py``).
     """
-    shape = np.broadcast_shapes(np.shape(rm), np.shape(sqrt_rm), np.shape(ratio))
+    shape = np.broadcast_shapes(np.shape(sqrt_rm), np.shape(ratio))
     out = ws.empty(shape)
     mark = ws.mark()
-    sr = np.sqrt(ratio, out=ws.empty(shape))
-    a2 = np.multiply(rm, ratio, out=ws.empty(shape))
-    b = np.add(ratio, a2, out=ws.empty(shape))
-    b -= 1.0  # T_aw/T_w - 1
-    c = np.multiply(a2, 2.0, out=ws.empty(shape))
-    c -= b
-    sin_n = np.multiply(b, sr, out=out)
-    sin_n += c
-    sin_n *= sqrt_rm
-    sin_n *= sr
-    sin_n *= 2.0
-    cos_n = np.multiply(a2, sr, out=a2)
-    cos_n *= 4.0
-    c *= b
-    cos_n -= c
-    back = np.flatnonzero(cos_n < 0.0)
-    flat = sin_n.reshape(-1)  # a view (``out`` is contiguous)
-    turn = np.copysign(np.pi, flat[back]) if back.size else None
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.divide(sin_n, cos_n, out=sin_n)
-    np.arctan(s, out=s)
-    if back.size:  # the second and third quadrants, as atan2
-        flat[back] += turn
-    s *= s
+    s = np.sqrt(ratio, out=out)
+    den = np.add(s, 1.0, out=ws.empty(shape))
+    s *= sqrt_rm
+    s /= den
     ws.release(mark)
-    return np.divide(rm, s, out=s)
+    return np.arctan(s, out=s)
+
+
+def _van_driest_ii_fc(rm, sqrt_rm, ratio, ws=FRESH):
+    """F_c = r m / (asin A + asin B)^2 of van Driest II from r m, sqrt(r m) and T_e/T_w
+    (White 2006, section 7-8.3), the angle by :func:`_van_driest_ii_half_angle`."""
+    h = _van_driest_ii_half_angle(sqrt_rm, ratio, ws)
+    h *= h
+    h *= 4.0
+    return np.divide(rm, h, out=h)
 
 
 def van_driest_ii_transform(mach, re_x, t_e, t_w, gamma, mu_e=None):

@@ -41,11 +41,17 @@ from hypergap.aero.friction import (
     TURBULENT_RECOVERY_FACTOR,
     _eckert_laminar,
     _sutherland,
-    _van_driest_ii_fc,
+    _van_driest_ii_half_angle,
     sutherland_viscosity,
 )
 from hypergap.aero.scratch import FRESH, current_pool, scratch_scope
-from hypergap.atmosphere import GAS_CONSTANT_AIR, AtmosphereState, standard_atmosphere
+from hypergap.atmosphere import (
+    GAS_CONSTANT_AIR,
+    SUTHERLAND_BETA,
+    SUTHERLAND_S,
+    AtmosphereState,
+    standard_atmosphere,
+)
 from hypergap.validation import InputError, as_enum, check_range
 
 __all__ = [
@@ -204,29 +210,51 @@ def radiative_wall_ratio(k, ws=FRESH):
     return u
 
 
-def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None, ws=FRESH):
+def _van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm=None, ws=FRESH, *, g=None):
     """van Driest II at the adiabatic wall T_w = T_aw = T_e (1 + r m) (closed form).
 
     There b = T_aw/T_w - 1 = 0 and a^2 = r m / (1 + r m), so A = a, B = 0 and
     asin A + asin B = asin(sqrt(r m / (1 + r m))) = atan(sqrt(r m)) (White 2006, section 7-8.3;
     the same function as :func:`hypergap.aero.friction._van_driest_ii`, one atan, no atan2).
-    ``sqrt_rm``: sqrt(r m) if already known.
+    ``sqrt_rm``: sqrt(r m) if already known; ``g``: :func:`_reynolds_factor` of ``re, mu_e``.
     """
     rm = np.asarray(rm, dtype=float)
     out = ws.empty(rm.shape)
     mark = ws.mark()
-    f_c = np.arctan(np.sqrt(rm) if sqrt_rm is None else sqrt_rm, out=ws.empty(rm.shape))
-    f_c *= f_c
-    np.divide(rm, f_c, out=f_c)
-    ln = np.multiply(re, 0.06, out=out)
-    ratio = _sutherland(np.asarray(taw, dtype=float), ws)
-    ln *= np.divide(mu_e, ratio, out=ratio)  # mu_e / mu(T_aw)
-    ln /= f_c
+    g = _reynolds_factor(re, mu_e, ws) if g is None else g
+    inv_fc = np.arctan(np.sqrt(rm) if sqrt_rm is None else sqrt_rm, out=ws.empty(rm.shape))
+    inv_fc *= inv_fc
+    inv_fc /= rm  # 1 / F_c
+    ln = _transformed_reynolds(g, inv_fc, np.asarray(taw, dtype=float), ws)
     np.log(ln, out=ln)
     ln *= ln
-    ln *= f_c
+    np.divide(inv_fc, ln, out=out)
+    out *= 0.455
     ws.release(mark)
-    return np.divide(0.455, ln, out=ln)
+    return out
+
+
+def _reynolds_factor(re, mu_e, ws):
+    """g = 0.06 Re_x mu_e / beta_S (flat arrays; result from ``ws``): with Sutherland's law
+    mu = beta_S T^1.5 / (T + S), 0.06 F_Re Re_x = g (T_w + S) / (F_c T_w^1.5)."""
+    g = np.multiply(re, mu_e, out=ws.empty(np.shape(re)))
+    g *= 0.06 / SUTHERLAND_BETA
+    return g
+
+
+def _transformed_reynolds(g, inv_fc, t, ws):
+    """0.06 F_Re Re_x = g (1/F_c) (t + S) / t^1.5 at the wall temperature ``t``: the argument
+    of the incompressible law's logarithm, with F_Re = mu_e / mu(t) by Sutherland's law
+    (US Standard Atmosphere 1976, Eq. 51) written out (``g`` from :func:`_reynolds_factor`)."""
+    out = np.add(t, SUTHERLAND_S, out=ws.empty(t.shape))
+    out *= inv_fc
+    out *= g
+    mark = ws.mark()
+    t15 = np.sqrt(t, out=ws.empty(t.shape))
+    t15 *= t
+    out /= t15
+    ws.release(mark)
+    return out
 
 
 def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas,
@@ -333,9 +361,10 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
         0.5 * (gamma - 1.0)), out=ws.empty(n))
     if turbulent:
         sqrt_rm = np.sqrt(rm, out=ws.empty(n))
+        g = _reynolds_factor(re, mu_e, ws)  # shared by the adiabatic and the wall pass
 
         def law(tw):
-            return _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws)
+            return _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g)
     else:
         def law(tw):
             return _eckert_laminar(me2, re, te, tw, mu_e, ws)
@@ -351,7 +380,7 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
     es_taw3 = np.multiply(taw, taw, out=ws.empty(n))
     es_taw3 *= taw
     # first cf at the adiabatic wall; turbulent: closed-form van Driest II (b = 0)
-    cf = (_van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm, ws) if turbulent
+    cf = (_van_driest_ii_adiabatic(rm, re, mu_e, taw, sqrt_rm, ws, g=g) if turbulent
           else _eckert_laminar(me2, re, te, taw, mu_e, ws))
     for _ in range(_CF_PASSES):
         cf *= rho_u
@@ -363,21 +392,29 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
     return cf
 
 
-def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws):
+def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g=None):
     """van Driest II cf at the wall temperature ``tw`` (flat arrays; see
-    :func:`hypergap.aero.friction.van_driest_ii_transform`), laminar where relaminarized."""
-    f_c = _van_driest_ii_fc(rm, sqrt_rm, np.divide(te, tw, out=ws.empty(te.shape)), ws)
-    re_t = _sutherland(tw, ws)
-    np.divide(mu_e, re_t, out=re_t)
-    re_t *= re
-    re_t /= f_c  # F_Re Re_x
-    low = np.flatnonzero(re_t < MIN_TURBULENT_TRANSFORMED_RE)
-    ln = np.maximum(re_t, MIN_TURBULENT_TRANSFORMED_RE, out=re_t)
-    ln *= 0.06
+    :func:`hypergap.aero.friction.van_driest_ii_transform`), laminar where relaminarized.
+
+    cf = 0.455 / (F_c ln^2(0.06 F_Re Re_x)) with 1/F_c = 4 atan^2(h) / (r m),
+    h = :func:`~hypergap.aero.friction._van_driest_ii_half_angle`; ``g``:
+    :func:`_reynolds_factor` of ``re, mu_e`` if already known."""
+    out = ws.empty(te.shape)
+    mark = ws.mark()
+    g = _reynolds_factor(re, mu_e, ws) if g is None else g
+    q = np.divide(te, tw, out=ws.empty(te.shape))
+    inv_fc = _van_driest_ii_half_angle(sqrt_rm, q, ws)
+    inv_fc *= inv_fc
+    inv_fc /= rm  # 1 / (4 F_c)
+    ln = _transformed_reynolds(g, inv_fc, tw, ws)
+    ln *= 4.0  # 0.06 F_Re Re_x
+    low = np.flatnonzero(ln < 0.06 * MIN_TURBULENT_TRANSFORMED_RE)
+    np.maximum(ln, 0.06 * MIN_TURBULENT_TRANSFORMED_RE, out=ln)
     np.log(ln, out=ln)
     ln *= ln
-    ln *= f_c
-    cf = np.divide(0.455, ln, out=ln)
+    np.divide(inv_fc, ln, out=out)
+    out *= 4.0 * 0.455
+    ws.release(mark)
     if low.size:  # relaminarized panels only (rare): the laminar law on them alone
-        cf[low] = _eckert_laminar(me2[low], re[low], te[low], tw[low], mu_e[low])
-    return cf
+        out[low] = _eckert_laminar(me2[low], re[low], te[low], tw[low], mu_e[low])
+    return out
