@@ -255,9 +255,14 @@ def test_transformed_reynolds_bound_leaves_ordinary_panels_turbulent():
     law = viscous._regime_cf
 
     def spy(turbulent, me2, re, te, mu_e, gamma, rho_u, r_gas, settings):
-        if turbulent:
-            tw = np.full_like(te, 1000.0)  # any wall temperature of the radiative range
-            seen.append(van_driest_ii_transform(np.sqrt(me2), re, te, tw, gamma, mu_e)[1])
+        # the majority regime's law runs on all panels (the others are overwritten after):
+        # the turbulent panels are those past transition
+        past = re >= settings.transition_reynolds
+        if turbulent and past.any():
+            tw = np.full_like(te[past], 1000.0)  # any wall temperature of the radiative range
+            g = gamma if np.ndim(gamma) == 0 else gamma[past]
+            seen.append(van_driest_ii_transform(np.sqrt(me2[past]), re[past], te[past], tw, g,
+                                                mu_e[past])[1])
         return law(turbulent, me2, re, te, mu_e, gamma, rho_u, r_gas, settings)
 
     viscous._regime_cf = spy

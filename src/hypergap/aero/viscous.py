@@ -80,6 +80,11 @@ _CF_PASSES = 1
 #: transition have F_Re Re_x > 1e4, so the bound only acts on such near-vacuum panels
 #: (tests/aero/test_aero_viscous.py).
 MIN_TURBULENT_TRANSFORMED_RE = 1e4
+#: Largest share of live panels in the minority regime for which the majority regime's law is
+#: evaluated on all of them in place (and the minority's overwritten): gathering the majority's
+#: inputs and scattering its cf back costs more than evaluating its law on up to 20-30 % more
+#: panels (measured on the two cases of benchmarks/bench_viscous.py: shares 0.15-0.3 alike).
+_MINORITY_IN_PLACE = 0.2
 
 
 class WallTemperatureMode(enum.Enum):
@@ -186,7 +191,8 @@ def radiative_wall_ratio(k, ws=FRESH):
     Newton iterations (:data:`_NEWTON_STEPS`) from u0 = max((k/(1+k))^(1/4), 1e-3), an upper
     bound of the root (the residual there is k (u0 - k/(1+k)) >= 0; the residual is convex and
     increasing in u, so the iterates fall monotonically to the root).  The Newton step
-    u - (u^4 + k u - k) / (4 u^3 + k) is evaluated as (3 u^4 + k) / (4 u^3 + k).
+    u - (u^4 + k u - k) / (4 u^3 + k) is evaluated as (u^4 + k/3) / (4/3 u^3 + k/3) (seven
+    arithmetic passes a step).
     ``ws``: where the result and temporaries come from (:mod:`hypergap.aero.scratch`).
     """
     k = np.asarray(k, dtype=float)
@@ -197,14 +203,14 @@ def radiative_wall_ratio(k, ws=FRESH):
     np.maximum(u, 1e-3, out=u)
     mark = ws.mark()
     a, b = ws.empty(k.shape), ws.empty(k.shape)
+    k3 = np.multiply(k, 1.0 / 3.0, out=ws.empty(k.shape))
     for _ in range(_NEWTON_STEPS):
         np.multiply(u, u, out=a)
         a *= u  # u^3
         np.multiply(a, u, out=b)
-        b *= 3.0
-        b += k  # 3 u^4 + k
-        a *= 4.0
-        a += k  # 4 u^3 + k
+        b += k3  # u^4 + k/3
+        a *= 4.0 / 3.0
+        a += k3  # 4/3 u^3 + k/3
         np.divide(b, a, out=u)
     ws.release(mark)
     return u
@@ -327,17 +333,22 @@ def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_ga
     np.maximum(re, 1e-300, out=re)
     turbulent = re >= settings.transition_reynolds
     n_turb = int(np.count_nonzero(turbulent))
-    if n_turb in (0, n):  # one regime: no gathering
-        cf = _regime_cf(n_turb > 0, me2, re, te, mu_e, gam, rho_u, r_gas, settings)
+    if min(n_turb, n - n_turb) <= _MINORITY_IN_PLACE * n:
+        # one regime (nearly) everywhere: its law on all the panels in place (no gathering),
+        # then the few others' law on them alone, overwriting
+        major = n_turb >= n - n_turb
+        cf = _regime_cf(major, me2, re, te, mu_e, gam, rho_u, r_gas, settings)
+        regimes = (not major,) if 0 < n_turb < n else ()
     else:
         cf = ws.empty(n)
-        for turb in (True, False):
-            sub = np.flatnonzero(turbulent if turb else ~turbulent)
-            mark = ws.mark()
-            g_s = gam if np.ndim(gam) == 0 else take(gam, sub, ws)
-            cf[sub] = _regime_cf(turb, *(take(v, sub, ws) for v in (me2, re, te, mu_e)), g_s,
-                                 take(rho_u, sub, ws), r_gas, settings)
-            ws.release(mark)
+        regimes = (True, False)
+    for turb in regimes:
+        sub = np.flatnonzero(turbulent if turb else ~turbulent)
+        mark = ws.mark()
+        g_s = gam if np.ndim(gam) == 0 else take(gam, sub, ws)
+        cf[sub] = _regime_cf(turb, *(take(v, sub, ws) for v in (me2, re, te, mu_e)), g_s,
+                             take(rho_u, sub, ws), r_gas, settings)
+        ws.release(mark)
     cf *= pe
     me2 /= m2
     cf *= me2
