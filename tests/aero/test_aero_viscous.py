@@ -274,18 +274,24 @@ def test_transformed_reynolds_bound_leaves_ordinary_panels_turbulent():
     assert seen and min(float(np.min(s)) for s in seen) > viscous.MIN_TURBULENT_TRANSFORMED_RE
 
 
+def _ellipsoid_case(level: int, seed: int, altitudes: tuple[float, float]):
+    """A closed ellipsoid (4 x 1 x 0.6 m) and 9 random conditions (Mach 2-12, alpha -10 to
+    20 deg, US 1976 altitudes in ``altitudes``): laminar and turbulent panels mixed."""
+    from hypergap.aero.primitives import ellipsoid
+
+    mesh = ellipsoid((4.0, 1.0, 0.6), level)
+    rng = np.random.default_rng(seed)
+    mach = rng.uniform(2.0, 12.0, 9)
+    alpha = np.radians(rng.uniform(-10.0, 20.0, 9))
+    fs = Freestream.at_altitude(rng.uniform(*altitudes, 9))
+    return mesh, mach, alpha, fs, Reference(area=8.0, length=8.0, moment_point=(1.0, 0.0, 0.1))
+
+
 def test_friction_does_not_depend_on_the_chunking():
     # Each flight condition is independent, so the chunk size (1 condition, a few, all at
     # once) cannot change the loads; the kernel's scratch pool (hypergap.aero.scratch) hands
     # the same buffers to chunks of different live-panel counts, laminar and turbulent mixes.
-    from hypergap.aero.primitives import ellipsoid
-
-    mesh = ellipsoid((4.0, 1.0, 0.6), 2)
-    rng = np.random.default_rng(5)
-    mach = rng.uniform(2.0, 12.0, 9)
-    alpha = np.radians(rng.uniform(-10.0, 20.0, 9))
-    fs = Freestream.at_altitude(rng.uniform(15e3, 45e3, 9))
-    ref = Reference(area=8.0, length=8.0, moment_point=(1.0, 0.0, 0.1))
+    mesh, mach, alpha, fs, ref = _ellipsoid_case(2, 5, (15e3, 45e3))
     runs = [panel_loads(mesh, mach, alpha, reference=ref, freestream=fs, chunk_elements=c)
             for c in (1, 3 * mesh.n_faces + 5, 1 << 20)]
     for other in runs[1:]:
@@ -322,3 +328,33 @@ def test_friction_force_sums_agree_across_geometry_layouts():
     for other in (pre, per_cond, per_panel):
         np.testing.assert_allclose(other, fixed, rtol=1e-12, atol=1e-15)
     assert np.abs(fixed).max() > 1e-3  # not trivially zero
+
+
+@pytest.mark.parametrize("wall_mode", ["radiative_equilibrium", "fixed"])
+def test_majority_regime_in_place_equals_each_regime_gathered(monkeypatch, wall_mode):
+    """Evaluating the majority regime's law on every live panel and overwriting the minority
+    gives the loads of evaluating each regime on its own panels: an ellipsoid at 9 conditions
+    with 5-40 % laminar panels, forced through both paths."""
+    import hypergap.aero.viscous as visc
+
+    mesh, mach, alpha, fs, ref = _ellipsoid_case(3, 11, (20e3, 40e3))
+    vs = ViscousSettings(wall_mode=wall_mode)
+    runs = []
+    for share in (0.0, 1.0):  # always gathered / always in place
+        monkeypatch.setattr(visc, "_MINORITY_IN_PLACE", share)
+        runs.append(panel_loads(mesh, mach, alpha, reference=ref, freestream=fs, viscous=vs,
+                                chunk_elements=3 * mesh.n_faces))
+    lam = []
+    law = visc._regime_cf
+
+    def count(turbulent, me2, *args):
+        lam.append(0 if turbulent else me2.size)
+        return law(turbulent, me2, *args)
+
+    monkeypatch.setattr(visc, "_MINORITY_IN_PLACE", 0.0)
+    monkeypatch.setattr(visc, "_regime_cf", count)
+    panel_loads(mesh, mach, alpha, reference=ref, freestream=fs, viscous=vs)
+    assert sum(lam) > 0  # both regimes present
+    for k in ("CD", "CL", "Cm"):
+        np.testing.assert_allclose(getattr(runs[1].friction, k), getattr(runs[0].friction, k),
+                                   rtol=1e-12, atol=1e-16)

@@ -43,10 +43,9 @@ def edge_state(mach, gamma, cp, flags, ws=FRESH):
     """
     mm = mach * mach
     shape = np.broadcast_shapes(cp.shape, np.shape(mm), np.shape(gamma), np.shape(flags))
-    kind = _FLAG_CLASS.take(np.broadcast_to(flags, shape).ravel())
-    parts = [np.flatnonzero(kind == c) for c in (0, 1, 2)]
+    parts = _class_indices(np.broadcast_to(flags, shape).ravel())
     idx = np.concatenate(parts)
-    rows = idx // shape[1] if len(shape) == 2 else None
+    rows = _rows(parts, shape) if len(shape) == 2 else None
     cpl = take(np.broadcast_to(cp, shape).ravel(), idx, ws)
     pe = np.multiply(cpl, gather((0.5 * gamma) * mm, idx, shape, rows, ws), out=ws.empty(idx.size))
     pe += 1.0
@@ -96,6 +95,31 @@ def edge_state(mach, gamma, cp, flags, ws=FRESH):
     me2 *= 2.0 / (g - 1.0)
     np.maximum(me2, 1e-12, out=me2)
     return idx, rows, shape, pe, me2, te, m2, g
+
+
+#: The PanelFlag values of each pressure process class 0, 1, 2 (see _FLAG_CLASS).
+_CLASS_FLAGS = tuple(tuple(int(f) for f in np.flatnonzero(_FLAG_CLASS == c)) for c in (0, 1, 2))
+
+
+def _class_indices(flags) -> list[np.ndarray]:
+    """Flat indices of the panels of each class 0, 1, 2 (ascending), from the int8 ``flags``
+    by comparisons (one byte per element, no lookup-table gather)."""
+    parts = []
+    for values in _CLASS_FLAGS:
+        mask = flags == values[0]
+        for v in values[1:]:
+            mask |= flags == v
+        parts.append(np.flatnonzero(mask))
+    return parts
+
+
+def _rows(parts, shape) -> np.ndarray:
+    """``idx // shape[1]`` of the concatenated ascending ``parts`` without an integer division:
+    each part's row counts from a binary search of the row starts, then repeated."""
+    m, n = shape
+    starts = np.arange(m + 1, dtype=np.int64) * n
+    row = np.arange(m, dtype=np.int64)
+    return np.concatenate([np.repeat(row, np.diff(np.searchsorted(p, starts))) for p in parts])
 
 
 def _total_temperature_ratio(m2, gamma):

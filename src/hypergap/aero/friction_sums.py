@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.aero.scratch import current_pool
+
 __all__ = ["FrictionGeometry", "friction_coefficients"]
 
 
@@ -97,16 +99,21 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
 
 
 def _tangent_scale(tau, dn, a_s):
-    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12."""
-    t = np.multiply(dn, dn)
+    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12.
+
+    The result and the temporary come from this thread's :mod:`hypergap.aero.scratch` pool
+    when one is open (valid until the caller gives them back)."""
+    ws = current_pool()
+    shape = np.broadcast_shapes(np.shape(tau), np.shape(dn))
+    t = np.multiply(dn, dn, out=ws.empty(shape))
     np.subtract(1.0, t, out=t)
     np.maximum(t, 0.0, out=t)
     np.sqrt(t, out=t)
     normal = np.flatnonzero(t <= 1e-12)
     if normal.size:
         t.reshape(-1)[normal] = 1.0
-    sc = np.multiply(tau, a_s)
-    sc /= t
+    sc = np.divide(tau, t, out=t)
+    sc *= a_s
     if normal.size:
         sc.reshape(-1)[normal] = 0.0
     return sc

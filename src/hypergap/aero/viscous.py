@@ -356,7 +356,8 @@ def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_ga
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
     tau = np.empty(shape) if out is None else out
-    tau.fill(0.0)
+    if n < tau.size:  # no friction on the panels left out
+        tau.fill(0.0)
     tau.reshape(-1)[idx] = cf
     return tau
 
