@@ -128,3 +128,26 @@ def test_panel_classes_and_rows_without_lookup_or_division(m, n, seed):
     for p, r in zip(parts, ref):
         np.testing.assert_array_equal(p, r)
     np.testing.assert_array_equal(_rows(parts, (m, n)), np.concatenate(ref) // n)
+
+
+def test_round_off_vacuum_panels_carry_no_friction_and_leave_the_others_alone():
+    """A leeward panel whose p_e = p_inf (1 + gamma/2 M^2 Cp) comes out <= 0 by round-off
+    (Cp at or below the vacuum value -2/(gamma M^2) without the VACUUM flag) has no friction,
+    and the other panels of its condition get what they get without it."""
+    from hypergap.aero.pressure import PanelFlag
+    from hypergap.aero.viscous import ViscousSettings, friction_stress
+
+    m = np.array([[6.0]])
+    cp_vac = -2.0 / (1.4 * 36.0)
+    cp = np.array([[cp_vac * (1.0 + 1e-15), -0.01, 0.05, cp_vac * (1.0 + 1e-14)]])
+    flags = np.array([[PanelFlag.LEEWARD_EXPANSION, PanelFlag.LEEWARD_EXPANSION,
+                       PanelFlag.WINDWARD_SHOCK, PanelFlag.LEEWARD_EXPANSION]], dtype=np.int8)
+    x = np.array([[1.0, 2.0, 3.0, 4.0]])
+    p, t = np.array([[2500.0]]), np.array([[220.0]])
+    assert np.all(1.0 + 0.7 * 36.0 * cp[0, [0, 3]] <= 0.0)  # the premise
+    args = (287.05287, ViscousSettings())
+    tau = friction_stress(m, 1.4, cp, flags, x, p, t, *args)
+    live = friction_stress(m, 1.4, cp[:, 1:3], flags[:, 1:3], x[:, 1:3], p, t, *args)
+    assert tau[0, 0] == 0.0 and tau[0, 3] == 0.0  # set, not computed
+    np.testing.assert_allclose(tau[:, 1:3], live, rtol=1e-12)
+    assert np.all(live > 0.0)
