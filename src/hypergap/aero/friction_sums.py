@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypergap.aero.integration import load_weights
 from hypergap.aero.scratch import current_pool
 
 __all__ = ["FrictionGeometry", "friction_coefficients"]
@@ -36,7 +37,8 @@ class FrictionGeometry:
 
 
 def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
-                          geometry: FrictionGeometry | None = None, cosines=None) -> np.ndarray:
+                          geometry: FrictionGeometry | None = None, cosines=None,
+                          weights=None) -> np.ndarray:
     """Friction force and moment coefficients [C_F, C_M] per condition, shape (m, 6).
 
     The friction force of a panel is tau A along its tangent flow direction
@@ -59,13 +61,18 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
         The precomputed terms of fixed panels (``FrictionGeometry.of`` these panels).
     cosines : numpy.ndarray, shape (m, n), optional
         ``dirs @ normals.T`` if already computed (fixed panels; overwritten here).
+    weights : numpy.ndarray, shape (m, n, 6), optional
+        :func:`~hypergap.aero.integration.load_weights` of per-condition panels if already
+        computed (their [n, r x n] terms, so no (m, n, 3) cross product here).
 
     Notes
     -----
     With one direction d per condition, t_i |t_i| = d - (d.n_i) n_i and |t_i| =
     sqrt(1 - (d.n_i)^2), so with s_i = tau_i A_i / (S |t_i|) the sums are
     F = d sum s_i - sum s_i (d.n_i) n_i and M = (sum s_i r_i) x d - sum s_i (d.n_i) (r_i x n_i):
-    products over the panels, no (m, n, 3) temporaries for fixed panels.
+    products over the panels, no (m, n, 3) temporaries for fixed panels; for per-condition
+    panels the [n, r x n] sums are one product with the load weights (their A/S folded out)
+    and sum s_i r_i = sum s_i c_i - r_ref sum s_i.
     """
     lengths = np.array([reference.lateral_length, reference.length, reference.lateral_length])
     if dirs.ndim == 2 and normals.ndim == 2 and np.ndim(centroids) == 2:
@@ -78,16 +85,20 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
         force = dirs * ssum[:, None] - sums[:, :3]
         mom = np.cross(sc @ geo.arm, dirs) - sums[:, 3:]
         return np.concatenate([force, mom / lengths], axis=-1)
-    r = np.asarray(centroids) - np.asarray(reference.moment_point)
     a_s = np.asarray(areas) / reference.area
     if dirs.ndim == 2:  # per-condition geometry (moving panels), one direction per condition
         dn = np.einsum("mnk,mk->mn", normals, dirs)
-        sc = _tangent_scale(tau, dn, a_s)
-        sdn = np.multiply(sc, dn, out=dn)
-        force = dirs * sc.sum(axis=1)[:, None] - np.einsum("mn,mnk->mk", sdn, normals)
-        mom = np.cross(np.einsum("mn,mnk->mk", sc, r), dirs) - np.einsum(
-            "mn,mnk->mk", sdn, np.cross(r, normals))
-        return np.concatenate([force, mom / lengths], axis=-1)
+        w = load_weights(normals, areas, centroids, reference) if weights is None else weights
+        p = _tangent_scale(tau, dn)  # tau / |t|
+        sc = np.multiply(p, a_s)
+        ssum = sc.sum(axis=1)
+        # w = -[n, (r x n) / l] A / S: its product with p (d.n) is -[sum s (d.n) n, ... / l]
+        sums = np.einsum("mn,mnk->mk", np.multiply(p, dn, out=dn), w)
+        s_r = np.einsum("mn,mnk->mk", sc, centroids) - ssum[:, None] * np.asarray(
+            reference.moment_point)  # sum s r
+        force = dirs * ssum[:, None] + sums[:, :3]
+        return np.concatenate([force, np.cross(s_r, dirs) / lengths + sums[:, 3:]], axis=-1)
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
     dn = np.sum(dirs * normals, axis=-1)
     tang = dirs - dn[..., None] * normals
     norm = np.linalg.norm(tang, axis=-1)
@@ -98,8 +109,9 @@ def friction_coefficients(tau, normals, areas, centroids, dirs, reference, *,
     return np.concatenate([f.sum(axis=1), mom], axis=-1)
 
 
-def _tangent_scale(tau, dn, a_s):
-    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12.
+def _tangent_scale(tau, dn, a_s=None):
+    """tau A/S / |t| with |t| = sqrt(1 - (d.n)^2) (unit d, n), 0 where |t| <= 1e-12 (tau / |t|
+    without ``a_s``).
 
     The result and the temporary come from this thread's :mod:`hypergap.aero.scratch` pool
     when one is open (valid until the caller gives them back)."""
@@ -113,7 +125,8 @@ def _tangent_scale(tau, dn, a_s):
     if normal.size:
         t.reshape(-1)[normal] = 1.0
     sc = np.divide(tau, t, out=t)
-    sc *= a_s
+    if a_s is not None:
+        sc *= a_s
     if normal.size:
         sc.reshape(-1)[normal] = 0.0
     return sc

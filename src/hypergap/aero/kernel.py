@@ -225,7 +225,8 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
         if include is not None:
             tau *= include
         fric = friction_coefficients(tau, normals, areas, centroids, flow, reference,
-                                     geometry=friction.geometry, cosines=dn)
+                                     geometry=friction.geometry, cosines=dn,
+                                     weights=w if w.ndim == 3 and flow.ndim == 2 else None)
         ws.release(mark)
     return pressure, fric, cp, flags
 
