@@ -117,7 +117,8 @@ def test_radiative_wall_newton_step_is_the_textbook_step(log_k):
 
 
 @settings(max_examples=100, deadline=None)
-@given(m=st.integers(1, 6), n=st.integers(1, 40), seed=st.integers(0, 2**32 - 1))
+@given(m=st.sampled_from([1, 2, 5, 64, 65, 130]), n=st.integers(1, 40),
+       seed=st.integers(0, 2**32 - 1))
 def test_panel_classes_and_rows_without_lookup_or_division(m, n, seed):
     """The live panels grouped by pressure process (comparisons on the flags) and their
     condition rows (binary search and repeat) equal the lookup-table gather and idx // n."""

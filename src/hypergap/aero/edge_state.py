@@ -116,15 +116,27 @@ def _class_indices(flags, ws=FRESH) -> list[np.ndarray]:
     return parts
 
 
+#: Most conditions per chunk for which :func:`_rows` fills each row's run by a slice (a Python
+#: loop over the rows); beyond, an integer division into the result.
+_ROW_SLICES = 64
+
+
 def _rows(parts, shape, ws=FRESH) -> np.ndarray:
-    """``idx // shape[1]`` of the concatenated ascending ``parts`` without an integer division:
-    each part's row counts from a binary search of the row starts, then repeated (the result
-    from ``ws``)."""
+    """``idx // shape[1]`` of the concatenated ascending ``parts`` (the result from ``ws``):
+    for a few rows, each part's row runs from a binary search of the row starts, each filled
+    by a slice (no integer division, no temporaries); else the division itself."""
     m, n = shape
+    out = ws.empty(sum(p.size for p in parts), np.int64)
+    if m > _ROW_SLICES:
+        return np.floor_divide(np.concatenate(parts), n, out=out)
     starts = np.arange(m + 1, dtype=np.int64) * n
-    row = np.arange(m, dtype=np.int64)
-    return np.concatenate([np.repeat(row, np.diff(np.searchsorted(p, starts))) for p in parts],
-                          out=ws.empty(sum(p.size for p in parts), np.int64))
+    pos = 0
+    for p in parts:
+        bounds = (np.searchsorted(p, starts) + pos).tolist()
+        for r in range(m):
+            out[bounds[r]:bounds[r + 1]] = r
+        pos += p.size
+    return out
 
 
 def _total_temperature_ratio(m2, gamma):
