@@ -378,7 +378,8 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
         g = _reynolds_factor(re, mu_e, ws)  # shared by the adiabatic and the wall pass
 
         def law(tw):
-            return _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g)
+            return _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g,
+                                 settings.transition_reynolds)
     else:
         def law(tw):
             return _eckert_laminar(me2, re, te, tw, mu_e, ws)
@@ -406,13 +407,14 @@ def _regime_cf(turbulent: bool, me2, re, te, mu_e, gamma, rho_u, r_gas, settings
     return cf
 
 
-def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g=None):
+def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g=None, re_tr=0.0):
     """van Driest II cf at the wall temperature ``tw`` (flat arrays; see
     :func:`hypergap.aero.friction.van_driest_ii_transform`), laminar where relaminarized.
 
     cf = 0.455 / (F_c ln^2(0.06 F_Re Re_x)) with 1/F_c = 4 atan^2(h) / (r m),
     h = :func:`~hypergap.aero.friction._van_driest_ii_half_angle`; ``g``:
-    :func:`_reynolds_factor` of ``re, mu_e`` if already known."""
+    :func:`_reynolds_factor` of ``re, mu_e`` if already known.  Panels below ``re_tr`` (the
+    transition Reynolds number: laminar ones the caller overwrites) are not relaminarized."""
     out = ws.empty(te.shape)
     mark = ws.mark()
     g = _reynolds_factor(re, mu_e, ws) if g is None else g
@@ -429,6 +431,8 @@ def _turbulent_cf(rm, sqrt_rm, me2, re, te, mu_e, tw, ws, g=None):
     np.divide(inv_fc, ln, out=out)
     out *= 4.0 * 0.455
     ws.release(mark)
+    if low.size:
+        low = low[re[low] >= re_tr]
     if low.size:  # relaminarized panels only (rare): the laminar law on them alone
         out[low] = _eckert_laminar(me2[low], re[low], te[low], tw[low], mu_e[low])
     return out
