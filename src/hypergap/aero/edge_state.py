@@ -28,13 +28,10 @@ _FLAG_CLASS[[PanelFlag.VACUUM, PanelFlag.FAILED]] = 3
 def edge_state(mach, gamma, cp, flags, ws=FRESH):
     """Edge state of the live panels (see the module docstring, step 1).
 
-    Returns the flat indices ``idx`` of the live panels (not vacuum or failed) in the
-    broadcast shape ``shape`` of the inputs, grouped by pressure process (isentropic, shock,
-    Newtonian), their condition rows ``idx // n`` (2-D shapes; else None), on them p_e/p_inf,
-    M_e^2, T_e/T_inf, the freestream M^2 and gamma, and the positions ``dead`` (into the live
-    arrays) of those whose p_e <= 0 by round-off (no friction there: the caller zeroes it; their
-    edge state is evaluated at p_e = p_inf, so it stays finite, instead of compacting every
-    array).  The index arrays are from ``ws``.
+    Returns the flat indices ``idx`` of the live panels (p_e > 0, not vacuum or failed) in
+    the broadcast shape ``shape`` of the inputs, grouped by pressure process (isentropic,
+    shock, Newtonian), their condition rows ``idx // n`` (2-D shapes; else None), and on them
+    p_e/p_inf, M_e^2, T_e/T_inf, the freestream M^2 and gamma.
 
     T_e from the panel's own process, without iteration: behind an attached oblique shock the
     static-temperature jump of its normal Mach component (NACA Report 1135, Eq. 94, a rational
@@ -46,16 +43,19 @@ def edge_state(mach, gamma, cp, flags, ws=FRESH):
     """
     mm = mach * mach
     shape = np.broadcast_shapes(cp.shape, np.shape(mm), np.shape(gamma), np.shape(flags))
-    parts = _class_indices(np.broadcast_to(flags, shape).ravel(), ws)
-    n = sum(p.size for p in parts)
-    idx = np.concatenate(parts, out=ws.empty(n, np.int64))
-    rows = _rows(parts, shape, ws) if len(shape) == 2 else None
+    parts = _class_indices(np.broadcast_to(flags, shape).ravel())
+    idx = np.concatenate(parts)
+    rows = _rows(parts, shape) if len(shape) == 2 else None
     cpl = take(np.broadcast_to(cp, shape).ravel(), idx, ws)
-    pe = np.multiply(cpl, gather((0.5 * gamma) * mm, idx, shape, rows, ws), out=ws.empty(n))
+    pe = np.multiply(cpl, gather((0.5 * gamma) * mm, idx, shape, rows, ws), out=ws.empty(idx.size))
     pe += 1.0
-    dead = np.flatnonzero(pe <= 0.0)  # p_e <= 0 without the vacuum flag (round-off)
-    if dead.size:  # kept with p_e = p_inf (finite edge states), their friction zeroed after
-        pe[dead] = 1.0
+    if not np.all(pe > 0.0):  # p_e <= 0 without the vacuum flag (round-off): no friction there
+        keep = pe > 0.0
+        bounds = np.cumsum([0] + [p.size for p in parts])
+        parts = [p[keep[b0:b1]] for p, b0, b1 in zip(parts, bounds[:-1], bounds[1:])]
+        idx, cpl, pe = idx[keep], cpl[keep], pe[keep]
+        rows = None if rows is None else rows[keep]
+    n = idx.size
     n_iso, n_shock = parts[0].size, parts[1].size
     iso, shock, newt = slice(0, n_iso), slice(n_iso, n_iso + n_shock), slice(n_iso + n_shock, n)
     m2 = gather(mm, idx, shape, rows, ws)
@@ -94,25 +94,22 @@ def edge_state(mach, gamma, cp, flags, ws=FRESH):
     me2 -= 1.0
     me2 *= 2.0 / (g - 1.0)
     np.maximum(me2, 1e-12, out=me2)
-    return idx, rows, shape, pe, me2, te, m2, g, dead
+    return idx, rows, shape, pe, me2, te, m2, g
 
 
 #: The PanelFlag values of each pressure process class 0, 1, 2 (see _FLAG_CLASS).
 _CLASS_FLAGS = tuple(tuple(int(f) for f in np.flatnonzero(_FLAG_CLASS == c)) for c in (0, 1, 2))
 
 
-def _class_indices(flags, ws=FRESH) -> list[np.ndarray]:
+def _class_indices(flags) -> list[np.ndarray]:
     """Flat indices of the panels of each class 0, 1, 2 (ascending), from the int8 ``flags``
-    by comparisons (one byte per element, no lookup-table gather; masks from ``ws``)."""
+    by comparisons (one byte per element, no lookup-table gather)."""
     parts = []
-    mark = ws.mark()
-    mask, other = ws.empty(flags.shape, bool), ws.empty(flags.shape, bool)
     for values in _CLASS_FLAGS:
-        np.equal(flags, values[0], out=mask)
+        mask = flags == values[0]
         for v in values[1:]:
-            mask |= np.equal(flags, v, out=other)
+            mask |= flags == v
         parts.append(np.flatnonzero(mask))
-    ws.release(mark)
     return parts
 
 

@@ -197,15 +197,12 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
         cp = cp_loc * speed**2
     else:
         flow, mloc = dirs, mach
-        ws = current_pool()
-        mark = ws.mark()
         if friction is not None and normals.ndim == 2:
             dn = dirs @ normals.T  # d.n once: inclinations and friction tangents share it
-            theta = inclination_from_cosines(dn, out=ws.empty(dn.shape))
+            theta = inclination_from_cosines(dn)
         else:
             theta = local_inclination(normals, dirs)
         cp_loc, flags = _pressure_kernel(mloc, theta, gamma, method)
-        ws.release(mark)  # theta (a new cp is returned)
         cp = cp_loc
     w = load_weights(normals, areas, centroids, reference) if weights is None else weights
     if include is not None:

@@ -319,7 +319,7 @@ def friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas
 def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_gas, settings,
                      ws, out):
     # the live panels only, as flat arrays (vacuum/failed panels carry no friction)
-    idx, rows, shape, pe, me2, te, m2, gam, dead = edge_state(mach, gamma, cp, flags, ws)
+    idx, rows, shape, pe, me2, te, m2, gam = edge_state(mach, gamma, cp, flags, ws)
     n = idx.size
     te *= gather(freestream_t, idx, shape, rows, ws)
     # rho_e u_e = (p_e / (R T_e)) M_e sqrt(gamma R T_e) = p_e sqrt(gamma / R) sqrt(M_e^2 / T_e)
@@ -352,8 +352,6 @@ def _friction_stress(mach, gamma, cp, flags, x, freestream_p, freestream_t, r_ga
     cf *= pe
     me2 /= m2
     cf *= me2
-    if dead.size:
-        cf[dead] = 0.0
     if not np.isfinite(np.add.reduce(cf)):  # a NaN or inf anywhere (finite cf ~ 1e-3: no overflow)
         raise InputError("freestream", "skin friction is not finite on some panels "
                                        "(check the freestream state and running lengths)")
