@@ -25,7 +25,9 @@ def test_aero_equals_panel_loads_on_deflected_mesh(model, vehicle):
     alphas = np.array([-3.0, 0.0, 2.0, 5.0, 8.0]) * DEG
     des = np.array([-20.0, -5.0, 0.0, 10.0, 20.0]) * DEG
     machs = np.array([4.0, 6.0, 7.5, 9.0, 10.0])
-    r = model.evaluate(alphas, des, machs, 0.0, 26e3, rates=True)
+    r = model.evaluate(alphas, des, machs, 0.0, 26e3, rates=True)  # analytic rates (default)
+    rd = FullModel(vehicle, rate_method="difference").evaluate(alphas, des, machs, 0.0, 26e3,
+                                                               rates=True)
     assert model.evaluate(alphas, des, machs, 0.0, 26e3).Cm_q is None
     fs = Freestream.at_altitude(26e3)
     fs = Freestream(fs.pressure, fs.temperature, gas_constant=model.combustion.gas_constant)
@@ -42,8 +44,15 @@ def test_aero_equals_panel_loads_on_deflected_mesh(model, vehicle):
         up = panel_loads(mesh, machs[i], alphas[i], q_hat=h, **inv)
         base = panel_loads(mesh, machs[i], alphas[i], **inv)
         # the same sums in another order: differences of ~1e-16 |C| amplified by 1 / h = 1e4
-        assert r.CL_q[i] == pytest.approx((up.CL - base.CL) / h, rel=1e-8, abs=1e-10)
-        assert r.Cm_q[i] == pytest.approx((up.Cm - base.Cm) / h, rel=1e-8, abs=1e-10)
+        assert rd.CL_q[i] == pytest.approx((up.CL - base.CL) / h, rel=1e-8, abs=1e-10)
+        assert rd.Cm_q[i] == pytest.approx((up.Cm - base.Cm) / h, rel=1e-8, abs=1e-10)
+        # the analytic derivative against a central difference of panel_loads (truncation
+        # ~ hc^2 ~ 1e-10 relative, round-off ~ 1e-16 / hc = 1e-11)
+        hc = 1e-5
+        up = panel_loads(mesh, machs[i], alphas[i], q_hat=hc, **inv)
+        dn = panel_loads(mesh, machs[i], alphas[i], q_hat=-hc, **inv)
+        assert r.CL_q[i] == pytest.approx((up.CL - dn.CL) / (2 * hc), rel=1e-7, abs=1e-9)
+        assert r.Cm_q[i] == pytest.approx((up.Cm - dn.Cm) / (2 * hc), rel=1e-7, abs=1e-9)
     assert np.all(r.aero_valid)
     assert np.all(r.CD_friction > 0.0) and np.all(r.Cm_q < 0.0)
 

@@ -219,6 +219,7 @@ def test_cli_cache_key_is_the_vehicle_content_hash():
     import hypergap
     from hypergap.config import load_run_config
     from hypergap.hashing import content_hash
+    from hypergap.model.full import DEFAULT_RATE_METHOD
     from hypergap.pipeline.surrogate_stage import FULL_MODEL_REVISION, vehicle_hash
 
     cfg = load_run_config(None)
@@ -226,7 +227,11 @@ def test_cli_cache_key_is_the_vehicle_content_hash():
     assert cfg.vehicle_text == default_text
     key = vehicle_hash(cfg)   # the database cache key of hypergap run and hypergap surrogate
     assert key == content_hash("vehicle", default_text, hypergap.__version__,
-                               FULL_MODEL_REVISION)
+                               FULL_MODEL_REVISION, DEFAULT_RATE_METHOD.value)
+    # the rate method is part of the key: the difference method's CL_q, Cm_q differ from the
+    # analytic ones at its truncation, so the two never share a database
+    assert key != content_hash("vehicle", default_text, hypergap.__version__,
+                               FULL_MODEL_REVISION, "difference")
     edited = dataclasses.replace(cfg, vehicle_text=default_text.replace("length = 30.0",
                                                                        "length = 30.5"))
     assert edited.vehicle_text != default_text

@@ -28,11 +28,18 @@ from hypergap.aero.kernel import (
     FrictionInputs,
     FrictionState,
     PanelGroup,
+    RateMethod,
     chunked_loads,
     panel_chunk_loads,
+    panel_chunk_rates,
 )
 from hypergap.aero.loads import PanelLoads, panel_loads
-from hypergap.aero.pressure import PanelFlag, PanelMethod, panel_pressure_coefficients
+from hypergap.aero.pressure import (
+    PanelFlag,
+    PanelMethod,
+    panel_pressure_coefficients,
+    panel_pressure_partials,
+)
 from hypergap.aero.running_length import RunningLengths, running_lengths
 from hypergap.aero.viscous import (
     Freestream,
@@ -49,6 +56,7 @@ __all__ = [
     "FrictionInputs",
     "FrictionState",
     "PanelGroup",
+    "RateMethod",
     "RunningLengths",
     "ViscousSettings",
     "WallTemperatureMode",
@@ -67,6 +75,8 @@ __all__ = [
     "local_inclination",
     "chunked_loads",
     "panel_chunk_loads",
+    "panel_chunk_rates",
     "panel_loads",
     "panel_pressure_coefficients",
+    "panel_pressure_partials",
 ]

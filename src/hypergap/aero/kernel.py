@@ -9,6 +9,7 @@ and :func:`~hypergap.aero.loads.panel_loads`, Notes); the inputs are not checked
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -16,15 +17,41 @@ import numpy as np
 
 from hypergap.aero.friction_sums import FrictionGeometry, friction_coefficients
 from hypergap.aero.integration import inclination_from_cosines, load_weights, local_inclination
-from hypergap.aero.pressure import N_FLAGS, PanelFlag, PanelMethod, _pressure_kernel
+from hypergap.aero.pressure import (
+    N_FLAGS,
+    PanelFlag,
+    PanelMethod,
+    _pressure_kernel,
+    _pressure_partials,
+)
 from hypergap.aero.running_length import RunningLengths
 from hypergap.aero.scratch import current_pool, scratch_scope
 from hypergap.aero.viscous import ViscousSettings, friction_stress
 from hypergap.mesh.reference import Reference
 from hypergap.validation import InputError
 
-__all__ = ["ChunkSums", "FrictionInputs", "FrictionState", "PanelGroup", "chunked_loads",
-           "panel_chunk_loads"]
+__all__ = ["ChunkSums", "FrictionInputs", "FrictionState", "PanelGroup", "RateMethod",
+           "chunked_loads", "panel_chunk_loads", "panel_chunk_rates"]
+
+
+class RateMethod(enum.Enum):
+    """How the pitch-rate derivatives dC/dq_hat of the pressure loads are computed."""
+
+    #: Closed form at q_hat = 0 from the same panel pass (:func:`panel_chunk_rates`).
+    ANALYTIC = "analytic"
+    #: One-sided difference: a second rotating-panel evaluation at q_hat = step (the reference).
+    DIFFERENCE = "difference"
+
+    @classmethod
+    def coerce(cls, value: RateMethod | str) -> RateMethod:
+        """Accept a member or its string value."""
+        if isinstance(value, cls):
+            return value
+        try:
+            return cls(str(value).lower())
+        except ValueError:
+            raise InputError("rate_method", f"rate_method = {value!r} is not one of "
+                                            f"{[m.value for m in cls]}") from None
 
 
 @dataclass(frozen=True)
@@ -123,7 +150,7 @@ class ChunkSums:
     friction : numpy.ndarray, shape (m, 6), or None
         Friction coefficients (with ``friction``).
     rate : numpy.ndarray, shape (m, 6), or None
-        Pressure coefficients at q_hat = ``rate_step`` minus those at 0 (with ``rate_step``).
+        Derivatives dC/dq_hat of the pressure coefficients at q_hat = 0 (with ``rates``).
     failed : numpy.ndarray of bool, shape (m,)
         A (integrated) panel of the condition is FAILED (in either evaluation).
     counts : numpy.ndarray of int, shape (m, N_FLAGS), or None
@@ -228,6 +255,85 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
     return pressure, fric, cp, flags
 
 
+def panel_chunk_rates(normals, centroids, dirs, mach, gamma, method: PanelMethod,
+                      reference: Reference, cp, flags, weights, *, include=None):
+    """Pitch-rate derivatives dC/dq_hat at q_hat = 0 of the pressure coefficients of one
+    chunk, in closed form from the unrotated pass's ``cp`` and ``flags`` (unchecked inputs).
+
+    Each panel sees the local flow u = d + q_hat w, w = -(2/c) (y x r) (r from the moment
+    point; the rotation model of :func:`~hypergap.aero.loads.panel_loads`, Notes), and
+    cp = cp_loc(M |u|, theta) |u|^2 with sin(theta) = -u.n/|u|.  At q_hat = 0
+    (|d| = 1)::
+
+        d|u|/dq_hat   = d.w
+        dtheta/dq_hat = -(w.n - (d.n)(d.w)) / cos(theta)
+        dcp/dq_hat    = (dcp/dM M + 2 cp) d.w + dcp/dtheta dtheta/dq_hat
+
+    with the pressure law's partials (:func:`hypergap.aero.pressure.panel_pressure_partials`);
+    integrated with the load weights like the loads.  A panel at theta = -pi/2 (normal along
+    the flow, cos(theta) = 0) has no first-order change of theta: 0.
+
+    Parameters
+    ----------
+    normals, centroids : numpy.ndarray, shape (n, 3) or (m, n, 3)
+        Outward unit normals and centroids [m].
+    dirs : numpy.ndarray, shape (m, 3)
+        Freestream directions.
+    mach : numpy.ndarray, shape (m, 1)
+    gamma : float or numpy.ndarray, shape (m, 1)
+    method : PanelMethod
+    reference : Reference
+    cp : numpy.ndarray, shape (m, n)
+        Pressure coefficients of the unrotated pass (:func:`panel_chunk_loads`).
+    flags : numpy.ndarray of int8, shape (m, n)
+        Their :class:`PanelFlag` values.
+    weights : numpy.ndarray, shape (n, 6) or (m, n, 6)
+        :func:`load_weights` of the panels.
+    include : numpy.ndarray of bool, shape (n,), optional
+        Panels integrated.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 6)
+        dC/dq_hat of the six pressure force and moment coefficients (FAILED panels add 0).
+
+    References
+    ----------
+    Etkin & Reid, *Dynamics of Flight*, 3rd ed., ch. 5 (quasi-steady rotation); the partials:
+    NACA Report 1135, Anderson, *Modern Compressible Flow*, 3rd ed., sec. 4.3, 4.14.
+    """
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
+    scale = -2.0 / reference.length
+    wv = np.stack([scale * r[..., 2], np.zeros(r.shape[:-1]), -scale * r[..., 0]], axis=-1)
+    if normals.ndim == 2:
+        dn = dirs @ normals.T
+        dw = dirs @ wv.T
+    else:
+        dn = np.einsum("mnk,mk->mn", normals, dirs)
+        dw = np.einsum("mnk,mk->mn", wv, dirs)
+    # dtheta/dq_hat numerator -(w.n - (d.n)(d.w)); sin(theta) = -d.n as the unrotated pass
+    num = dn * dw
+    num -= np.sum(wv * normals, axis=-1)
+    sin_t = np.negative(dn, out=dn)
+    np.clip(sin_t, -1.0, 1.0, out=sin_t)
+    cos_t = sin_t * sin_t
+    np.subtract(1.0, cos_t, out=cos_t)
+    np.sqrt(cos_t, out=cos_t)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        d_m, d_t = _pressure_partials(mach, sin_t, cos_t, gamma, method, cp, flags)
+    dtheta = np.divide(num, cos_t, out=np.zeros_like(num), where=cos_t > 1e-12)
+    dtheta *= d_t
+    d_m *= mach
+    d_m += 2.0 * cp
+    d_m *= dw
+    dcp = np.add(d_m, dtheta, out=d_m)
+    bad = (flags == PanelFlag.FAILED) | ~np.isfinite(dcp)
+    if np.any(bad):
+        dcp[bad] = 0.0
+    w = weights if include is None else weights * include[:, None]
+    return dcp @ w if w.ndim == 2 else np.einsum("mn,mnk->mk", dcp, w)
+
+
 def _count_flags(flags: np.ndarray) -> np.ndarray:
     """Number of panels per :class:`PanelFlag` in each row of ``flags`` (m, n) -> (m, N_FLAGS)."""
     m = flags.shape[0]
@@ -237,7 +343,8 @@ def _count_flags(flags: np.ndarray) -> np.ndarray:
 
 def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
                   reference: Reference, *, chunk_elements: int,
-                  friction: FrictionState | None = None, q_hat=None, rate_step=None,
+                  friction: FrictionState | None = None, q_hat=None,
+                  rates: RateMethod | None = None, rate_step: float | None = None,
                   count_flags: bool = False, return_cp: bool = False) -> ChunkSums:
     """:func:`panel_chunk_loads` over chunks of about ``chunk_elements`` condition x panel
     elements: the one chunked evaluation of :func:`~hypergap.aero.loads.panel_loads` and
@@ -261,9 +368,13 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
         Given: the friction coefficients too.
     q_hat : numpy.ndarray, shape (m,), optional
         Pitch rate of the conditions (rotating panels).
+    rates : RateMethod, optional
+        Also the derivatives dC/dq_hat of the pressure loads at q_hat = 0 (not with
+        ``q_hat``): ANALYTIC in closed form from the same pass (:func:`panel_chunk_rates`),
+        DIFFERENCE by a one-sided difference with ``rate_step`` (one more inviscid
+        evaluation; a panel that turns FAILED there marks the condition failed).
     rate_step : float, optional
-        Also the pressure loads at q_hat = ``rate_step`` minus the unrotated ones (one more
-        inviscid evaluation), for the rate derivatives.
+        Step in q_hat of the DIFFERENCE method [-] (finite, nonzero; negative: backward).
     count_flags : bool
         Count the integrated panels per flag.
     return_cp : bool
@@ -274,11 +385,17 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
     ChunkSums
     """
     ncond = mach.size
+    if rates is not None and q_hat is not None:
+        raise InputError("q_hat", "the rate derivatives are taken at q_hat = 0 (no q_hat)")
+    if rates is RateMethod.DIFFERENCE and not (rate_step is not None and np.isfinite(rate_step)
+                                               and rate_step != 0.0):
+        raise InputError("rate_step", f"rate_step = {rate_step!r} must be a finite nonzero "
+                                      "number for the difference rate method")
     if np.ndim(gamma) and np.all(gamma == gamma[0]):
         gamma = float(gamma[0])
     npan = group.cost if group.geometry is None else group.geometry[0].shape[0]
     out = ChunkSums(np.empty((ncond, 6)), None if friction is None else np.empty((ncond, 6)),
-                    None if rate_step is None else np.empty((ncond, 6)),
+                    None if rates is None else np.empty((ncond, 6)),
                     np.zeros(ncond, dtype=bool),
                     np.zeros((ncond, N_FLAGS), dtype=np.int64) if count_flags else None,
                     np.empty((ncond, npan)) if return_cp else None,
@@ -318,10 +435,13 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
             if return_cp:
                 out.cp[i0:i1] = cp
                 out.flags[i0:i1] = flags
-            if rate_step is not None:
+            if rates is RateMethod.ANALYTIC:
+                out.rate[i0:i1] = panel_chunk_rates(geom[0], geom[2], d, m, g, method,
+                                                    reference, cp, flags, w, include=inc)
+            elif rates is RateMethod.DIFFERENCE:
                 pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, reference, weights=w,
                                                  q_hat=np.full(i1 - i0, rate_step), include=inc)
-                out.rate[i0:i1] = pq - pres
+                out.rate[i0:i1] = (pq - pres) / rate_step
                 fq = fq if inc is None else fq[:, inc]
                 out.failed[i0:i1] |= (fq == PanelFlag.FAILED).any(axis=1)
     return out

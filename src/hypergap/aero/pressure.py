@@ -24,12 +24,15 @@ import enum
 import numpy as np
 
 from hypergap import gasdynamics as gd
+from hypergap.gasdynamics import partials as gd_partials
+from hypergap.gasdynamics._common import BLOCK
 from hypergap.validation import InputError, check_range
 
 __all__ = [
     "PanelFlag",
     "PanelMethod",
     "panel_pressure_coefficients",
+    "panel_pressure_partials",
 ]
 
 
@@ -168,3 +171,90 @@ def panel_pressure_coefficients(
     mach, gamma = check_conditions(mach, gamma)
     theta = check_range("theta", theta, -np.pi / 2, np.pi / 2, unit="rad")
     return _pressure_kernel(mach, theta, gamma, method)
+
+
+def _pressure_partials(mach, sin_t, cos_t, gamma, method: PanelMethod, cp, flags):
+    """Unchecked kernel: (dCp/dM, dCp/dtheta) of every panel at the (cp, flags) that
+    :func:`_pressure_kernel` gave for the same (mach, theta, gamma), without a second solve;
+    theta is given by its sine and cosine (no transcendental function per panel).
+
+    ``mach`` and ``gamma`` are per condition (shape (..., 1), or a scalar gamma), like
+    :func:`_pressure_kernel`'s.  Each branch differentiates its own law
+    (:mod:`hypergap.gasdynamics.partials`); shadowed and FAILED panels get 0, vacuum panels
+    dCp/dM of Cp = -2/(gamma M^2).  A PARALLEL panel (theta == 0) gets the windward law's
+    limit theta -> 0+ (tangent wedge: Ackeret's 2/sqrt(M^2 - 1), which the expansion's limit
+    theta -> 0- equals; Newtonian: 0).
+    """
+    shape = np.broadcast_shapes(np.shape(mach), np.shape(sin_t), np.shape(gamma))
+    m_full = np.broadcast_to(mach, shape)
+    scalar_gamma = np.ndim(gamma) == 0
+    g_full = None if scalar_gamma else np.broadcast_to(gamma, shape)
+    d_m = np.zeros(shape)
+    d_t = np.zeros(shape)
+
+    def put(mask, fn, *args):
+        """Evaluate ``fn`` on the panels of ``mask`` (gathered), in cache-sized blocks."""
+        if not np.any(mask):
+            return
+        flat = [a if np.ndim(a) == 0 else np.broadcast_to(a, shape)[mask] for a in args]
+        n = int(np.count_nonzero(mask))
+        out_m, out_t = np.empty(n), np.empty(n)
+        for i0 in range(0, n, BLOCK):  # a loop over blocks of BLOCK panels, not over panels
+            sl = slice(i0, i0 + BLOCK)
+            out_m[sl], out_t[sl] = fn(*(a if np.ndim(a) == 0 else a[sl] for a in flat))
+        d_m[mask], d_t[mask] = out_m, out_t
+
+    g = gamma if scalar_gamma else g_full
+    shock = flags == PanelFlag.WINDWARD_SHOCK
+    if method is PanelMethod.TANGENT_WEDGE_PM:
+        shock |= flags == PanelFlag.PARALLEL
+    put(shock, gd_partials._shock_partials, m_full, sin_t, cos_t, cp, g)
+    newt = (flags == PanelFlag.DETACHED_NEWTONIAN) | (flags == PanelFlag.WINDWARD_NEWTONIAN)
+    if np.any(newt):  # Cp_max(M) and its slope once per condition
+        cpmax = gd_partials._cp_max(mach, gamma)
+        dcpmax = gd_partials._cp_max_derivative(mach, gamma)
+        put(newt, gd_partials._newtonian_partials, cpmax, dcpmax, sin_t, cos_t)
+    put(flags == PanelFlag.LEEWARD_EXPANSION, gd_partials._expansion_partials, m_full, cp, g)
+    put(flags == PanelFlag.VACUUM, gd_partials._vacuum_partials, m_full, g)
+    return d_m, d_t
+
+
+def panel_pressure_partials(
+    mach,
+    theta,
+    gamma=1.4,
+    method: PanelMethod | str = PanelMethod.TANGENT_WEDGE_PM,
+):
+    """Surface pressure coefficients and their partial derivatives in Mach number and
+    inclination (the analytic pitch-rate derivatives' kernel, docs/pitch-damping.md).
+
+    Parameters
+    ----------
+    mach, theta, gamma, method
+        As in :func:`panel_pressure_coefficients`.
+
+    Returns
+    -------
+    cp : numpy.ndarray
+        Pressure coefficient of each panel (as :func:`panel_pressure_coefficients`).
+    flags : numpy.ndarray of int8
+        :class:`PanelFlag` of each panel.
+    dcp_dmach : numpy.ndarray
+        dCp/dM at fixed theta [-] (of the panel's branch; 0 shadowed or FAILED).
+    dcp_dtheta : numpy.ndarray
+        dCp/dtheta at fixed M [1/rad] (0 in vacuum, shadowed or FAILED; at theta == 0 the
+        windward law's limit).
+
+    References
+    ----------
+    NACA Report 1135, eq. 139-148; Anderson, *Modern Compressible Flow*, 3rd ed., sec. 4.3
+    and 4.14; Lees (1955) (see :mod:`hypergap.gasdynamics.partials`).
+    """
+    method = PanelMethod.coerce(method)
+    mach, gamma = check_conditions(mach, gamma)
+    theta = check_range("theta", theta, -np.pi / 2, np.pi / 2, unit="rad")
+    cp, flags = _pressure_kernel(mach, theta, gamma, method)
+    t = np.asarray(theta, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d_m, d_t = _pressure_partials(mach, np.sin(t), np.cos(t), gamma, method, cp, flags)
+    return cp, flags, d_m, d_t

@@ -8,7 +8,8 @@ Submodules, all re-exported here:
   nu < nu_max, expansion fans with the vacuum limit;
 - :mod:`~hypergap.gasdynamics.isentropic`: stagnation ratios, area-Mach relation;
 - :mod:`~hypergap.gasdynamics.rayleigh`: Rayleigh flow (heat addition, thermal choking);
-- :mod:`~hypergap.gasdynamics.newtonian`: Rayleigh pitot Cp_max and modified Newtonian Cp.
+- :mod:`~hypergap.gasdynamics.newtonian`: Rayleigh pitot Cp_max and modified Newtonian Cp;
+- :mod:`~hypergap.gasdynamics.partials`: closed-form dCp/dM, dCp/dtheta of the panel laws.
 
 Every function broadcasts over numpy arrays; scalar arguments give float results.  Invalid
 input (NaN, Mach <= 1 for supersonic relations, gamma <= 1, angles out of range) raises
@@ -33,6 +34,11 @@ from hypergap.gasdynamics.newtonian import (
     modified_newtonian_cp,
     pitot_pressure_coefficient,
     pitot_pressure_ratio,
+)
+from hypergap.gasdynamics.partials import (
+    modified_newtonian_cp_partials,
+    oblique_shock_cp_partials,
+    prandtl_meyer_cp_partials,
 )
 from hypergap.gasdynamics.rayleigh import (
     RayleighHeatAddition,
@@ -66,13 +72,16 @@ __all__ = [
     "max_deflection_angle",
     "max_prandtl_meyer",
     "modified_newtonian_cp",
+    "modified_newtonian_cp_partials",
     "normal_shock",
     "oblique_shock",
+    "oblique_shock_cp_partials",
     "oblique_shock_pressure_coefficient",
     "pitot_pressure_coefficient",
     "pitot_pressure_ratio",
     "prandtl_meyer",
     "prandtl_meyer_expansion",
+    "prandtl_meyer_cp_partials",
     "prandtl_meyer_pressure_coefficient",
     "rayleigh_heat_addition",
     "rayleigh_mach_from_total_temperature_ratio",

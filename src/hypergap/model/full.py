@@ -28,6 +28,7 @@ from hypergap.aero import (
     FrictionState,
     PanelGroup,
     PanelMethod,
+    RateMethod,
     RunningLengths,
     ViscousSettings,
     chunked_loads,
@@ -42,8 +43,8 @@ from hypergap.propulsion import CombustionParameters, scramjet_performance
 from hypergap.validation import InputError, check_range
 from hypergap.vocabulary import VehicleConstants, dynamic_pressure
 
-__all__ = ["AeroPart", "FullModel", "FullModelResult", "INPUT_LIMITS", "ModelCurves", "Q_HAT_STEP",
-           "RateDerivatives"]
+__all__ = ["AeroPart", "DEFAULT_RATE_METHOD", "FullModel", "FullModelResult", "INPUT_LIMITS",
+           "ModelCurves", "Q_HAT_STEP", "RateDerivatives", "RateMethod"]
 
 #: Accepted ranges of the conditions (SI, rad).
 ALPHA_LIMIT = np.pi / 6.0
@@ -65,6 +66,9 @@ _CHUNK = 1 << 17
 #: loads are smooth in q_hat; a panel changing branch within the step (a kink) makes the
 #: result that secant.  Round-off eps |C| / step ~ 1e-13.  q_hat in flight is ~ 1e-4..1e-3.
 Q_HAT_STEP = 1e-4
+#: How :class:`FullModel` computes CL_q, Cm_q unless told otherwise (the pipeline's models;
+#: part of the database cache key, :func:`hypergap.pipeline.surrogate_stage.vehicle_hash`).
+DEFAULT_RATE_METHOD = RateMethod.ANALYTIC
 
 
 class FullModel:
@@ -83,6 +87,11 @@ class FullModel:
     viscous : ViscousSettings, optional
         Skin-friction options; default: the vehicle file's ``[viscous]`` table
         (``vehicle.config.viscous``), or the :class:`ViscousSettings` defaults.
+    rate_method : RateMethod or str
+        How CL_q, Cm_q are computed (``rates=True``): ``analytic`` (default, the closed-form
+        q_hat derivative of the panel pressures from the same pass) or ``difference`` (the
+        one-sided difference with step :data:`Q_HAT_STEP`, a second rotating-panel pass; the
+        reference).
 
     Notes
     -----
@@ -100,10 +109,12 @@ class FullModel:
         method: PanelMethod | str = PanelMethod.TANGENT_WEDGE_PM,
         gamma: float = 1.4,
         viscous: ViscousSettings | None = None,
+        rate_method: RateMethod | str = DEFAULT_RATE_METHOD,
     ) -> None:
         self.vehicle = vehicle
         self.combustion = CombustionParameters() if combustion is None else combustion
         self.method = PanelMethod.coerce(method)
+        self.rate_method = RateMethod.coerce(rate_method)
         self.gamma = float(check_range("gamma", gamma, 1.0, 3.0, lo_open=True))
         if viscous is None:
             cfg = getattr(getattr(vehicle, "config", None), "viscous", None)
@@ -178,10 +189,12 @@ class FullModel:
             Geometric altitude [m] (US 1976 freestream for the skin friction); ``None``
             leaves the friction out (inviscid).
         rates : bool
-            Also compute CL_q and Cm_q: a one-sided difference in q_hat (step
-            :data:`Q_HAT_STEP`) of the rotating-panel *pressure* loads, one more inviscid
-            panel evaluation.  The friction part of the rate derivatives is left out (measured
-            below 0.1 % of Cm_q and 0.3 % of CL_q on the default vehicle, docs/pitch-damping.md).
+            Also compute CL_q and Cm_q, the q_hat derivatives of the rotating-panel *pressure*
+            loads at q_hat = 0, by ``rate_method``: analytic (closed form from the same panel
+            pass, :func:`hypergap.aero.panel_chunk_rates`) or a one-sided difference (step
+            :data:`Q_HAT_STEP`, one more inviscid panel evaluation).  The friction part of the
+            rate derivatives is left out (measured below 0.1 % of Cm_q and 0.3 % of CL_q on
+            the default vehicle, docs/pitch-damping.md).
 
         Returns
         -------
@@ -198,7 +211,7 @@ class FullModel:
                 self.combustion.gas_constant, self.viscous)
         tot = np.zeros((n, 6))
         fric = np.zeros((n, 6))
-        # pressure loads at q_hat = Q_HAT_STEP minus those at 0 (the rate difference)
+        # d(pressure loads)/dq_hat at q_hat = 0
         rot = np.zeros((n, 6)) if rates else None
         failed = np.zeros(n, dtype=bool)
         mv = self._moving
@@ -212,7 +225,8 @@ class FullModel:
             for group in groups:
                 sums = chunked_loads(group, dirs, mach, self.gamma, self.method, self.reference,
                                      chunk_elements=_CHUNK, friction=friction,
-                                     rate_step=Q_HAT_STEP if rates else None)
+                                     rates=self.rate_method if rates else None,
+                                     rate_step=Q_HAT_STEP)
                 tot += sums.pressure
                 failed |= sums.failed
                 if sums.friction is not None:
@@ -230,8 +244,8 @@ class FullModel:
         t0 = tot + fric
         cl_q = cm_q = None
         if rot is not None:
-            cl_q = lift(rot) / Q_HAT_STEP
-            cm_q = rot[:, 4] / Q_HAT_STEP
+            cl_q = lift(rot)
+            cm_q = rot[:, 4].copy()
         return AeroPart(
             CL=lift(t0), CD=drag(t0), Cm=t0[:, 4].copy(),
             CL_friction=lift(fric), CD_friction=drag(fric), Cm_friction=fric[:, 4].copy(),
@@ -255,9 +269,8 @@ class FullModel:
         altitude : array_like
             Geometric altitude [m], in [0, 86000].
         rates : bool
-            Also compute the pitch-damping derivatives CL_q, Cm_q (one more inviscid panel
-            evaluation, see :meth:`aero_coefficients`); ``False`` (default) leaves them
-            ``None``.
+            Also compute the pitch-damping derivatives CL_q, Cm_q (see
+            :meth:`aero_coefficients`); ``False`` (default) leaves them ``None``.
 
         Returns
         -------
@@ -312,11 +325,11 @@ class FullModel:
     def rate_derivatives(self, alpha, delta_e, mach) -> RateDerivatives:
         """Pitch-damping derivatives CL_q, Cm_q at broadcast (alpha, delta_e, mach).
 
-        The same one-sided difference of the rotating-panel pressure loads as
+        The same derivative of the rotating-panel pressure loads as
         ``evaluate(..., rates=True)`` (quasi-steady: each panel sees V + omega x r, Etkin &
-        Reid, *Dynamics of Flight*, 3rd ed., ch. 5; :func:`hypergap.aero.panel_loads`),
-        at the cost of two inviscid panel evaluations: about 0.6 of one viscous ``evaluate``
-        (docs/pitch-damping.md).
+        Reid, *Dynamics of Flight*, 3rd ed., ch. 5; :func:`hypergap.aero.panel_loads`), by
+        ``rate_method``, from one inviscid panel evaluation (analytic) or two (difference)
+        (costs in docs/pitch-damping.md).
 
         Parameters
         ----------

@@ -19,6 +19,7 @@ from hypergap.config import RunConfig
 from hypergap.fileio import atomic_write_bytes
 from hypergap.hashing import content_hash
 from hypergap.model import FullModel
+from hypergap.model.full import DEFAULT_RATE_METHOD
 from hypergap.pipeline.runner import Runner
 from hypergap.records import Record
 from hypergap.report.surrogate_plots import fit_figure_png
@@ -129,13 +130,19 @@ class SurrogateStage(Record):
 
 
 #: Revision of what the full model gives the database and the flight model (bumped when that
-#: changes without a change of the vehicle text: 2 = pitch damping CL_q, Cm_q, issue #15).
-FULL_MODEL_REVISION = 2
+#: changes without a change of the vehicle text: 2 = pitch damping CL_q, Cm_q, issue #15;
+#: 3 = the rate method, analytic by default, is part of the key).
+FULL_MODEL_REVISION = 3
 
 
 def vehicle_hash(cfg: RunConfig) -> str:
-    """Content hash of the vehicle text: the database cache key and the stages' upstream."""
-    return content_hash("vehicle", cfg.vehicle_text, __version__, FULL_MODEL_REVISION)
+    """Content hash of the vehicle text: the database cache key and the stages' upstream.
+
+    It includes the full model's rate method (:data:`hypergap.model.full.DEFAULT_RATE_METHOD`,
+    the pipeline's models use the default): CL_q, Cm_q of the analytic and the difference
+    methods differ at the difference's truncation, so no run mixes the two."""
+    return content_hash("vehicle", cfg.vehicle_text, __version__, FULL_MODEL_REVISION,
+                        DEFAULT_RATE_METHOD.value)
 
 
 def database_function(full: FullModel, *, rates: bool = True):
