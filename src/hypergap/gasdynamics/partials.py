@@ -146,6 +146,18 @@ def _vacuum_partials(m, g):
 # public API
 
 
+def _arrays(*xs):
+    """The arguments as float arrays of their broadcast shape, at least 1-D (the kernels work
+    in place), and that shape."""
+    shape = np.broadcast_shapes(*(np.shape(x) for x in xs))
+    return [np.array(np.broadcast_to(np.asarray(x, dtype=float), shape), ndmin=1)
+            for x in xs], shape
+
+
+def _shaped(x, shape, scalar):
+    return as_output(np.reshape(x, shape), scalar)
+
+
 def oblique_shock_cp_partials(mach, theta, gamma=1.4):
     """Weak oblique-shock Cp and its partial derivatives in Mach number and deflection.
 
@@ -178,11 +190,10 @@ def oblique_shock_cp_partials(mach, theta, gamma=1.4):
     t = check_angle("theta", theta, 0.0, 0.5 * np.pi)
     g = check_gamma(gamma)
     cp, attached = oblique_shock_pressure_coefficient(m, t, g)
-    ta = np.asarray(t, dtype=float)
-    dm, dt = _shock_partials(np.asarray(m, dtype=float), np.sin(ta), np.cos(ta),
-                             np.asarray(cp, dtype=float), np.asarray(g, dtype=float))
+    (ma, ta, cpa, ga), shape = _arrays(m, t, cp, g)
+    dm, dt = _shock_partials(ma, np.sin(ta), np.cos(ta), cpa, ga)
     scalar = is_scalar(m, t, g)
-    return cp, as_output(dm, scalar), as_output(dt, scalar), attached
+    return cp, _shaped(dm, shape, scalar), _shaped(dt, shape, scalar), attached
 
 
 def modified_newtonian_cp_partials(theta, mach, gamma=1.4):
@@ -211,12 +222,12 @@ def modified_newtonian_cp_partials(theta, mach, gamma=1.4):
     m = check_mach(mach)
     g = check_gamma(gamma)
     cp = modified_newtonian_cp(t, m, g)
-    tp = np.maximum(np.asarray(t, dtype=float), 0.0)
-    ma, ga = np.asarray(m, dtype=float), np.asarray(g, dtype=float)
+    (ta, ma, ga), shape = _arrays(t, m, g)
+    tp = np.maximum(ta, 0.0)
     dm, dt = _newtonian_partials(_cp_max(ma, ga), _cp_max_derivative(ma, ga), np.sin(tp),
                                  np.cos(tp))
     scalar = is_scalar(t, m, g)
-    return cp, as_output(dm, scalar), as_output(dt, scalar)
+    return cp, _shaped(dm, shape, scalar), _shaped(dt, shape, scalar)
 
 
 def prandtl_meyer_cp_partials(mach, turn_angle, gamma=1.4):
@@ -250,13 +261,11 @@ def prandtl_meyer_cp_partials(mach, turn_angle, gamma=1.4):
     t = check_angle("turn_angle", turn_angle, 0.0, None)
     g = check_gamma(gamma)
     cp, vac = prandtl_meyer_pressure_coefficient(m, t, g)
-    ma, cpa, ga = (np.asarray(x, dtype=float) for x in (m, cp, g))
-    shape = np.broadcast_shapes(ma.shape, cpa.shape, ga.shape)
-    vac_a = np.broadcast_to(np.asarray(vac), shape)
-    ma, ga = np.broadcast_to(ma, shape), np.broadcast_to(ga, shape)
+    (ma, cpa, ga, vac_a), shape = _arrays(m, cp, g, vac)
     with np.errstate(divide="ignore", invalid="ignore"):
-        dm, dt = _expansion_partials(ma, np.broadcast_to(cpa, shape), ga)
+        dm, dt = _expansion_partials(ma, cpa, ga)
     vm, vt = _vacuum_partials(ma, ga)
+    vac_a = vac_a > 0.5
     dm, dt = np.where(vac_a, vm, dm), np.where(vac_a, vt, dt)
     scalar = is_scalar(m, t, g)
-    return cp, as_output(dm, scalar), as_output(-dt, scalar), vac
+    return cp, _shaped(dm, shape, scalar), _shaped(-dt, shape, scalar), vac

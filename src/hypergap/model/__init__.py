@@ -4,11 +4,18 @@ The vehicle constants and coefficient sets it returns are the shared types of
 :mod:`hypergap.vocabulary` (import them from there).
 """
 
-from hypergap.model.full import FullModel, FullModelResult, ModelCurves, RateDerivatives
+from hypergap.model.full import (
+    FullModel,
+    FullModelResult,
+    ModelCurves,
+    RateDerivatives,
+    RateMethod,
+)
 
 __all__ = [
     "FullModel",
     "FullModelResult",
     "ModelCurves",
     "RateDerivatives",
+    "RateMethod",
 ]
