@@ -142,3 +142,34 @@ def test_surrogate_rate_fits_against_the_full_model_at_held_out_points(model):
         vaf = 100.0 * (1.0 - np.sum(err**2) / np.sum(y**2))
         assert vaf >= least, (name, vaf)
         assert rows[name].vaf >= least, (name, rows[name].vaf)   # the held-out row agrees
+
+
+def test_analytic_rates_are_the_limit_of_the_one_sided_difference(model, monkeypatch):
+    """The default vehicle's analytic CL_q, Cm_q (closed-form dCp/dq_hat, the default rate
+    method) against the one-sided difference of the rotating-panel loads (the reference
+    method, ``rate_method="difference"``): a one-sided difference errs by h C''/2 + O(h^2)
+    (Taylor), so where the loads are smooth in q_hat its deviation from the exact derivative
+    shrinks tenfold from h = 1e-4 to 1e-5 (to 1 %), and at the model's h = 1e-4 it is the
+    difference's truncation, below 5e-4 |Cm_q| (measured 2e-6 .. 3.5e-4).  At alpha = 2 deg,
+    delta_e = 5.7 deg, Mach 5 a panel changes branch within the step (the ratio is 9.5 for
+    CL_q and 22 for Cm_q): there only the bound is checked."""
+    import hypergap.model.full as full_module
+
+    a = np.array([2.0, 2.0, 0.0, 4.0, 1.0, 6.0, -1.0, 3.0]) * DEG
+    d = np.array([0.0, 5.7, 10.0, -10.0, 20.0, 0.0, -5.0, 15.0]) * DEG
+    m = np.array([6.0, 5.0, 8.0, 10.0, 7.0, 9.0, 5.5, 6.5])
+    exact = model.rate_derivatives(a, d, m)
+    assert model.rate_method.value == "analytic"
+    ref = FullModel(model.vehicle, rate_method="difference")
+    dev = {}
+    for h in (1e-4, 1e-5):
+        monkeypatch.setattr(full_module, "Q_HAT_STEP", h)
+        r = ref.rate_derivatives(a, d, m)
+        dev[h] = (r.CL_q - exact.CL_q, r.Cm_q - exact.Cm_q)
+    smooth = np.ones(a.size, dtype=bool)
+    smooth[1] = False  # the branch switch within the step (docstring)
+    scale = np.abs(exact.Cm_q)
+    for k in range(2):
+        assert np.all(np.abs(dev[1e-4][k]) <= 5e-4 * scale)
+        ratio = dev[1e-4][k][smooth] / dev[1e-5][k][smooth]
+        assert np.all(np.abs(ratio - 10.0) <= 0.1)
