@@ -327,7 +327,7 @@ def panel_chunk_rates(normals, centroids, dirs, mach, gamma, method: PanelMethod
     d_m += 2.0 * cp
     d_m *= dw
     dcp = np.add(d_m, dtheta, out=d_m)
-    bad = (flags == PanelFlag.FAILED) | ~np.isfinite(dcp)
+    bad = flags == PanelFlag.FAILED  # cp NaN: left out, as from the loads
     if np.any(bad):
         dcp[bad] = 0.0
     w = weights if include is None else weights * include[:, None]

@@ -25,7 +25,6 @@ import numpy as np
 
 from hypergap import gasdynamics as gd
 from hypergap.gasdynamics import partials as gd_partials
-from hypergap.gasdynamics._common import BLOCK
 from hypergap.validation import InputError, check_range
 
 __all__ = [
@@ -70,6 +69,11 @@ class PanelFlag(enum.IntEnum):
 
 
 N_FLAGS = len(PanelFlag)
+
+#: Panels per block of the partials' kernels: their ~25 temporaries of 64 KiB stay in the L2
+#: cache (measured: 1.5 ms against 4.1 ms unblocked for 75,000 shock panels; blocking the
+#: gathers too was slower, 9.8 against 8.0 ms for a chunk of the default vehicle).
+_PARTIALS_BLOCK = 8192
 
 
 def _windward_newtonian(mach, theta, gamma):
@@ -199,8 +203,8 @@ def _pressure_partials(mach, sin_t, cos_t, gamma, method: PanelMethod, cp, flags
         flat = [a if np.ndim(a) == 0 else np.broadcast_to(a, shape)[mask] for a in args]
         n = int(np.count_nonzero(mask))
         out_m, out_t = np.empty(n), np.empty(n)
-        for i0 in range(0, n, BLOCK):  # a loop over blocks of BLOCK panels, not over panels
-            sl = slice(i0, i0 + BLOCK)
+        for i0 in range(0, n, _PARTIALS_BLOCK):  # over blocks of panels, not over panels
+            sl = slice(i0, i0 + _PARTIALS_BLOCK)
             out_m[sl], out_t[sl] = fn(*(a if np.ndim(a) == 0 else a[sl] for a in flat))
         d_m[mask], d_t[mask] = out_m, out_t
 

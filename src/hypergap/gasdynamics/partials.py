@@ -117,7 +117,9 @@ def _expansion_partials(m, cp, g):
     np.maximum(pr, 1e-300, out=pr)
     k = 0.5 * (g - 1.0)
     x1 = 1.0 + k * m2
-    mm2 = pr ** (-(g - 1.0) / g)
+    mm2 = np.log(pr)
+    mm2 *= -(g - 1.0) / g
+    np.exp(mm2, out=mm2)  # (p2/p1)^(-(g-1)/g) = X2/X1 (exp-log: SIMD, faster than pow)
     mm2 *= x1
     mm2 -= 1.0
     mm2 *= 1.0 / k  # M2^2
