@@ -152,7 +152,8 @@ class ChunkSums:
     rate : numpy.ndarray, shape (m, 6), or None
         Derivatives dC/dq_hat of the pressure coefficients at q_hat = 0 (with ``rates``).
     failed : numpy.ndarray of bool, shape (m,)
-        A (integrated) panel of the condition is FAILED (in either evaluation).
+        A (integrated) panel of the condition is FAILED (in either evaluation), or its rate
+        derivatives are not finite.
     counts : numpy.ndarray of int, shape (m, N_FLAGS), or None
         Integrated panels per :class:`PanelFlag` (with ``count_flags``).
     cp : numpy.ndarray, shape (m, n), or None
@@ -370,9 +371,10 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
         Pitch rate of the conditions (rotating panels).
     rates : RateMethod, optional
         Also the derivatives dC/dq_hat of the pressure loads at q_hat = 0 (not with
-        ``q_hat``): ANALYTIC in closed form from the same pass (:func:`panel_chunk_rates`),
-        DIFFERENCE by a one-sided difference with ``rate_step`` (one more inviscid
-        evaluation; a panel that turns FAILED there marks the condition failed).
+        ``q_hat``): ANALYTIC in closed form from the same pass (:func:`panel_chunk_rates`;
+        a non-finite derivative marks the condition failed), DIFFERENCE by a one-sided
+        difference with ``rate_step`` (one more inviscid evaluation; a panel that turns
+        FAILED there marks the condition failed).
     rate_step : float, optional
         Step in q_hat of the DIFFERENCE method [-] (finite, nonzero; negative: backward).
     count_flags : bool
@@ -438,6 +440,8 @@ def chunked_loads(group: PanelGroup, dirs, mach, gamma, method: PanelMethod,
             if rates is RateMethod.ANALYTIC:
                 out.rate[i0:i1] = panel_chunk_rates(geom[0], geom[2], d, m, g, method,
                                                     reference, cp, flags, w, include=inc)
+                # a non-finite derivative (a panel exactly at detachment) is reported
+                out.failed[i0:i1] |= ~np.isfinite(out.rate[i0:i1]).all(axis=1)
             elif rates is RateMethod.DIFFERENCE:
                 pq, _, _, fq = panel_chunk_loads(*geom, d, m, g, method, reference, weights=w,
                                                  q_hat=np.full(i1 - i0, rate_step), include=inc)
