@@ -33,12 +33,13 @@ def _close(got, want, floor):
 
 
 @settings(max_examples=200, deadline=None)
-@given(mach=MACH, frac=st.floats(1e-3, 0.97))
+@given(mach=MACH, frac=st.floats(1e-3, 0.9))
 def test_oblique_shock_partials_match_central_differences(mach, frac):
     """Implicit differentiation of the theta-beta-M relation (NACA 1135 eq. 139-148;
     Anderson, *Modern Compressible Flow*, sec. 4.3) against the kernel
-    ``oblique_shock_pressure_coefficient``, attached, away from detachment (theta <= 0.97
-    theta_max: dCp/dtheta has a square-root singularity at theta_max)."""
+    ``oblique_shock_pressure_coefficient``, attached, away from detachment (theta <= 0.9
+    theta_max: dCp/dtheta has a square-root singularity at theta_max, where the difference's
+    truncation grows like H^2 / gap^2.5: 1e-7 relative at a gap of 1e-3 rad)."""
     theta = frac * gd.max_deflection_angle(mach)
     cp, d_m, d_t, attached = gd.oblique_shock_cp_partials(mach, theta)
     assert attached
@@ -117,7 +118,7 @@ def test_panel_pressure_partials_match_central_differences(mach, method):
     """Every branch of the panel kernel (``panel_pressure_partials``) against central
     differences of ``panel_pressure_coefficients`` over a sweep of inclinations, on the
     panels whose flag does not change within the steps (away from the branch switches) and
-    not within 1e-3 rad of detachment or 1e-6 of vacuum pressure."""
+    not within 1e-2 rad of detachment (see above) or 1e-6 of vacuum pressure."""
     theta = np.linspace(-1.55, 1.55, 311)[None, :]
     m = np.array([[mach]])
     cp, flags, d_m, d_t = panel_pressure_partials(m, theta, 1.4, method)
@@ -126,7 +127,7 @@ def test_panel_pressure_partials_match_central_differences(mach, method):
     cta, fta = panel_pressure_coefficients(m, theta + H, 1.4, method)
     ctb, ftb = panel_pressure_coefficients(m, theta - H, 1.4, method)
     same = (fm == flags) & (fp == flags) & (fta == flags) & (ftb == flags)
-    far = np.abs(theta - gd.max_deflection_angle(mach)) > 1e-3
+    far = np.abs(theta - gd.max_deflection_angle(mach)) > 1e-2
     far &= (flags != PanelFlag.LEEWARD_EXPANSION) | (1.0 + 0.7 * mach**2 * cp > 1e-6)
     far &= np.abs(theta) > 1e-3
     ok = same & far
