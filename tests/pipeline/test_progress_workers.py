@@ -242,11 +242,18 @@ def test_side_by_side_jobs_store_record_and_carry_stage_failures(tmp_path):
     assert [o.x for o in out[:2]] == [1.0, 2.0] and isinstance(out[2], StageFailure)
     assert {r.name for r in runner.records} == {"a", "b"}  # a failed stage has no record
     assert all(not r.cached and r.seconds >= 0 for r in runner.records)
+    assert all(r.side_by_side for r in runner.records)  # their times overlap (the report says)
+    from hypergap.pipeline.report_page import RunTimings
+
+    timings = RunTimings.from_runner(runner, 1.0)
+    assert [st[3] for st in timings.stages] == [True, True, False]  # + the report's own row
+    assert 0.0 < timings.elapsed_s and timings.total_s >= sum(r.seconds for r in runner.records)
     text = buf.getvalue()
     assert "a: steps: 2/2" in text and "b: steps: 2/2" in text  # the workers' counts, here
     again, _ = _runner(tmp_path)
     out2 = again.run_jobs(jobs[:2])  # both stored: loaded, nothing computed
     assert [o.x for o in out2] == [1.0, 2.0] and all(r.cached for r in again.records)
+    assert not any(r.side_by_side for r in again.records)
 
 
 def test_side_by_side_jobs_propagate_a_bug_and_keep_the_finished_ones(tmp_path):

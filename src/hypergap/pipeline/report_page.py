@@ -44,27 +44,33 @@ class RunTimings:
 
     Attributes
     ----------
-    stages : tuple of (str, float, bool)
-        (stage name, wall time [s], loaded from the cache) in run order.
+    stages : tuple of (str, float, bool, bool)
+        (stage name, wall time [s], loaded from the cache, computed side by side with other
+        stages in a worker process) in run order.
     peak_memory_mib : float
         Peak resident memory of the process so far [MiB].
+    elapsed_s : float
+        Wall time of the run until this page [s] (side-by-side stages overlap, so it is less
+        than the sum of the stage times).
     """
 
-    stages: tuple[tuple[str, float, bool], ...]
+    stages: tuple[tuple[str, float, bool, bool], ...]
     peak_memory_mib: float
+    elapsed_s: float
 
     @classmethod
     def from_runner(cls, runner, peak_memory_mib: float, report_s: float = 0.0) -> RunTimings:
-        """From a :class:`~hypergap.pipeline.runner.Runner`'s stage records, plus the
-        report stage's time so far (``report_s`` [s]: mesh, tables and figures)."""
-        stages = tuple((r.name, float(r.seconds), bool(r.cached)) for r in runner.records)
-        return cls(stages + (("report (until this page)", float(report_s), False),),
-                   float(peak_memory_mib))
+        """From a :class:`~hypergap.pipeline.runner.Runner`'s stage records and clock, plus
+        the report stage's time so far (``report_s`` [s]: mesh, tables and figures)."""
+        stages = tuple((r.name, float(r.seconds), bool(r.cached), bool(r.side_by_side))
+                       for r in runner.records)
+        return cls(stages + (("report (until this page)", float(report_s), False, False),),
+                   float(peak_memory_mib), float(runner.elapsed))
 
     @property
     def total_s(self) -> float:
         """Sum of the stage times until this page [s]."""
-        return float(sum(s for _, s, _ in self.stages))
+        return float(sum(s for _, s, _, _ in self.stages))
 
 
 def render(o, figures: dict, timings: RunTimings) -> str:
@@ -90,13 +96,18 @@ def run_section(rep, o, timings: RunTimings) -> None:
         ("numpy", np.__version__), ("config", o.cfg.source or "built-in default run"),
         ("vehicle", str(o.cfg.vehicle_path) if o.cfg.vehicle_path else "built-in default"),
         ("config hash", o.cfg.hash), ("seed", o.cfg.run.seed))))
-    cached = sum(1 for _, _, hit in timings.stages if hit)
-    sec.paragraph(f"Total time of the run until this page was written: "
-                  f"{eng(timings.total_s, 3)} s over {len(timings.stages)} stages ({cached} "
-                  f"loaded from the cache); peak memory {eng(timings.peak_memory_mib, 4)} MiB. "
-                  "The final wall time (with writing results.json and moving the files in "
-                  "place) is in manifest.json and results.json, written after this page.")
+    cached = sum(1 for _, _, hit, _ in timings.stages if hit)
+    side = [name for name, _, hit, par in timings.stages if par and not hit]
+    overlap = (f" {len(side)} stages ran side by side in worker processes, so their times "
+               f"overlap: the stage times add up to {eng(timings.total_s, 3)} s." if side
+               else "")
+    sec.paragraph(f"Wall time of the run until this page was written: "
+                  f"{eng(timings.elapsed_s, 3)} s over {len(timings.stages)} stages ({cached} "
+                  f"loaded from the cache); peak memory {eng(timings.peak_memory_mib, 4)} MiB."
+                  f"{overlap} The final wall time (with writing results.json and moving the "
+                  "files in place) is in manifest.json and results.json, written after this "
+                  "page.")
     sec.table(Table("Stage timings (this run; cached stages show their load time)",
-                    ("stage", "time [s]", "cached"),
-                    tuple((name, eng(s, 3), "yes" if hit else "no")
-                          for name, s, hit in timings.stages)))
+                    ("stage", "time [s]", "cached", "side by side"),
+                    tuple((name, eng(s, 3), "yes" if hit else "no", "yes" if par else "no")
+                          for name, s, hit, par in timings.stages)))

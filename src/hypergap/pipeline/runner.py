@@ -60,12 +60,16 @@ class StageRecord:
         Wall time spent in this run (loading from the cache counts) [s].
     cached : bool
         Whether the result came from the cache.
+    side_by_side : bool
+        Whether it was computed beside other stages in a worker process
+        (:meth:`Runner.run_jobs`): its time overlaps theirs.
     """
 
     name: str
     key: str
     seconds: float
     cached: bool
+    side_by_side: bool = False
 
 
 @dataclass(frozen=True)
@@ -125,6 +129,13 @@ class Runner:
     verbosity: int = Verbosity.NORMAL
     console: Console = field(default_factory=lambda: Console(stderr=True))
     records: list[StageRecord] = field(default_factory=list)
+    #: When the runner was made (``time.perf_counter``): the run's wall clock starts here.
+    started: float = field(default_factory=time.perf_counter)
+
+    @property
+    def elapsed(self) -> float:
+        """Wall time since the runner was made [s]."""
+        return time.perf_counter() - self.started
 
     def log(self, message: str, level: int = Verbosity.NORMAL) -> None:
         """Print a message when the verbosity is at least ``level``."""
@@ -228,7 +239,7 @@ class Runner:
                                     f"not a {job.result_type.__name__}")
                 key = self.store.key(job.name, job.settings, *job.upstream)
                 self.store.save(key, *value.to_record())
-                self.record(job.name, key, seconds, False)
+                self.record(job.name, key, seconds, False, side_by_side=True)
             computed[job.name] = value
 
         if len(missing) > 1:
@@ -249,10 +260,11 @@ class Runner:
                 out.append(exc)
         return out
 
-    def record(self, name: str, key: str, seconds: float, cached: bool) -> None:
+    def record(self, name: str, key: str, seconds: float, cached: bool, *,
+               side_by_side: bool = False) -> None:
         """Record a step's time and print it: ``  name: cached`` when verbose (a step taken
         from a cache), ``  name: t s`` otherwise."""
-        self.records.append(StageRecord(name, key, seconds, cached))
+        self.records.append(StageRecord(name, key, seconds, cached, side_by_side))
         note = "cached" if cached else f"{seconds:.2f} s"
         self.log(f"  {name}: {note}", Verbosity.VERBOSE if cached else Verbosity.NORMAL)
 
