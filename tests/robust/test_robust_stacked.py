@@ -27,7 +27,7 @@ from hypergap.robust._stacked import (
 )
 from hypergap.robust._stacked_norms import hinf_stable_many
 from hypergap.robust.coprime import _left_graph, _right_graph
-from hypergap.robust.gap import _AXIS_RTOL, _winding
+from hypergap.robust.gap import _ATOL, _AXIS_RTOL, _winding
 from hypergap.robust.margins import _closed_loop
 from hypergap.robust.norms import hinf_stable
 from hypergap.validation import InputError
@@ -192,8 +192,16 @@ def test_nu_gap_to_equals_pairwise_nu_gap(s1, s2, n, unstable):
     for k, P in enumerate(plants):
         one = R.nu_gap(P, P0, tol=1e-6)  # nu_gap_to computes delta_nu(P_k, reference)
         assert sweep.status[k] == R.PointStatus.OK
-        assert sweep.values[k] == pytest.approx(one.value, rel=REL, abs=1e-14)
-        assert sweep.upper[k] == pytest.approx(one.upper, rel=REL, abs=1e-14)
+        if k == 0:
+            # P_0 is the reference itself: delta_nu = 0 exactly, both kernels give their
+            # round-off (a cancellation in unit-norm graph symbols, ~1e-14 seen), not each
+            # other's digits; the bracket's upper end is at the H-infinity iteration's
+            # absolute floor _ATOL (times 1 + tol)
+            assert max(sweep.values[0], one.value) < 1e-12
+            assert max(sweep.upper[0], one.upper) <= _ATOL * (1.0 + 1e-6) * (1.0 + 1e-12)
+        else:
+            assert sweep.values[k] == pytest.approx(one.value, rel=REL, abs=1e-14)
+            assert sweep.upper[k] == pytest.approx(one.upper, rel=REL, abs=1e-14)
         assert bool(sweep.winding_ok[k]) == one.winding_ok
 
 

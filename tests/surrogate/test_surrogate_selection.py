@@ -3,7 +3,7 @@
 References: adding or deleting one column of a least-squares problem changes its solution by
 the rank-one updates of Golub & Van Loan, *Matrix Computations*, 4th ed., sections 5.2 and
 6.5 (QR of the kept columns; the deleted column's coefficient removed through
-``M = (R^T R)^-1``).  The reference is :meth:`_Selector.sse` (``numpy.linalg.lstsq`` on the
+``M = (R^T R)^-1``).  The reference is :meth:`TermSelector.sse` (``numpy.linalg.lstsq`` on the
 equilibrated columns, one call per candidate), the implementation the selection used before the
 batched one; both solve the same problems, so they agree to rounding (relative 1e-9: the
 equilibrated design matrices here have condition numbers below ~1e4, and each solve's relative
@@ -22,6 +22,7 @@ from hypergap.surrogate.candidates import aero_candidates, thrust_candidates
 from hypergap.surrogate.fitting import Selection, fit_polynomial
 from hypergap.surrogate.polynomial import monomial_matrix
 from hypergap.surrogate.sampling import latin_hypercube
+from hypergap.surrogate.term_selection import TermSelector
 
 DEG = np.pi / 180
 BOUNDS = np.array([[-DEG, 7 * DEG], [-10 * DEG, 25 * DEG], [5.5, 10.5], [0.0, 1.2],
@@ -44,7 +45,7 @@ def _response(x, seed):
 def _selector(seed, cands):
     P = cands.powers
     yt, yv = _response(X, seed), _response(XV, seed)
-    return fitting._Selector(monomial_matrix(P, X / SCALE), yt, monomial_matrix(P, XV / SCALE),
+    return TermSelector(monomial_matrix(P, X / SCALE), yt, monomial_matrix(P, XV / SCALE),
                              yv, P, limit=cands.n_terms, target_vaf=100.0)
 
 
@@ -72,14 +73,14 @@ def test_a_column_in_the_span_of_the_chosen_ones_changes_nothing():
     Av = rng.standard_normal((20, 3))
     Av = np.column_stack([Av, Av[:, 0] - 2.0 * Av[:, 1]])
     y, yv = rng.standard_normal(50), rng.standard_normal(20)
-    sel = fitting._Selector(A, y, Av, yv, np.zeros((4, 5), int), limit=4, target_vaf=100.0)
+    sel = TermSelector(A, y, Av, yv, np.zeros((4, 5), int), limit=4, target_vaf=100.0)
     sel.chosen = [0, 1]
     errs = sel.sse_added([2, 3])
     assert errs[1] == pytest.approx(sel.sse([0, 1]), rel=1e-12)
     assert errs[0] == pytest.approx(sel.sse([0, 1, 2]), rel=1e-9)
 
 
-class _ReferenceSelector(fitting._Selector):
+class _ReferenceSelector(TermSelector):
     """The selection with one fresh least-squares solve per candidate (the reference)."""
 
     def sse_added(self, candidates):
@@ -98,7 +99,7 @@ def test_the_same_terms_are_selected_as_with_one_solve_per_candidate(monkeypatch
               validation=(XV, _response(XV, seed)), selection=selection, max_terms=20,
               min_improvement=1e-3, bounds=BOUNDS)
     fast = fit_polynomial(X, _response(X, seed), **kw)
-    monkeypatch.setattr(fitting, "_Selector", _ReferenceSelector)
+    monkeypatch.setattr(fitting, "TermSelector", _ReferenceSelector)
     ref = fit_polynomial(X, _response(X, seed), **kw)
     assert fast.terms == ref.terms
     assert [(s.term, s.accepted) for s in fast.history] == \
