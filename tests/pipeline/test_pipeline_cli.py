@@ -111,7 +111,12 @@ def test_small_run_writes_everything_and_reruns_from_cache(tmp_path, capsys):
     assert "Trim envelope: " in html and "grid points trimmed" in html
     assert "Surrogate fidelity target " in html and "Gap-scheduled control: " in html
     assert "Boundary validation of the ascent-start controller" in html
-    assert "Total time of the run" in html and "peak memory" in html
+    assert "Wall time of the run" in html and "peak memory" in html
+    # the stages after the controllers ran side by side: their times overlap, the page says so
+    assert "stages ran side by side in worker processes" in html
+    manifest = json.loads((out / "manifest.json").read_text())
+    side = {s["name"] for s in manifest["stages"] if s["side_by_side"]}
+    assert {"closed-loop ascent", "scheduled control", "robustness (ascent start)"} <= side
     assert "Our phase altitudes equal the paper" in html  # the apostrophe is escaped
     for name in ("manifest.json", "model.toml", "mesh/vehicle.stl", "mesh/vehicle.vtu",
                  "tables/table1_surrogate.csv", "tables/table2_trim.csv",
