@@ -29,7 +29,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import TypeVar
 
 from hypergap._blas import single_blas_thread
-from hypergap.progress import StageProgress
+from hypergap.progress import StageProgress, no_progress
 
 __all__ = ["available_workers", "map_forked", "map_forked_reporting"]
 
@@ -38,7 +38,7 @@ _R = TypeVar("_R")
 
 #: (func, items) of the map in progress; set before the pool forks, read by the children.
 _JOB: tuple[Callable, Sequence] | None = None
-#: The progress queue of :func:`map_forked_reporting` in progress (inherited by the children).
+#: The progress queue of the map in progress (inherited by the children).
 _QUEUE = None
 #: True in a worker process: a map started there runs in that process (no grandchildren).
 _IN_WORKER = False
@@ -63,14 +63,6 @@ def _can_fork() -> bool:
 def _run(index: int):
     global _IN_WORKER
     _IN_WORKER = True  # a map inside this worker runs here, in order (module docstring)
-    func, items = _JOB
-    with single_blas_thread():
-        return func(items[index])
-
-
-def _run_reporting(index: int):
-    global _IN_WORKER
-    _IN_WORKER = True
     func, items = _JOB
     with single_blas_thread():
         return func(items[index], _QueueProgress(_QUEUE))
@@ -111,41 +103,28 @@ def map_forked(func: Callable[[_T], _R], items: Sequence[_T], *, workers: int | 
     progress : callable, optional
         ``progress(done, total)`` after each finished item (in the calling process).
 
+    The pool is that of :func:`map_forked_reporting` (an exception in one item is raised once
+    the items already running have finished).
+
     Returns
     -------
     list
         The results in the order of ``items``.
     """
-    global _JOB
     items = list(items)
     n = len(items)
-    workers = available_workers() if workers is None else int(workers)
-    if workers < 1:
-        raise ValueError(f"workers = {workers} must be >= 1")
+    finished = 0
+
+    def count(_index: int, _result) -> None:
+        nonlocal finished
+        finished += 1
+        if progress is not None:
+            progress(finished, n)
+
     if progress is not None:
         progress(0, n)
-    if workers == 1 or n <= 1 or not _can_fork():
-        out = []
-        for x in items:
-            out.append(func(x))
-            if progress is not None:
-                progress(len(out), n)
-        return out
-    _JOB = (func, items)
-    try:
-        with ProcessPoolExecutor(max_workers=min(workers, n),
-                                 mp_context=multiprocessing.get_context("fork")) as pool:
-            futures = [pool.submit(_run, i) for i in range(n)]
-            done = 0
-            results = []
-            for fut in futures:  # in order; a worker's exception is raised here
-                results.append(fut.result())
-                done += 1
-                if progress is not None:
-                    progress(done, n)
-            return results
-    finally:
-        _JOB = None
+    return map_forked_reporting(lambda x, _progress: func(x), items, progress=no_progress,
+                                workers=workers, on_result=count)
 
 
 def map_forked_reporting(func: Callable[[_T, StageProgress], _R], items: Sequence[_T], *,
@@ -203,7 +182,7 @@ def map_forked_reporting(func: Callable[[_T, StageProgress], _R], items: Sequenc
     _JOB, _QUEUE = (func, items), ctx.SimpleQueue()
     try:
         with ProcessPoolExecutor(max_workers=min(workers, n), mp_context=ctx) as pool:
-            futures = {i: pool.submit(_run_reporting, i) for i in order}
+            futures = {i: pool.submit(_run, i) for i in order}
             index = {fut: i for i, fut in futures.items()}
             pending, error = set(futures.values()), None
             while pending:
