@@ -91,7 +91,7 @@ def _full_trim_job(cfg: RunConfig, full: FullModel) -> StageJob:
                                           step, i, n)))
 
     return StageJob("full-model trim", settings, (vehicle_hash(cfg),), compute, TrimRows,
-                    cost=FULL_TRIM_COST)
+                    cost=FULL_TRIM_COST, required=True)
 
 
 def _simulation_job(cfg: RunConfig, model, plan, design, upstream: str) -> StageJob:
@@ -186,8 +186,8 @@ def execute(cfg: RunConfig, out: Path, verbosity: int, key: str) -> RunSummary:
     jobs += robustness_jobs
     done = {}
     for job, value in zip(jobs, runner.run_jobs(jobs)):
-        if isinstance(value, StageFailure) and job.name == "full-model trim":
-            value.stage = job.name  # every Table 2 row reads it: required, as the model is
+        if isinstance(value, StageFailure) and job.required:
+            value.stage = job.name  # e.g. the full-model trim: every Table 2 row reads it
             raise value
         if isinstance(value, StageFailure):
             failures.append(failure_record(job.name, value))

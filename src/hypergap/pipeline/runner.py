@@ -91,6 +91,9 @@ class StageJob:
         The :class:`~hypergap.records.Record` type of its result.
     cost : float
         Relative expected CPU time (the most expensive jobs are started first) [-].
+    required : bool
+        Whether the run cannot go on without it: its StageFailure ends the run instead of
+        being recorded (the caller of :meth:`Runner.run_jobs` decides, by this flag).
     """
 
     name: str
@@ -99,6 +102,7 @@ class StageJob:
     compute: Callable[[StageProgress], Record]
     result_type: type
     cost: float = 1.0
+    required: bool = False
 
 
 def _timed_job(job: StageJob, progress: StageProgress):
