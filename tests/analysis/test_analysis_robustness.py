@@ -144,3 +144,13 @@ def test_points_without_a_plant_carry_the_reason_of_their_trim():
     with pytest.raises(Exception, match="trim_status"):
         robustness_map(family, K, 1000.0, 25000.0, vel, alt, plants=plants,
                        trim_status=trims[:1], name="toy")
+
+
+def test_boundary_searches_must_be_axis_to_triple():
+    # bad input to the batched gap-margin boundary search names the field and the value
+    from hypergap.analysis import margin_boundaries_along
+    from hypergap.validation import InputError
+
+    for bad in ([(1000.0, 50.0, 1.0)], {"velocity": (10.0, 1.0)}, {"altitude": 3.0}):
+        with pytest.raises(InputError, match="searches"):
+            margin_boundaries_along(None, None, 2000.0, 25e3, bad)

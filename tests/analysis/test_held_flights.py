@@ -77,6 +77,10 @@ def test_bad_input_names_the_field(toy, design):
                      **dict(ok, offset=np.zeros(5)))
     with pytest.raises(InputError, match="hold_time"):
         held_flights(toy, np.ones((1, 5)), np.zeros((1, 2)), design, **dict(ok, hold_time=-1.0))
+    for field, bad in (("samples", 0), ("samples", 10.5), ("rtol", 0.0), ("rtol", np.nan),
+                       ("max_step", 0.0), ("max_step", np.inf)):
+        with pytest.raises(InputError, match=field):
+            held_flights(toy, np.ones((1, 5)), np.zeros((1, 2)), design, **dict(ok, **{field: bad}))
 
 
 def test_batched_nonlinear_boundary_finds_the_sequential_searchs_root(toy, design):
@@ -105,3 +109,4 @@ def test_batched_nonlinear_boundary_finds_the_sequential_searchs_root(toy, desig
     assert nl.increase == pytest.approx(ref.increase, abs=100.0 + 1e-9)
     assert nl.decrease == ref.decrease == np.inf  # trim is lost first going down
     assert nl.limited_by_trim == (False, True) == ref.limited
+

@@ -17,7 +17,7 @@ closed-loop poles of P_j with K_i.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from enum import Enum
 
@@ -458,8 +458,14 @@ def margin_boundaries_along(plant_at: PlantFamily, controller, design_velocity: 
     tuple of MarginBoundary
         In the order of ``searches``.
     """
+    if not isinstance(searches, Mapping):
+        raise InputError("searches", f"searches = {searches!r} must map an axis to "
+                                     "(max_deviation, step, precision)")
     axes = [as_enum("axis", a, Axis) for a in searches]
-    for search in searches.values():
+    for axis, search in searches.items():
+        if np.ndim(search) != 1 or len(search) != 3:
+            raise InputError("searches", f"searches[{axis!r}] = {search!r} must be "
+                                         "(max_deviation, step, precision)")
         check_search(*search)
     if margin not in ("paper", "certified"):
         raise InputError("margin", f"margin = {margin!r} is not one of ['paper', 'certified']")

@@ -40,7 +40,7 @@ from scipy.sparse import block_diag
 
 from hypergap._blas import single_blas_threaded
 from hypergap.dynamics.eom import derivatives_rows
-from hypergap.flightcontrol.simulate import ActuatorLimits, _law, _Loop
+from hypergap.flightcontrol.simulate import STALL_SPEED, ActuatorLimits, _law, _Loop
 from hypergap.validation import InputError, check_array, check_range
 from hypergap.vocabulary import ControlState, State
 
@@ -49,8 +49,6 @@ __all__ = ["HeldFlights", "held_flights"]
 #: Absolute tolerances of one flight's [h, V, alpha, theta, q, x_eV, x_eh, delta_e], as
 #: :func:`hypergap.flightcontrol.simulate_ascent`'s defaults.
 _ATOL = np.array([1e-2, 1e-3, 1e-7, 1e-7, 1e-7, 1e-2, 1e-2, 1e-7])
-#: Airspeed below which a flight counts as stalled [m/s] (as simulate_ascent's stall event).
-_STALL_SPEED = 50.0
 
 
 @dataclass(frozen=True)
@@ -101,7 +99,7 @@ class _HeldBatch:
 
     def alive(self, y: np.ndarray) -> np.ndarray:
         """(..., N) flights still inside the abort limits, for states (..., N, width)."""
-        return (np.all(np.isfinite(y), axis=-1) & (y[..., State.V] > _STALL_SPEED)
+        return (np.all(np.isfinite(y), axis=-1) & (y[..., State.V] > STALL_SPEED)
                 & (np.abs(y[..., State.H] - self.ref.states[:, State.H]) <= self.abort))
 
     def __call__(self, t, flat):
@@ -183,6 +181,11 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
     if not isinstance(actuator, ActuatorLimits):
         raise InputError("actuator", "actuator must be an ActuatorLimits")
     check_range("abort_altitude_error", abort_altitude_error, 0.0, None, lo_open=True, unit="m")
+    check_range("rtol", rtol, 0.0, 0.1, lo_open=True)
+    check_range("max_step", max_step, 0.0, None, lo_open=True, unit="s")
+    check_range("samples", samples, 4, 1e6)
+    if int(samples) != samples:
+        raise InputError("samples", f"samples = {samples!r} must be an integer in [4, 1e6]")
     batch = _HeldBatch(model, controller, x_t, u_t, actuator, float(abort_altitude_error))
     y0 = batch.rows.copy()
     y0[:, :5] += off
@@ -193,12 +196,12 @@ def held_flights(model, states, inputs, controller, *, hold_time: float, offset,
     sol = solve_ivp(batch, (0.0, hold), y0.ravel(), method="Radau", t_eval=t_eval,
                     rtol=rtol * shrink, atol=np.tile(_ATOL[:batch.width], batch.n) * shrink,
                     max_step=max_step, jac_sparsity=sparsity)
+    if sol.status != 0:  # the solver stopped early: no flight completed
+        return HeldFlights(ratio=np.full(batch.n, np.inf), aborted=np.ones(batch.n, bool))
     y = sol.y.T.reshape(sol.t.size, batch.n, batch.width)
-    aborted = ~np.all(batch.alive(y), axis=0) | (sol.status != 0)
+    aborted = ~np.all(batch.alive(y), axis=0)
     scale = np.where(np.abs(off) > 0, np.abs(off), np.inf)
     e = np.max(np.abs(y[:, :, :5] - x_t) / scale, axis=2)  # (times, N)
-    tail = e[sol.t >= 0.75 * hold]
-    if sol.status != 0 or not tail.size:  # the solver stopped early: no flight completed
-        return HeldFlights(ratio=np.full(batch.n, np.inf), aborted=np.ones(batch.n, bool))
+    tail = e[sol.t >= 0.75 * hold]  # never empty: t_eval reaches hold with >= 4 samples
     ratio = np.max(tail, axis=0) / e[0]
     return HeldFlights(ratio=np.where(aborted, np.inf, ratio), aborted=aborted)

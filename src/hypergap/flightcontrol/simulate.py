@@ -240,6 +240,9 @@ def _law(ref, controller, offset, t, x, xe):
 
 
 _NO_OFFSET = np.zeros(2)
+#: Airspeed below which a flight counts as stalled and stops [m/s] (the stall event; the held
+#: flights of :mod:`hypergap.flightcontrol.held` use it too).
+STALL_SPEED = 50.0
 
 
 def _law_point(ref: _Reference, controller, offset, t: float, y: np.ndarray):
@@ -315,7 +318,7 @@ class _Loop:
             return self.abort_altitude_error - abs(y[State.H] - xr[State.H] - r)
 
         def stall(t, y):
-            return y[State.V] - 50.0
+            return y[State.V] - STALL_SPEED
 
         abort.terminal = True
         stall.terminal = True
