@@ -26,6 +26,7 @@ from hypergap.surrogate import fitting
 from hypergap.surrogate.candidates import DEFAULT_CANDIDATES
 from hypergap.surrogate.fitting import fit_polynomial
 from hypergap.surrogate.sampling import latin_hypercube
+from hypergap.surrogate.term_selection import ReferenceSelector, TermSelector
 
 DEG = np.pi / 180
 BOUNDS = np.array([[-DEG, 7 * DEG], [-10 * DEG, 25 * DEG], [6.0, 10.0], [0.0, 1.0],
@@ -49,16 +50,6 @@ def _response(x):
             + 2e-5 * h * p * a + 0.05 * d * d / m)
 
 
-class _Reference(fitting._Selector):
-    """One fresh least-squares solve per candidate (the selection before the batched one)."""
-
-    def sse_added(self, candidates):
-        return np.array([self.sse(self.chosen + [int(t)]) for t in candidates])
-
-    def sse_dropped(self):
-        return np.array([self.sse([u for u in self.chosen if u != t]) for t in self.chosen])
-
-
 def _selection() -> list[Measurement]:
     xt = latin_hypercube(1600, BOUNDS, seed=1, n_outer=1).points
     xv = latin_hypercube(400, BOUNDS, seed=2, n_outer=1).points
@@ -70,12 +61,11 @@ def _selection() -> list[Measurement]:
                 for k in ("CL", "CT")]
 
     fast, cpu_fast, _ = _cpu_of(fits)
-    batched = fitting._Selector
-    fitting._Selector = _Reference
+    fitting.TermSelector = ReferenceSelector
     try:
         ref, cpu_ref, _ = _cpu_of(fits)
     finally:
-        fitting._Selector = batched
+        fitting.TermSelector = TermSelector
     same = all(a.terms == b.terms for a, b in zip(fast, ref))
     return [
         Measurement("term selection, 2 fits (1600/400 points, 38 and 50 candidates), batched",

@@ -22,7 +22,7 @@ from hypergap.surrogate.candidates import aero_candidates, thrust_candidates
 from hypergap.surrogate.fitting import Selection, fit_polynomial
 from hypergap.surrogate.polynomial import monomial_matrix
 from hypergap.surrogate.sampling import latin_hypercube
-from hypergap.surrogate.term_selection import TermSelector
+from hypergap.surrogate.term_selection import ReferenceSelector, TermSelector
 
 DEG = np.pi / 180
 BOUNDS = np.array([[-DEG, 7 * DEG], [-10 * DEG, 25 * DEG], [5.5, 10.5], [0.0, 1.2],
@@ -80,16 +80,6 @@ def test_a_column_in_the_span_of_the_chosen_ones_changes_nothing():
     assert errs[0] == pytest.approx(sel.sse([0, 1, 2]), rel=1e-9)
 
 
-class _ReferenceSelector(TermSelector):
-    """The selection with one fresh least-squares solve per candidate (the reference)."""
-
-    def sse_added(self, candidates):
-        return np.array([self.sse(self.chosen + [int(t)]) for t in candidates])
-
-    def sse_dropped(self):
-        return np.array([self.sse([u for u in self.chosen if u != t]) for t in self.chosen])
-
-
 @pytest.mark.parametrize("selection", [Selection.RANKED, Selection.GREEDY])
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_the_same_terms_are_selected_as_with_one_solve_per_candidate(monkeypatch, selection,
@@ -99,7 +89,7 @@ def test_the_same_terms_are_selected_as_with_one_solve_per_candidate(monkeypatch
               validation=(XV, _response(XV, seed)), selection=selection, max_terms=20,
               min_improvement=1e-3, bounds=BOUNDS)
     fast = fit_polynomial(X, _response(X, seed), **kw)
-    monkeypatch.setattr(fitting, "TermSelector", _ReferenceSelector)
+    monkeypatch.setattr(fitting, "TermSelector", ReferenceSelector)
     ref = fit_polynomial(X, _response(X, seed), **kw)
     assert fast.terms == ref.terms
     assert [(s.term, s.accepted) for s in fast.history] == \

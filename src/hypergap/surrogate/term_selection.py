@@ -14,7 +14,7 @@ from scipy.optimize import least_squares
 from hypergap.surrogate.candidates import monomial_name
 from hypergap.surrogate.fit_options import FitMethod
 
-__all__ = ["FitStep", "TermSelector", "solve_least_squares"]
+__all__ = ["FitStep", "ReferenceSelector", "TermSelector", "solve_least_squares"]
 
 
 @dataclass(frozen=True)
@@ -209,3 +209,15 @@ def _solve_upper(R: np.ndarray, B: np.ndarray) -> np.ndarray:
     if R.shape[0] == 0:
         return np.zeros((0,) + B.shape[1:])
     return solve_triangular(R, B, lower=False)
+
+
+class ReferenceSelector(TermSelector):
+    """:class:`TermSelector` with one fresh least-squares solve per candidate
+    (:meth:`TermSelector.sse`): the selection before the QR updates, kept as the reference
+    the tests and ``benchmarks/bench_surrogate.py`` compare against."""
+
+    def sse_added(self, candidates) -> np.ndarray:
+        return np.array([self.sse(self.chosen + [int(t)]) for t in candidates])
+
+    def sse_dropped(self) -> np.ndarray:
+        return np.array([self.sse([u for u in self.chosen if u != t]) for t in self.chosen])
