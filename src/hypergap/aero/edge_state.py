@@ -12,6 +12,7 @@ import numpy as np
 
 from hypergap.aero.pressure import PanelFlag
 from hypergap.aero.scratch import FRESH
+from hypergap.gasdynamics.newtonian import _pitot_ratio  # p_0' / p, Rayleigh pitot
 
 __all__ = ["edge_state", "gather", "take"]
 
@@ -71,8 +72,8 @@ def edge_state(mach, gamma, cp, flags, ws=FRESH):
         te[iso] *= _isentropic_exponent(sel(g, iso))
         np.exp(te[iso], out=te[iso])
     if n_iso + n_shock < n:
-        p0n = _per_condition(_pitot_total_pressure_ratio, shape, idx[newt],
-                             None if rows is None else rows[newt], FRESH, mm, gamma)
+        p0n = _per_condition(_pitot_ratio, shape, idx[newt],
+                             None if rows is None else rows[newt], FRESH, mach, gamma)
         te[newt] = _power(pe[newt] / p0n, _isentropic_exponent(sel(g, newt))) * t0[newt]
     if n_shock:
         mark = ws.mark()
@@ -144,15 +145,6 @@ def _total_temperature_ratio(m2, gamma):
 def _isentropic_exponent(gamma):
     """(gamma - 1) / gamma: T ratio = p ratio ^ this."""
     return (gamma - 1.0) / gamma
-
-
-def _pitot_total_pressure_ratio(m2, gamma):
-    """Total pressure behind a normal shock over the upstream static one, p_0' / p (NACA
-    Report 1135, Eq. 99, times the upstream p_0 / p)."""
-    gm1 = gamma - 1.0
-    t0 = _total_temperature_ratio(m2, gamma)
-    return ((gamma + 1.0) * m2 / (gm1 * m2 + 2.0)) ** (gamma / gm1) * (
-        (gamma + 1.0) / (2.0 * gamma * m2 - gm1)) ** (1.0 / gm1) * t0 ** (gamma / gm1)
 
 
 def _power(x, e):
