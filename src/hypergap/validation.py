@@ -83,6 +83,19 @@ class StageFailure(Exception):
         self.field = field
         self.reason = message
 
+    def __reduce__(self):
+        # a failure travels back from a worker process as a value: rebuilt with its
+        # attributes whatever the subclass's constructor signature (IllPosedError(field, ...))
+        return _rebuild_failure, (type(self), self.reason, self.__dict__.copy())
+
+
+def _rebuild_failure(cls: type, reason: str, attributes: dict) -> StageFailure:
+    """A pickled :class:`StageFailure` of type ``cls`` (its ``__reduce__``)."""
+    exc = cls.__new__(cls)
+    Exception.__init__(exc, reason)
+    exc.__dict__.update(attributes)
+    return exc
+
 
 class TrimInfeasible(StageFailure):
     """No trim (or no stabilizing design on it) exists at a required flight condition."""

@@ -264,3 +264,31 @@ def test_side_by_side_jobs_propagate_a_bug_and_keep_the_finished_ones(tmp_path):
         runner.run_jobs(jobs)
     again, _ = _runner(tmp_path)
     assert again.cached("a", {"v": 1.0}, ("up",), Value)
+
+
+def _ill_posed(k: int, progress):
+    from hypergap.robust._ss import IllPosedError
+
+    raise IllPosedError(f"plant {k}", "no stabilizing Riccati solution")
+
+
+def test_stage_failures_of_every_kind_come_back_from_a_worker():
+    # a StageFailure travels back from a worker as a value (Runner.run_jobs): every subclass
+    # must unpickle whatever its constructor (IllPosedError(field, message) did not: the pool
+    # broke with a traceback instead of the failure being recorded)
+    import pickle
+
+    from hypergap.guidance.plan import AscentInfeasible
+    from hypergap.robust._ss import IllPosedError
+    from hypergap.validation import StageFailure, TrimInfeasible
+    from hypergap.workers import map_forked_reporting
+
+    for exc in (StageFailure("a", field="x"), TrimInfeasible("b", field="y"),
+                IllPosedError("P", "no solution"), AscentInfeasible("c")):
+        exc.stage = "stage"
+        back = pickle.loads(pickle.dumps(exc))
+        assert type(back) is type(exc) and str(back) == str(exc)
+        assert (back.field, back.reason, back.stage) == (exc.field, exc.reason, "stage")
+    with pytest.raises(IllPosedError, match="no stabilizing") as info:
+        map_forked_reporting(_ill_posed, [0, 1], progress=lambda *c: None, workers=2)
+    assert info.value.field in ("plant 0", "plant 1")
