@@ -154,8 +154,8 @@ def map_forked_reporting(func: Callable[[_T, StageProgress], _R], items: Sequenc
     on_result : callable, optional
         ``on_result(index, result)`` in the calling process as soon as an item is done (in
         the order they finish), e.g. to store it before the others end.  When an item raises,
-        the items not yet started are cancelled, the running ones finish and are reported,
-        then the exception is raised.
+        no further item is started, the running ones finish and are reported, then the
+        exception is raised (an interrupt cancels the items not yet started too).
 
     Returns
     -------
@@ -182,30 +182,44 @@ def map_forked_reporting(func: Callable[[_T, StageProgress], _R], items: Sequenc
     _JOB, _QUEUE = (func, items), ctx.SimpleQueue()
     try:
         with ProcessPoolExecutor(max_workers=min(workers, n), mp_context=ctx) as pool:
-            futures = {i: pool.submit(_run, i) for i in order}
-            index = {fut: i for i, fut in futures.items()}
-            pending, error = set(futures.values()), None
-            while pending:
-                _drain(_QUEUE, progress)
-                done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
-                _drain(_QUEUE, progress)
-                for fut in sorted(done, key=lambda f: index[f]):
-                    if fut.cancelled():
-                        continue
-                    if fut.exception() is not None:
-                        # the first worker exception is raised once the items already running
-                        # are done (and reported): nothing swallowed, nothing finished lost
-                        error = error or fut.exception()
-                        for other in pending:
-                            other.cancel()
-                        continue
-                    report(index[fut], fut.result())
-            if error is not None:
-                raise error
-            return [futures[i].result() for i in range(n)]
+            try:
+                return _pool_map(pool, n, order, min(workers, n), progress, report)
+            except BaseException:  # an item's error or an interrupt: start nothing more
+                pool.shutdown(wait=True, cancel_futures=True)
+                raise
     finally:
         _QUEUE.close()
         _JOB = _QUEUE = None
+
+
+def _pool_map(pool, n: int, order: list[int], width: int, progress: StageProgress,
+              report) -> list:
+    """The items handed to ``pool`` in ``order``, at most ``width`` at a time (so an error
+    stops the ones not yet started); the first worker exception is raised once the items
+    already running are done and reported."""
+    queued = iter(order)
+    futures: dict = {}
+    for i in [next(queued) for _ in range(width)]:
+        futures[pool.submit(_run, i)] = i
+    pending, results, error = set(futures), {}, None
+    while pending:
+        _drain(_QUEUE, progress)
+        done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
+        _drain(_QUEUE, progress)
+        for fut in sorted(done, key=lambda f: futures[f]):
+            if fut.exception() is not None:
+                error = error or fut.exception()
+                continue
+            results[futures[fut]] = fut.result()
+            report(futures[fut], results[futures[fut]])
+            nxt = next(queued, None) if error is None else None
+            if nxt is not None:
+                new = pool.submit(_run, nxt)
+                futures[new] = nxt
+                pending.add(new)
+    if error is not None:
+        raise error
+    return [results[i] for i in range(n)]
 
 
 def _drain(queue, progress: StageProgress) -> None:

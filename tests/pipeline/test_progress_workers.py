@@ -292,3 +292,27 @@ def test_stage_failures_of_every_kind_come_back_from_a_worker():
     with pytest.raises(IllPosedError, match="no stabilizing") as info:
         map_forked_reporting(_ill_posed, [0, 1], progress=lambda *c: None, workers=2)
     assert info.value.field in ("plant 0", "plant 1")
+
+
+def _raise_or_mark(k: int, progress):
+    import os
+    import time
+
+    if k == 0:
+        raise ArithmeticError("item 0")
+    time.sleep(0.3)
+    open(os.path.join(os.environ["HYPERGAP_TEST_MARKS"], str(k)), "w").close()
+    return k
+
+
+def test_an_error_starts_no_further_item(tmp_path, monkeypatch):
+    # items are handed out at most `workers` at a time: once one raises, the queued ones are
+    # not run (the running one finishes), and the error is raised
+    from hypergap.workers import map_forked_reporting
+
+    monkeypatch.setenv("HYPERGAP_TEST_MARKS", str(tmp_path))
+    with pytest.raises(ArithmeticError, match="item 0"):
+        map_forked_reporting(_raise_or_mark, list(range(6)), progress=lambda *c: None,
+                             workers=2)
+    ran = sorted(int(p.name) for p in tmp_path.iterdir())
+    assert ran == [1]  # item 1 was running beside item 0; items 2-5 never started
