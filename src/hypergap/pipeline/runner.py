@@ -176,13 +176,7 @@ class Runner:
         """
         key = self.store.key(name, settings, *upstream)
         t0 = time.perf_counter()
-        result = None
-        cached = self.store.load(key)
-        if cached is not None:
-            try:
-                result = result_type.from_record(cached.meta, cached.arrays)
-            except StaleRecord:
-                self.log(f"  {name}: cache of an older format, recomputing", Verbosity.VERBOSE)
+        result = self._load(name, key, result_type)
         hit = result is not None
         if not hit:
             self.log(f"[bold]{name}[/bold] ...", Verbosity.NORMAL)
@@ -191,12 +185,27 @@ class Runner:
                     result = compute()
             else:
                 result = compute()
-            if not isinstance(result, result_type):
-                raise TypeError(f"stage {name!r} returned a {type(result).__name__}, not a "
-                                f"{result_type.__name__}")
-            self.store.save(key, *result.to_record())
+            self._save(name, key, result, result_type)
         self.record(name, key, time.perf_counter() - t0, hit)
         return key, result
+
+    def _load(self, name: str, key: str, result_type: type[R]) -> R | None:
+        """The stored result under ``key``, or None (none, or of an older format)."""
+        stored = self.store.load(key)
+        if stored is None:
+            return None
+        try:
+            return result_type.from_record(stored.meta, stored.arrays)
+        except StaleRecord:
+            self.log(f"  {name}: cache of an older format, recomputing", Verbosity.VERBOSE)
+            return None
+
+    def _save(self, name: str, key: str, result, result_type: type) -> None:
+        """Store a computed stage result (of the type the stage declares)."""
+        if not isinstance(result, result_type):
+            raise TypeError(f"stage {name!r} returned a {type(result).__name__}, not a "
+                            f"{result_type.__name__}")
+        self.store.save(key, *result.to_record())
 
     def progress_stage(
         self,
@@ -230,19 +239,23 @@ class Runner:
         Returns every job's result, or the :class:`~hypergap.validation.StageFailure` it
         raised (for the caller to record); any other exception propagates.
         """
-        missing = [j for j in jobs
-                   if not self.cached(j.name, j.settings, j.upstream, j.result_type)]
+        loaded: dict[str, tuple[str, Record, float]] = {}  # each stored result read once
+        missing = []
+        for job in jobs:
+            key, t0 = self.store.key(job.name, job.settings, *job.upstream), time.perf_counter()
+            result = self._load(job.name, key, job.result_type)
+            if result is None:
+                missing.append(job)
+            else:
+                loaded[job.name] = (key, result, time.perf_counter() - t0)
         computed: dict[str, Record | StageFailure] = {}
 
         def store(i: int, value_seconds: tuple) -> None:
             # stored as soon as it is done: an interrupted block resumes from the finished jobs
             job, (value, seconds) = missing[i], value_seconds
             if not isinstance(value, StageFailure):
-                if not isinstance(value, job.result_type):
-                    raise TypeError(f"stage {job.name!r} returned a {type(value).__name__}, "
-                                    f"not a {job.result_type.__name__}")
                 key = self.store.key(job.name, job.settings, *job.upstream)
-                self.store.save(key, *value.to_record())
+                self._save(job.name, key, value, job.result_type)
                 self.record(job.name, key, seconds, False, side_by_side=True)
             computed[job.name] = value
 
@@ -257,6 +270,11 @@ class Runner:
         for job in jobs:
             if job.name in computed:
                 out.append(computed[job.name])
+                continue
+            if job.name in loaded:
+                key, result, seconds = loaded[job.name]
+                self.record(job.name, key, seconds, True)
+                out.append(result)
                 continue
             try:
                 out.append(self.run_job(job)[1])
@@ -275,14 +293,7 @@ class Runner:
     def cached(self, name: str, settings, upstream: tuple[str, ...],
                result_type: type[R]) -> bool:
         """Whether :meth:`stage` with these arguments would load a usable cached result."""
-        stored = self.store.load(self.store.key(name, settings, *upstream))
-        if stored is None:
-            return False
-        try:
-            result_type.from_record(stored.meta, stored.arrays)
-        except StaleRecord:
-            return False
-        return True
+        return self._load(name, self.store.key(name, settings, *upstream), result_type) is not None
 
     def timed(self, name: str, func: Callable[[], object]):
         """Run an uncached step (cheap, or producing objects) and record its time (printed

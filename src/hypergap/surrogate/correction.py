@@ -87,19 +87,18 @@ def total_degree_powers(degree: int, transverse_degree: int | None = None,
     return np.asarray(rows, dtype=np.int64).reshape(-1, _N_VAR)
 
 
-def _vector(name: str, v, *, positive: bool, allow_zero: bool = False) -> np.ndarray:
+def _vector(name: str, v, *, positive: bool) -> np.ndarray:
     a = np.asarray(v, dtype=float).reshape(-1)
     if a.shape != (_N_VAR,) or not np.all(np.isfinite(a)):
         raise InputError(f"correction.{name}", f"correction.{name} = {a.tolist()} must be five "
                                                f"finite numbers ({', '.join(VARIABLES)})")
     if positive:
-        bad = a < 0.0 if allow_zero else a <= 0.0
+        bad = a <= 0.0
         if np.any(bad):
             j = int(np.flatnonzero(bad)[0])
-            rng = "[0, inf)" if allow_zero else "(0, inf)"
             raise InputError(f"correction.{name}.{VARIABLES[j]}",
                              f"correction.{name}.{VARIABLES[j]} = {float(a[j])!r} is outside the "
-                             f"allowed range {rng}")
+                             "allowed range (0, inf)")
     a = a.copy()
     a.flags.writeable = False
     return a
