@@ -1,8 +1,10 @@
 """Robustness boundaries checked three ways (issue #16): gap margin, linear stability, simulation.
 
 Along altitude or velocity from a controller's design point (level flight, the other variable
-held), three deviations are found by the same outward bracketing and Brent refinement
-(:func:`hypergap.analysis._bracket.bracket_roots`):
+held), three deviations are found by the same outward search on a grid of steps in both
+directions at once, then refinement of each bracketed crossing
+(:func:`hypergap.analysis._bracket.bracket_roots_batched`; every point of a round is one
+vectorized trim + linearization, or one stack of flights):
 
 (a) **gap margin**: where mu - nu vanishes (:func:`hypergap.analysis.margin_boundary`; the
     paper's section 5.3 boundary).  A *sufficient* condition: by Vinnicombe's robust stability
@@ -11,18 +13,22 @@ held), three deviations are found by the same outward bracketing and Brent refin
     can never lie beyond (b).
 (b) **linear stability**: where the closed loop of the linearized off-design plant with the
     fixed controller first has a pole with Re >= 0.  Criterion f(d) = -max Re lambda(A_cl(d)),
-    continuous in d, so Brent's method converges to the crossing (closed-loop matrix:
+    continuous in d, so the refinement converges to the crossing (closed-loop matrix:
     Zhou, Doyle & Glover, *Robust and Optimal Control*, 1996, Lemma 5.2).
 (c) **nonlinear**: the full nonlinear closed loop held at the off-design level trim (reference
     and trim input held there, the design controller's gains) is started from the trim plus a
     small offset and flown for ``hold_time``.  It has *diverged* when the run aborts (altitude
-    error above ``abort_altitude_error``, or airspeed below 50 m/s) or when the largest scaled
+    error above ``abort_altitude_error``, or airspeed below
+    :data:`~hypergap.flightcontrol.simulate.STALL_SPEED`) or when the largest scaled
     deviation max_k |e_k(t)| / s_k over the last quarter of the window exceeds that at t = 0
     (e = [h, V, alpha, theta, q] - trim, s = the offset's scale); otherwise it has converged.
-    The criterion is two-valued (+1 / -1), so Brent's refinement is bisection; the first trials
-    are placed at 0.9 and 1.1 times the linear-stability boundary (when given) to keep the
-    simulations few.  The flights reuse :func:`hypergap.flightcontrol.simulate_ascent` with a
-    constant reference (:class:`HeldReference`).
+    The criterion is two-valued (+1 / -1), so every grid step is sampled (``stride=1``: no
+    sign change between grid points is skipped) and the refinement is bisection.  All flights
+    of a round fly at once (:func:`hypergap.flightcontrol.held.held_flights`, stacked in one
+    integration).  :func:`held_divergence` (one flight on
+    :func:`hypergap.flightcontrol.simulate_ascent` with a constant reference,
+    :class:`HeldReference`) is kept as the independent check the stacked flights are tested
+    against.
 """
 
 from __future__ import annotations
