@@ -20,7 +20,7 @@ def test_pool_hands_back_the_same_buffers_in_stack_order():
     c = pool.empty(50)  # b's buffer again
     assert b.shape == (10, 5) and c.shape == (50,)
     assert np.shares_memory(b, c) and not np.shares_memory(a, c)
-    pool.reset()
+    pool.release(0)  # every buffer back
     d = pool.empty(1000)  # a's buffer, grown: a fresh block
     assert d.size == 1000 and not np.shares_memory(a, d)
     assert pool.empty(3, bool).dtype == np.bool_

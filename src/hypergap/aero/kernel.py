@@ -28,7 +28,7 @@ from hypergap.aero.running_length import RunningLengths
 from hypergap.aero.scratch import current_pool, scratch_scope
 from hypergap.aero.viscous import ViscousSettings, friction_stress
 from hypergap.mesh.reference import Reference
-from hypergap.validation import InputError
+from hypergap.validation import InputError, as_enum
 
 __all__ = ["ChunkSums", "FrictionInputs", "FrictionState", "PanelGroup", "RateMethod",
            "chunked_loads", "panel_chunk_loads", "panel_chunk_rates"]
@@ -44,14 +44,8 @@ class RateMethod(enum.Enum):
 
     @classmethod
     def coerce(cls, value: RateMethod | str) -> RateMethod:
-        """Accept a member or its string value."""
-        if isinstance(value, cls):
-            return value
-        try:
-            return cls(str(value).lower())
-        except ValueError:
-            raise InputError("rate_method", f"rate_method = {value!r} is not one of "
-                                            f"{[m.value for m in cls]}") from None
+        """Accept a member or its string value (any case)."""
+        return as_enum("rate_method", value if isinstance(value, cls) else str(value).lower(), cls)
 
 
 @dataclass(frozen=True)

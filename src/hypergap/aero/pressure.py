@@ -25,7 +25,7 @@ import numpy as np
 
 from hypergap import gasdynamics as gd
 from hypergap.gasdynamics import partials as gd_partials
-from hypergap.validation import InputError, check_range
+from hypergap.validation import as_enum, check_range
 
 __all__ = [
     "PanelFlag",
@@ -44,15 +44,8 @@ class PanelMethod(enum.Enum):
 
     @classmethod
     def coerce(cls, method: PanelMethod | str) -> PanelMethod:
-        """Accept a member or its string value."""
-        if isinstance(method, cls):
-            return method
-        try:
-            return cls(str(method).lower())
-        except ValueError:
-            raise InputError(
-                "method", f"method = {method!r} is not one of {[m.value for m in cls]}"
-            ) from None
+        """Accept a member or its string value (any case)."""
+        return as_enum("method", method if isinstance(method, cls) else str(method).lower(), cls)
 
 
 class PanelFlag(enum.IntEnum):

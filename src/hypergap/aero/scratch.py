@@ -22,8 +22,8 @@ __all__ = ["FRESH", "FreshArrays", "ScratchPool", "current_pool", "scratch_scope
 
 class ScratchPool:
     """Numbered byte buffers reused across calls: ``empty(n)`` takes the next one (grown if
-    needed), ``mark()``/``release(mark)`` give back those taken since (stack order), and
-    ``reset()`` gives back all of them.  A buffer is valid until it is given back."""
+    needed), ``mark()``/``release(mark)`` give back those taken since (stack order;
+    ``release(0)`` gives back all of them).  A buffer is valid until it is given back."""
 
     __slots__ = ("_bufs", "_next")
 
@@ -31,10 +31,6 @@ class ScratchPool:
         # per buffer: {dtype: the whole buffer viewed as that dtype} (the views are made once:
         # a dtype view costs microseconds, a slice of one a fraction of that)
         self._bufs: list[dict] = []
-        self._next = 0
-
-    def reset(self) -> None:
-        """Give back every buffer."""
         self._next = 0
 
     def mark(self) -> int:
@@ -81,9 +77,6 @@ class FreshArrays:
     """The :class:`ScratchPool` interface on plain new arrays (no pool open)."""
 
     __slots__ = ()
-
-    def reset(self) -> None:
-        """Nothing to give back."""
 
     def mark(self) -> int:
         """No position."""
