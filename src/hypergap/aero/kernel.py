@@ -165,6 +165,16 @@ class ChunkSums:
     flags: np.ndarray | None
 
 
+def _pitch_rate_field(centroids, reference: Reference) -> np.ndarray:
+    """w = -(2 / c) (y x r): the local flow velocity per unit q_hat over V of a panel at
+    ``centroids`` (r from the moment point) when the vehicle pitches at q_hat = q c / (2 V)
+    (quasi-steady rotation, Etkin & Reid, *Dynamics of Flight*, ch. 5); shape of
+    ``centroids``."""
+    r = np.asarray(centroids) - np.asarray(reference.moment_point)
+    scale = -2.0 / reference.length
+    return np.stack([scale * r[..., 2], np.zeros(r.shape[:-1]), -scale * r[..., 0]], axis=-1)
+
+
 def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: PanelMethod,
                       reference: Reference, *, weights=None, q_hat=None,
                       friction: FrictionInputs | None = None, include=None):
@@ -205,9 +215,7 @@ def panel_chunk_loads(normals, areas, centroids, dirs, mach, gamma, method: Pane
     """
     dn = None
     if q_hat is not None:
-        r = np.asarray(centroids) - np.asarray(reference.moment_point)
-        ycr = np.stack([r[..., 2], np.zeros(r.shape[:-1]), -r[..., 0]], axis=-1)  # y x r
-        u = dirs[:, None, :] - (2.0 * q_hat / reference.length)[:, None, None] * ycr
+        u = dirs[:, None, :] + q_hat[:, None, None] * _pitch_rate_field(centroids, reference)
         speed = np.linalg.norm(u, axis=-1)
         flow = u / speed[..., None]
         theta = np.arcsin(np.clip(-np.sum(flow * normals, axis=-1), -1.0, 1.0))
@@ -297,9 +305,7 @@ def panel_chunk_rates(normals, centroids, dirs, mach, gamma, method: PanelMethod
     Etkin & Reid, *Dynamics of Flight*, 3rd ed., ch. 5 (quasi-steady rotation); the partials:
     NACA Report 1135, Anderson, *Modern Compressible Flow*, 3rd ed., sec. 4.3, 4.14.
     """
-    r = np.asarray(centroids) - np.asarray(reference.moment_point)
-    scale = -2.0 / reference.length
-    wv = np.stack([scale * r[..., 2], np.zeros(r.shape[:-1]), -scale * r[..., 0]], axis=-1)
+    wv = _pitch_rate_field(centroids, reference)
     if normals.ndim == 2:
         dn = dirs @ normals.T
         dw = dirs @ wv.T
