@@ -54,3 +54,21 @@ def test_database_on_two_workers_equals_one(monkeypatch):
     np.testing.assert_array_equal(one[1], two[1])
     np.testing.assert_allclose(two[0], _toy(pts), rtol=1e-15)
     assert seen == [(min(50, 7 * k), 50) for k in range(1, 9)]
+
+
+def _map_in_daemon(queue):
+    queue.put((os.getpid(), map_forked(_pid, [0, 1, 2], workers=2)))
+
+
+def test_serial_inside_a_daemon_process():
+    # a daemon process may not have children (e.g. a Dask worker's multiprocessing process):
+    # map_forked evaluates the items in it, in order
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    proc = ctx.Process(target=_map_in_daemon, args=(queue,), daemon=True)
+    proc.start()
+    pid, pids = queue.get(timeout=30)  # a child that tried to fork would die: Empty here
+    proc.join(timeout=30)
+    assert proc.exitcode == 0 and pids == [pid] * 3

@@ -145,13 +145,14 @@ def _png(fig, dpi: int) -> bytes:
     differ from the figure's background gives the same picture from one draw.  3-D axes keep
     a cube of empty space around a slender vehicle, which the crop removes as well.
     """
-    old_dpi = fig.dpi
+    old_canvas, old_dpi = fig.canvas, fig.dpi
     try:
         fig.set_dpi(dpi)
         canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
         canvas.draw()
-        rgba = np.asarray(canvas.buffer_rgba())
+        rgba = np.asarray(canvas.buffer_rgba()).copy()  # the canvas may go with the figure's
     finally:
+        fig.set_canvas(old_canvas)  # as _svg: the figure keeps the canvas it came with
         fig.set_dpi(old_dpi)
     background = np.append(np.round(np.asarray(to_rgb(fig.get_facecolor())) * 255.0), 255.0)
     # one 32-bit comparison per pixel: RGBA differs from the opaque background

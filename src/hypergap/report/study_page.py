@@ -50,6 +50,8 @@ def _constant_metrics(rows, metrics) -> dict[str, float]:
     for m in metrics:
         y = _values(rows, m)
         y = y[np.isfinite(y)]
+        # exact: a metric is constant when every sample computed the same value (e.g. a
+        # coverage of 1, or a parameter the study did not vary), not merely a similar one
         if y.size and np.all(y == y[0]):
             out[m] = float(y[0])
     return out
