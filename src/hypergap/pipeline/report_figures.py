@@ -18,7 +18,7 @@ from hypergap.mesh import PanelMesh
 from hypergap.pipeline.surrogate_stage import fit_figure
 from hypergap.report.ascent_plots import ascent_figure, ascent_plan_figure
 from hypergap.report.cp_field import cp_field_png
-from hypergap.report.figures import ImageFormat, figure_bytes, image_format, png_bytes
+from hypergap.report.figures import ImageFormat, figure_bytes, image_format
 from hypergap.report.flight_plots import plot_neighbour_gap_field, plot_pole_zero_map
 from hypergap.report.html import Figure
 from hypergap.report.model_curves import plot_model_curves
@@ -143,7 +143,7 @@ def _vehicle_figures(o, surface: Surface) -> list[FigureJob]:
                 f"delta_e {delta_e * RAD2DEG:.2f} deg")
     return [
         FigureJob("vehicle_three_view", "Vehicle three-view (tags coloured)",
-                  lambda: png_bytes(three_view_plot(mesh, title)), cost=0.8),
+                  partial(three_view_plot, mesh, title), ImageFormat.PNG, cost=0.8),
         FigureJob("vehicle_isometric", "Vehicle, isometric views",
                   partial(isometric_png, mesh), cost=0.3),
         FigureJob("cp_field", "Surface pressure coefficient (oblique shock windward, "
