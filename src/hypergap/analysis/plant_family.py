@@ -23,7 +23,7 @@ from hypergap.dynamics.envelope import trim_sequence
 from hypergap.dynamics.linearize import linearize_arrays
 from hypergap.dynamics.trim import solve_trim
 from hypergap.flightcontrol import LQIController
-from hypergap.flightcontrol.lqi import loop_plant
+from hypergap.flightcontrol.lqi import LOOP_C, LOOP_D
 from hypergap.robust import scale_controller, scale_plant, scale_plants
 
 __all__ = ["PlantScaling", "grid_plants", "loop_plant_at", "plant_family", "scaled_controller",
@@ -142,16 +142,11 @@ def _solution_plants(model: FlightModel, scaling: PlantScaling, sol) -> list:
     idx = np.flatnonzero(ok)
     if idx.size == 0:
         return out
-    first = loop_plant(a[idx[0]], b[idx[0]])
-    if np.array_equal(first.A, a[idx[0]]) and np.array_equal(first.B, b[idx[0]]):
-        # the loop plant is (A, B) with the controller's measurements (C, D), the same for all
-        # points: scale the stack at once, one StateSpace per plant
-        for k, P in zip(idx, scale_plants(a[idx], b[idx], first.C, first.D, scaling.inputs,
-                                          scaling.outputs)):
-            out[k] = P
-        return out
-    for k in idx:
-        out[k] = scale_plant(loop_plant(a[k], b[k]), scaling.inputs, scaling.outputs)
+    # the loop plant is (A, B) with the controller's measurements (LOOP_C, LOOP_D), the same
+    # for all points: scale the stack at once, one StateSpace per plant
+    for k, P in zip(idx, scale_plants(a[idx], b[idx], LOOP_C, LOOP_D, scaling.inputs,
+                                      scaling.outputs)):
+        out[k] = P
     return out
 
 

@@ -249,10 +249,17 @@ class LQIController:
         return loop_plant(a, b)
 
 
+#: (C, D) of the loop plant: the state feedback measures all five states, no feedthrough.
+LOOP_C = np.eye(5)
+LOOP_D = np.zeros((5, 2))
+LOOP_C.flags.writeable = LOOP_D.flags.writeable = False
+
+
 def loop_plant(a, b) -> control.StateSpace:
     """The plant the LQI's state feedback sees: (A, B) of the ``StateSet.CONTROL`` states
-    [V, gamma, h, alpha, q] with inputs [delta_e, phi] and all five states as outputs."""
-    return control.ss(a, b, np.eye(5), np.zeros((5, 2)), states=list(CONTROL_STATES),
+    [V, gamma, h, alpha, q] with inputs [delta_e, phi] and all five states as outputs
+    (:data:`LOOP_C`, :data:`LOOP_D`)."""
+    return control.ss(a, b, LOOP_C, LOOP_D, states=list(CONTROL_STATES),
                       inputs=["delta_e", "phi"], outputs=list(CONTROL_STATES))
 
 
