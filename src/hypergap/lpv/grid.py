@@ -322,14 +322,14 @@ def _refine(cache: _NodeCache, dist: _Distances, initial_nodes: int, eps_max: fl
     limited = False
     while True:
         cache.ensure(nodes_v, nodes_h)
-        dist.prefetch([((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h
-                       for i in range(len(nodes_v) - 1)]
-                      + [((v, nodes_h[j]), (v, nodes_h[j + 1])) for v in nodes_v
-                         for j in range(len(nodes_h) - 1)])
-        gv = np.array([[dist((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h]
-                       for i in range(len(nodes_v) - 1)])
-        gh = np.array([[dist((v, nodes_h[j]), (v, nodes_h[j + 1]))
-                        for j in range(len(nodes_h) - 1)] for v in nodes_v])
+        # neighbour pairs along V (interval i, line h) and along h (line v, interval j)
+        pv = [[((nodes_v[i], h), (nodes_v[i + 1], h)) for h in nodes_h]
+              for i in range(len(nodes_v) - 1)]
+        ph = [[((v, nodes_h[j]), (v, nodes_h[j + 1])) for j in range(len(nodes_h) - 1)]
+              for v in nodes_v]
+        dist.prefetch([q for row in pv + ph for q in row])  # one sweep for every pair
+        gv = np.array([[dist(*q) for q in row] for row in pv])
+        gh = np.array([[dist(*q) for q in row] for row in ph])
         with np.errstate(invalid="ignore"):
             bad_v = np.nanmax(np.where(np.isnan(gv), -1.0, gv), axis=1) > eps_max
             bad_h = np.nanmax(np.where(np.isnan(gh), -1.0, gh), axis=0) > eps_max
