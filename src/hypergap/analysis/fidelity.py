@@ -348,13 +348,14 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
     ref_grid = _scaled_plants(done[1], input_scale, output_scale) if grid is not None else None
     grads = done[-1] if use else {}
     current = result
-    before = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
+    fm = flight(current)  # one flight model per surrogate, for the path and the grid
+    before = model_gap(fm, reference, velocity, altitude, gamma, guess=guess,
                        reference_plants=ref_path, **kw)
-    grid_before = model_gap(flight(current), reference, *grid, reference_plants=ref_grid,
+    grid_before = model_gap(fm, reference, *grid, reference_plants=ref_grid,
                             **kw) if grid is not None else None
     report(first + 1, steps)
     gap, history, added, rounds = before, [before.max_nu], [], 0
-    best = (before.max_nu, 0, before, current)
+    best = (before.max_nu, 0, before, current, fm)
     while gap.max_nu > target and rounds < max_rounds:
         box = sub_box(current.bounds, gap.points[gap.worst], box_fraction)
         pts = subbox_samples(box, samples_per_round, seed=seed + rounds)
@@ -367,16 +368,17 @@ def refine_surrogate(result, func: Callable, vehicle, reference: FlightModel, ve
             current = corridor_correction(current, grads, correction)
         added.append(pts)
         rounds += 1
-        gap = model_gap(flight(current), reference, velocity, altitude, gamma, guess=guess,
+        fm = flight(current)
+        gap = model_gap(fm, reference, velocity, altitude, gamma, guess=guess,
                         reference_plants=ref_path, **kw)
         history.append(gap.max_nu)
         if gap.max_nu < best[0]:
-            best = (gap.max_nu, rounds, gap, current)
+            best = (gap.max_nu, rounds, gap, current, fm)
         report(first + 1 + rounds, steps)
     # a round may make the fit worse where it matters: the best surrogate is kept
-    _, best_round, gap, current = best
+    _, best_round, gap, current, fm = best
     grid_after = (grid_before if best_round == 0 else
-                  model_gap(flight(current), reference, *grid, reference_plants=ref_grid, **kw)
+                  model_gap(fm, reference, *grid, reference_plants=ref_grid, **kw)
                   ) if grid is not None else None
     report(steps, steps)
     pts = np.vstack(added) if added else np.zeros((0, 5))
