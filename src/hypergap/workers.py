@@ -101,7 +101,8 @@ def map_forked(func: Callable[[_T], _R], items: Sequence[_T], *, workers: int | 
     workers : int, optional
         Process count (default :func:`available_workers`); 1 evaluates in this process.
     progress : callable, optional
-        ``progress(done, total)`` after each finished item (in the calling process).
+        ``progress(done, total)`` when items ``0 .. done - 1`` have all finished (in the
+        calling process; ``done`` rises to ``total``).
 
     The pool is that of :func:`map_forked_reporting` (an exception in one item is raised once
     the items already running have finished).
@@ -113,13 +114,19 @@ def map_forked(func: Callable[[_T], _R], items: Sequence[_T], *, workers: int | 
     """
     items = list(items)
     n = len(items)
-    finished = 0
+    finished: set[int] = set()
+    prefix = 0
 
-    def count(_index: int, _result) -> None:
-        nonlocal finished
-        finished += 1
+    def count(index: int, _result) -> None:
+        # done = the items finished in order (items 0 .. done-1), as callers map counts back
+        nonlocal prefix
+        finished.add(index)
+        start = prefix
+        while prefix in finished:
+            prefix += 1
         if progress is not None:
-            progress(finished, n)
+            for done in range(start + 1, prefix + 1):
+                progress(done, n)
 
     if progress is not None:
         progress(0, n)

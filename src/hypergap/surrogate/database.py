@@ -290,7 +290,7 @@ def build_databases(requests, *, chunk_size: int = 256, progress=None,
     out: list[SampleDatabase | None] = []
     todo = []
     for r, (func, points, cache_key) in enumerate(requests):
-        X = check_array("points", points, ndim=2)
+        X = _check_points(points)  # refused before it is hashed or looked up
         key = content_hash("hypergap-database/1", cache_key, X)
         path = Path(cache_dir) / f"database-{key}.npz" if cache_dir is not None else None
         db = _load(path, X, key) if path is not None else None
