@@ -10,7 +10,7 @@ roots.
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from hypergap.atmosphere import standard_atmosphere
@@ -95,6 +95,7 @@ def test_broyden_update_satisfies_the_secant_condition(v):
 
 @settings(max_examples=15, deadline=None)
 @given(st.floats(5.5, 9.0), st.floats(22000.0, 32000.0), st.floats(-0.03, 0.03))
+@example(7.0, 26000.0, 0.0)  # a condition that trims: the roots are compared at least here
 def test_quasi_newton_trim_finds_the_exact_newton_trim(rich_model, rich_model_fd, mach, h,
                                                        gamma):
     """The same model trimmed with its exact gradient and with finite differences (Broyden
@@ -104,6 +105,8 @@ def test_quasi_newton_trim_finds_the_exact_newton_trim(rich_model, rich_model_fd
     exact = solve_trim(rich_model, v, h, gamma)
     quasi = solve_trim(rich_model_fd, v, h, gamma)
     assert quasi.status[0] is exact.status[0]
+    if (mach, h, gamma) == (7.0, 26000.0, 0.0):
+        assert exact.status[0] is TrimStatus.OK
     if exact.status[0] is TrimStatus.OK:
         assert quasi.scaled_residual[0] <= 1e-9
         np.testing.assert_allclose(quasi.z, exact.z, atol=1e-7)
