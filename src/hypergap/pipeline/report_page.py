@@ -99,8 +99,8 @@ def run_section(rep, o, timings: RunTimings) -> None:
     cached = sum(1 for _, _, hit, _ in timings.stages if hit)
     side = [name for name, _, hit, par in timings.stages if par and not hit]
     overlap = (f" {len(side)} stages ran side by side in worker processes, so their times "
-               f"overlap: the stage times add up to {eng(timings.total_s, 3)} s." if side
-               else "")
+               "overlap (the figures' time is part of the report's as well): the table's "
+               "times add up to more than the wall time." if side else "")
     sec.paragraph(f"Wall time of the run until this page was written: "
                   f"{eng(timings.elapsed_s, 3)} s over {len(timings.stages)} stages ({cached} "
                   f"loaded from the cache); peak memory {eng(timings.peak_memory_mib, 4)} MiB."
