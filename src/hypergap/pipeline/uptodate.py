@@ -103,7 +103,7 @@ def stored_run(out: Path, key: str) -> StoredRun | None:
         among them.
     """
     out = Path(out)
-    manifest = load_manifest(out, warn=False)  # finalize warns, once, when it replaces it
+    manifest = load_manifest(out)
     if manifest is None or manifest.get("run_key") != key:
         return None
     files = manifest["files"]
